@@ -1,0 +1,177 @@
+//! Evaluation (one forward pass over the node list) and the canonical printed form that
+//! tells a student how their answer was read.
+
+use super::{Expr, Func, Node};
+use num_dual::DualNum;
+use std::fmt;
+
+/// `|x|` for any dual scalar (derivative `sign x`, 0 at the kink).
+fn abs<T: DualNum<Primitive = f64> + Copy>(x: T) -> T {
+    if x < 0.0 { -x } else { x }
+}
+
+fn call<T: DualNum<Primitive = f64> + Copy>(f: Func, x: T) -> T {
+    match f {
+        Func::Sqrt => x.sqrt(),
+        Func::Exp => x.exp(),
+        Func::Ln => x.ln(),
+        Func::Log10 => x.log10(),
+        Func::Sin => x.sin(),
+        Func::Cos => x.cos(),
+        Func::Tan => x.tan(),
+        Func::Asin => x.asin(),
+        Func::Acos => x.acos(),
+        Func::Atan => x.atan(),
+        Func::Sinh => x.sinh(),
+        Func::Cosh => x.cosh(),
+        Func::Tanh => x.tanh(),
+        Func::Abs => abs(x),
+    }
+}
+
+/// `base ^ exponent`: integer powers by repeated multiplication so that negative bases work
+/// (`(−2)^3 = −8`); other constant powers by `powf`; variable exponents by `exp(y ln x)`.
+fn pow<T: DualNum<Primitive = f64> + Copy>(base: T, exponent: T, exponent_is_constant: bool) -> T {
+    let y = exponent.re();
+    if exponent_is_constant {
+        if y == y.round() && y.abs() <= 1024.0 {
+            return base.powi(y as i32);
+        }
+        return base.powf(y);
+    }
+    base.powd(exponent)
+}
+
+impl Expr {
+    /// Evaluates the formula with `vars[slot]` for each variable. Index symbols (δ, ε) have
+    /// no value here and give NaN; they are evaluated by `answer::index`.
+    pub fn eval<T: DualNum<Primitive = f64> + Copy>(&self, vars: &[T]) -> T {
+        let mut scratch = Vec::with_capacity(self.nodes.len());
+        self.eval_with(vars, &mut scratch)
+    }
+
+    /// As [`Expr::eval`], reusing a buffer across calls (the checker's hot loop).
+    pub fn eval_with<T: DualNum<Primitive = f64> + Copy>(&self, vars: &[T], v: &mut Vec<T>) -> T {
+        v.clear();
+        let constant = self.constant_nodes();
+        for (i, node) in self.nodes.iter().enumerate() {
+            let x = match *node {
+                Node::Num(n) => T::from(n),
+                Node::Const(c) => T::from(c.value()),
+                Node::Var(s) => vars.get(s).copied().unwrap_or(T::from(f64::NAN)),
+                Node::Neg(a) => -v[a],
+                Node::Add(a, b) => v[a] + v[b],
+                Node::Sub(a, b) => v[a] - v[b],
+                Node::Mul(a, b) => v[a] * v[b],
+                Node::Div(a, b) => v[a] / v[b],
+                Node::Pow(a, b) => pow(v[a], v[b], constant[b]),
+                Node::Call(f, a) => call(f, v[a]),
+                Node::Delta(..) | Node::Eps(..) => T::from(f64::NAN),
+            };
+            debug_assert_eq!(v.len(), i);
+            v.push(x);
+        }
+        v.last().copied().unwrap_or(T::from(f64::NAN))
+    }
+
+    /// For each node: does its value depend on no variable?
+    fn constant_nodes(&self) -> Vec<bool> {
+        let mut c: Vec<bool> = Vec::with_capacity(self.nodes.len());
+        for node in &self.nodes {
+            let k = match *node {
+                Node::Num(_) | Node::Const(_) | Node::Delta(..) | Node::Eps(..) => true,
+                Node::Var(_) => false,
+                Node::Neg(a) | Node::Call(_, a) => c[a],
+                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Pow(a, b) => c[a] && c[b],
+            };
+            c.push(k);
+        }
+        c
+    }
+
+    fn prec(&self, id: usize) -> u8 {
+        match self.nodes[id] {
+            Node::Add(..) | Node::Sub(..) => 1,
+            Node::Mul(..) | Node::Div(..) => 2,
+            Node::Neg(_) => 3,
+            Node::Pow(..) => 4,
+            Node::Num(n) if n < 0.0 => 3,
+            _ => 5,
+        }
+    }
+
+    fn write_node(&self, id: usize, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let wrap = |this: &Self, child: usize, need: bool, f: &mut fmt::Formatter<'_>| -> fmt::Result {
+            if need {
+                write!(f, "(")?;
+                this.write_node(child, f)?;
+                write!(f, ")")
+            } else {
+                this.write_node(child, f)
+            }
+        };
+        match self.nodes[id] {
+            Node::Num(n) => write!(f, "{}", format_number(n)),
+            Node::Const(c) => write!(f, "{}", c.name()),
+            Node::Var(s) => write!(f, "{}", self.var_names.get(s).map(String::as_str).unwrap_or("?")),
+            Node::Neg(a) => {
+                write!(f, "-")?;
+                wrap(self, a, self.prec(a) < 4, f)
+            }
+            Node::Add(a, b) | Node::Sub(a, b) => {
+                let op = if matches!(self.nodes[id], Node::Add(..)) { " + " } else { " - " };
+                wrap(self, a, self.prec(a) < 1, f)?;
+                write!(f, "{op}")?;
+                wrap(self, b, self.prec(b) <= 1 || matches!(self.nodes[b], Node::Neg(_)), f)
+            }
+            Node::Mul(a, b) | Node::Div(a, b) => {
+                let is_div = matches!(self.nodes[id], Node::Div(..));
+                // Show `2/3x` as `(2/3)*x`: a quotient on the left of a product is bracketed.
+                let left_needs = self.prec(a) < 2 || (!is_div && matches!(self.nodes[a], Node::Div(..)));
+                wrap(self, a, left_needs, f)?;
+                write!(f, "{}", if is_div { "/" } else { "*" })?;
+                wrap(self, b, self.prec(b) <= 2 || self.prec(b) == 3, f)
+            }
+            Node::Pow(a, b) => {
+                wrap(self, a, self.prec(a) <= 4, f)?;
+                write!(f, "^")?;
+                wrap(self, b, self.prec(b) < 4 || self.prec(b) == 3, f)
+            }
+            Node::Call(func, a) => {
+                write!(f, "{}(", func.name())?;
+                self.write_node(a, f)?;
+                write!(f, ")")
+            }
+            Node::Delta(i, j) => write!(f, "delta({i},{j})"),
+            Node::Eps(i, j, k) => write!(f, "eps({i},{j},{k})"),
+        }
+    }
+}
+
+impl fmt::Display for Expr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.nodes.is_empty() {
+            return Ok(());
+        }
+        self.write_node(self.root(), f)
+    }
+}
+
+/// Shortest round-trip decimal form; integers without a trailing `.0`, `inf` for infinity,
+/// exponent notation outside 1e-4..1e15.
+pub fn format_number(x: f64) -> String {
+    if x.is_nan() {
+        return "NaN".into();
+    }
+    if x.is_infinite() {
+        return if x > 0.0 { "inf".into() } else { "-inf".into() };
+    }
+    if x == x.trunc() && x.abs() < 1e15 {
+        return format!("{}", x as i64);
+    }
+    let a = x.abs();
+    if !(1e-4..1e15).contains(&a) {
+        return format!("{x:e}");
+    }
+    format!("{x}")
+}

@@ -1,0 +1,268 @@
+//! Names in formulas: Unicode spellings folded to ASCII ones, the function table, and the
+//! suggestions offered for an unknown name.
+
+/// Greek letters (and a few variants) to the ASCII names students type.
+const GREEK: &[(char, &str)] = &[
+    ('α', "alpha"),
+    ('β', "beta"),
+    ('γ', "gamma"),
+    ('δ', "delta"),
+    ('ε', "eps"),
+    ('ϵ', "eps"),
+    ('ζ', "zeta"),
+    ('η', "eta"),
+    ('θ', "theta"),
+    ('ϑ', "theta"),
+    ('ι', "iota"),
+    ('κ', "kappa"),
+    ('λ', "lambda"),
+    ('μ', "mu"),
+    ('ν', "nu"),
+    ('ξ', "xi"),
+    ('π', "pi"),
+    ('ρ', "rho"),
+    ('σ', "sigma"),
+    ('τ', "tau"),
+    ('φ', "phi"),
+    ('ϕ', "phi"),
+    ('χ', "chi"),
+    ('ψ', "psi"),
+    ('ω', "omega"),
+    ('Γ', "Gamma"),
+    ('Δ', "Delta"),
+    ('Θ', "Theta"),
+    ('Λ', "Lambda"),
+    ('Φ', "Phi"),
+    ('Ψ', "Psi"),
+    ('Ω', "Omega"),
+];
+
+/// Folds a name to its ASCII spelling: Greek letters to their names, subscript digits to
+/// digits, and a combining dot over a name to a `d` prefix (`θ̇` → `dtheta`, `ẋ` → `dx`;
+/// two dots → `ddx`). ASCII names come back unchanged; case is kept (m and M differ).
+pub fn fold(name: &str) -> String {
+    let mut base = String::new();
+    let mut dots = 0;
+    for c in name.chars() {
+        match c {
+            '\u{0307}' => dots += 1,
+            '\u{0308}' => dots += 2,
+            '₀'..='₉' => base.push(char::from(b'0' + (c as u32 - '₀' as u32) as u8)),
+            // Precomposed dotted Latin letters.
+            'ẋ' => {
+                base.push('x');
+                dots += 1
+            }
+            'ẏ' => {
+                base.push('y');
+                dots += 1
+            }
+            'ż' => {
+                base.push('z');
+                dots += 1
+            }
+            'ṙ' => {
+                base.push('r');
+                dots += 1
+            }
+            'ṗ' => {
+                base.push('p');
+                dots += 1
+            }
+            'ṫ' => {
+                base.push('t');
+                dots += 1
+            }
+            _ => match GREEK.iter().find(|(g, _)| *g == c) {
+                Some((_, ascii)) => base.push_str(ascii),
+                None => base.push(c),
+            },
+        }
+    }
+    let mut out = "d".repeat(dots);
+    out.push_str(&base);
+    out
+}
+
+/// The elementary functions a formula may call.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Func {
+    Sqrt,
+    Exp,
+    Ln,
+    Log10,
+    Sin,
+    Cos,
+    Tan,
+    Asin,
+    Acos,
+    Atan,
+    Sinh,
+    Cosh,
+    Tanh,
+    Abs,
+}
+
+impl Func {
+    pub fn lookup(name: &str) -> Option<Func> {
+        Some(match name {
+            "sqrt" => Func::Sqrt,
+            "exp" => Func::Exp,
+            "ln" | "log" => Func::Ln,
+            "log10" => Func::Log10,
+            "sin" => Func::Sin,
+            "cos" => Func::Cos,
+            "tan" => Func::Tan,
+            "asin" | "arcsin" => Func::Asin,
+            "acos" | "arccos" => Func::Acos,
+            "atan" | "arctan" => Func::Atan,
+            "sinh" => Func::Sinh,
+            "cosh" => Func::Cosh,
+            "tanh" => Func::Tanh,
+            "abs" => Func::Abs,
+            _ => return None,
+        })
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::Sqrt => "sqrt",
+            Func::Exp => "exp",
+            Func::Ln => "ln",
+            Func::Log10 => "log10",
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Tan => "tan",
+            Func::Asin => "asin",
+            Func::Acos => "acos",
+            Func::Atan => "atan",
+            Func::Sinh => "sinh",
+            Func::Cosh => "cosh",
+            Func::Tanh => "tanh",
+            Func::Abs => "abs",
+        }
+    }
+
+    pub const ALL_NAMES: &'static [&'static str] = &[
+        "sqrt", "exp", "ln", "log", "log10", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh",
+        "abs",
+    ];
+}
+
+/// Named constants.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Constant {
+    Pi,
+    E,
+    Inf,
+}
+
+impl Constant {
+    pub fn lookup(name: &str) -> Option<Constant> {
+        Some(match name {
+            "pi" => Constant::Pi,
+            "e" => Constant::E,
+            "inf" | "infinity" | "Infinity" | "oo" => Constant::Inf,
+            _ => return None,
+        })
+    }
+    pub fn value(self) -> f64 {
+        match self {
+            Constant::Pi => std::f64::consts::PI,
+            Constant::E => std::f64::consts::E,
+            Constant::Inf => f64::INFINITY,
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Constant::Pi => "pi",
+            Constant::E => "e",
+            Constant::Inf => "inf",
+        }
+    }
+}
+
+/// Optimal-string-alignment distance (Levenshtein with adjacent transpositions).
+pub fn edit_distance(a: &str, b: &str) -> usize {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for j in 0..=b.len() {
+        d[0][j] = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            d[i][j] = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                d[i][j] = d[i][j].min(d[i - 2][j - 2] + 1);
+            }
+        }
+    }
+    d[a.len()][b.len()]
+}
+
+/// Splits a run-together name into known names, fewest pieces first: `gl` → `[g, l]`.
+/// Only tried on names of modest length, so the search stays small.
+pub fn segment<'a>(name: &str, known: &[&'a str]) -> Option<Vec<&'a str>> {
+    if name.len() > 40 {
+        return None;
+    }
+    let n = name.len();
+    // best[i]: fewest pieces covering name[..i], with the last piece.
+    let mut best: Vec<Option<(usize, usize, &str)>> = vec![None; n + 1];
+    best[0] = Some((0, 0, ""));
+    for i in 0..n {
+        let Some((count, _, _)) = best[i] else { continue };
+        if !name.is_char_boundary(i) {
+            continue;
+        }
+        for k in known {
+            if !k.is_empty() && name[i..].starts_with(k) {
+                let j = i + k.len();
+                if best[j].is_none_or(|(c, _, _)| c > count + 1) {
+                    best[j] = Some((count + 1, i, k));
+                }
+            }
+        }
+    }
+    let mut pieces = Vec::new();
+    let mut at = n;
+    while at > 0 {
+        let (_, from, piece) = best[at]?;
+        pieces.push(piece);
+        at = from;
+    }
+    pieces.reverse();
+    (pieces.len() >= 2).then_some(pieces)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn folding() {
+        assert_eq!(fold("ω"), "omega");
+        assert_eq!(fold("ω0"), "omega0");
+        assert_eq!(fold("ω₀"), "omega0");
+        assert_eq!(fold("θ̇"), "dtheta");
+        assert_eq!(fold("φ̇"), "dphi");
+        assert_eq!(fold("ẋ"), "dx");
+        assert_eq!(fold("I1"), "I1");
+        assert_eq!(fold("M"), "M");
+    }
+
+    #[test]
+    fn suggestions() {
+        assert_eq!(segment("gl", &["g", "l", "m"]), Some(vec!["g", "l"]));
+        assert_eq!(segment("omega0t", &["omega0", "t", "o"]), Some(vec!["omega0", "t"]));
+        assert_eq!(segment("g", &["g"]), None);
+        assert_eq!(segment("gx", &["g", "l"]), None);
+        assert_eq!(edit_distance("omgea", "omega"), 1);
+        assert_eq!(edit_distance("sqr", "sqrt"), 1);
+        assert_eq!(edit_distance("", "abc"), 3);
+    }
+}

@@ -1,0 +1,421 @@
+//! Pratt parser: tokens → [`Expr`]. Binding powers (left, right): `+ −` (1, 2);
+//! `* /` and juxtaposition (3, 4); prefix `−` 5; `^` (8, 7), right-associative; `√` takes
+//! its operand at 8 so `√x²` is `√(x²)` and `√2 g` is `√2·g`.
+
+use super::lexer::{Span, Tok, Token, lex};
+use super::names::{self, Constant, Func};
+use super::{Expr, Index, MAX_DEPTH, MAX_INPUT_BYTES, MAX_NODES, Node, NodeId, ParseError, Scope};
+
+#[derive(Clone, Copy)]
+enum Mode<'a> {
+    Formula(&'a Scope),
+    Index,
+}
+
+struct Parser<'a> {
+    toks: Vec<Token>,
+    pos: usize,
+    nodes: Vec<Node>,
+    mode: Mode<'a>,
+    depth: usize,
+    end: usize,
+}
+
+fn check_size(src: &str) -> Result<(), ParseError> {
+    if src.len() > MAX_INPUT_BYTES {
+        return Err(ParseError::new(
+            format!("the answer is {} bytes long; at most {MAX_INPUT_BYTES} are read", src.len()),
+            Span::new(0, src.chars().count()),
+        ));
+    }
+    if src.trim().is_empty() {
+        return Err(ParseError::new("the answer is empty", Span::new(0, 0)));
+    }
+    Ok(())
+}
+
+/// Parses one formula in the variables of `scope`.
+pub fn parse_formula(src: &str, scope: &Scope) -> Result<Expr, ParseError> {
+    check_size(src)?;
+    let toks = lex(src)?;
+    parse_one(toks, Mode::Formula(scope), src, scope)
+}
+
+/// Parses an index expression (δ, ε, numbers, + − * /); indices are single letters or 1..3.
+pub fn parse_index(src: &str) -> Result<Expr, ParseError> {
+    check_size(src)?;
+    let toks = lex(src)?;
+    parse_one(toks, Mode::Index, src, &Scope::default())
+}
+
+/// Parses a comma-separated list of formulas, optionally wrapped in `( )`, `[ ]` or `{ }`.
+pub fn parse_list(src: &str, scope: &Scope) -> Result<Vec<Expr>, ParseError> {
+    check_size(src)?;
+    let mut toks = lex(src)?;
+    strip_outer_brackets(&mut toks);
+    let mut out = Vec::new();
+    let mut start = 0;
+    let mut depth = 0i32;
+    for i in 0..=toks.len() {
+        let at_end = i == toks.len();
+        if !at_end {
+            match toks[i].tok {
+                Tok::Open(_) => depth += 1,
+                Tok::Close(_) => depth -= 1,
+                _ => {}
+            }
+        }
+        if at_end || (depth == 0 && toks[i].tok == Tok::Comma) {
+            let part: Vec<Token> = toks[start..i].to_vec();
+            if part.is_empty() {
+                let at = toks.get(i).or(toks.last()).map(|t| t.span).unwrap_or_default();
+                return Err(ParseError::new(format!("element {} of the list is empty", out.len() + 1), at));
+            }
+            out.push(parse_one(part, Mode::Formula(scope), src, scope)?);
+            start = i + 1;
+        }
+    }
+    Ok(out)
+}
+
+/// Removes one pair of brackets that encloses the whole token list, e.g. `(1, √2)`.
+fn strip_outer_brackets(toks: &mut Vec<Token>) {
+    let (Some(first), Some(last)) = (toks.first(), toks.last()) else { return };
+    let (Tok::Open(o), Tok::Close(c)) = (&first.tok, &last.tok) else { return };
+    if closing(*o) != *c {
+        return;
+    }
+    // The first bracket must close at the very end, not earlier as in `(a)(b)`.
+    let mut depth = 0;
+    let mut has_comma = false;
+    for (i, t) in toks.iter().enumerate() {
+        match t.tok {
+            Tok::Open(_) => depth += 1,
+            Tok::Close(_) => {
+                depth -= 1;
+                if depth == 0 && i + 1 != toks.len() {
+                    return;
+                }
+            }
+            Tok::Comma if depth == 1 => has_comma = true,
+            _ => {}
+        }
+    }
+    if has_comma || *o != '(' {
+        toks.pop();
+        toks.remove(0);
+    }
+}
+
+fn closing(open: char) -> char {
+    match open {
+        '[' => ']',
+        '{' => '}',
+        _ => ')',
+    }
+}
+
+fn parse_one(toks: Vec<Token>, mode: Mode, src: &str, scope: &Scope) -> Result<Expr, ParseError> {
+    let end = src.chars().count();
+    let mut p = Parser { toks, pos: 0, nodes: Vec::new(), mode, depth: 0, end };
+    p.expr(0)?;
+    if let Some(t) = p.peek() {
+        let msg = match t.tok {
+            Tok::Close(c) => format!("unmatched '{c}'"),
+            Tok::Comma => "a list is not expected here: give a single formula".to_string(),
+            _ => "unexpected text after the formula".to_string(),
+        };
+        return Err(ParseError::new(msg, t.span));
+    }
+    Ok(Expr { nodes: p.nodes, var_names: scope.names().to_vec() })
+}
+
+impl Parser<'_> {
+    fn peek(&self) -> Option<&Token> {
+        self.toks.get(self.pos)
+    }
+
+    fn next(&mut self) -> Option<Token> {
+        let t = self.toks.get(self.pos).cloned();
+        self.pos += 1;
+        t
+    }
+
+    fn end_span(&self) -> Span {
+        Span::new(self.end, self.end + 1)
+    }
+
+    fn push(&mut self, n: Node, span: Span) -> Result<NodeId, ParseError> {
+        if self.nodes.len() >= MAX_NODES {
+            return Err(ParseError::new(format!("the formula is too long (over {MAX_NODES} terms)"), span));
+        }
+        self.nodes.push(n);
+        Ok(self.nodes.len() - 1)
+    }
+
+    fn expr(&mut self, min_bp: u8) -> Result<NodeId, ParseError> {
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            let span = self.peek().map(|t| t.span).unwrap_or(self.end_span());
+            return Err(ParseError::new(format!("the formula is nested too deeply (over {MAX_DEPTH} levels)"), span));
+        }
+        let result = self.expr_inner(min_bp);
+        self.depth -= 1;
+        result
+    }
+
+    fn expr_inner(&mut self, min_bp: u8) -> Result<NodeId, ParseError> {
+        let mut lhs = self.prefix()?;
+        loop {
+            let Some(t) = self.peek().cloned() else { break };
+            let (lbp, rbp, explicit) = match t.tok {
+                Tok::Plus | Tok::Minus => (1, 2, true),
+                Tok::Star | Tok::Slash => (3, 4, true),
+                Tok::Caret => (8, 7, true),
+                Tok::Sup(n) => {
+                    if 8 < min_bp {
+                        break;
+                    }
+                    self.pos += 1;
+                    let e = self.push(Node::Num(f64::from(n)), t.span)?;
+                    lhs = self.push(Node::Pow(lhs, e), t.span)?;
+                    continue;
+                }
+                ref k if k.starts_factor() => (3, 4, false),
+                _ => break,
+            };
+            if lbp < min_bp {
+                break;
+            }
+            if explicit {
+                self.pos += 1;
+            } else if let (Tok::Num(_), Some(Node::Num(_))) = (&t.tok, self.nodes.get(lhs)) {
+                if self.pos > 0 && matches!(self.toks[self.pos - 1].tok, Tok::Num(_)) {
+                    return Err(ParseError::new("two numbers in a row: write * between them", t.span));
+                }
+            }
+            if explicit && self.peek().is_none() {
+                return Err(ParseError::new("the formula ends after an operator", t.span));
+            }
+            let rhs = self.expr(rbp)?;
+            let node = match t.tok {
+                Tok::Plus => Node::Add(lhs, rhs),
+                Tok::Minus => Node::Sub(lhs, rhs),
+                Tok::Slash => Node::Div(lhs, rhs),
+                Tok::Caret => Node::Pow(lhs, rhs),
+                _ => Node::Mul(lhs, rhs),
+            };
+            lhs = self.push(node, t.span)?;
+        }
+        Ok(lhs)
+    }
+
+    fn prefix(&mut self) -> Result<NodeId, ParseError> {
+        let Some(t) = self.next() else {
+            return Err(ParseError::new("the formula ends too early", self.end_span()));
+        };
+        match t.tok {
+            Tok::Num(v) => self.push(Node::Num(v), t.span),
+            Tok::Minus => {
+                let operand = self.expr(5)?;
+                self.push(Node::Neg(operand), t.span)
+            }
+            Tok::Plus => self.expr(5),
+            Tok::Root => {
+                let operand = self.expr(8)?;
+                self.push(Node::Call(Func::Sqrt, operand), t.span)
+            }
+            Tok::Open('(') => {
+                let inner = self.expr(0)?;
+                match self.next() {
+                    Some(Token { tok: Tok::Close(')'), .. }) => Ok(inner),
+                    Some(Token { tok: Tok::Close(c), span }) => {
+                        Err(ParseError::new(format!("'(' closed by '{c}'"), t.span.to(span)))
+                    }
+                    Some(Token { tok: Tok::Comma, span }) => Err(ParseError::new(
+                        "a comma inside parentheses: functions take one argument, and a list is written without nesting",
+                        span,
+                    )),
+                    _ => Err(ParseError::new("this '(' is never closed", t.span)),
+                }
+            }
+            Tok::Open(c) => Err(ParseError::new(
+                format!("'{c}' may only wrap a whole list; group with ( )"),
+                t.span,
+            )),
+            Tok::Ident(name) => self.name(name, t.span),
+            Tok::Close(c) => Err(ParseError::new(format!("unexpected '{c}'"), t.span)),
+            Tok::Comma => Err(ParseError::new("unexpected ','", t.span)),
+            Tok::Sup(_) => Err(ParseError::new("a superscript power needs something before it", t.span)),
+            Tok::Star | Tok::Slash | Tok::Caret => {
+                Err(ParseError::new("an operator needs something on its left", t.span))
+            }
+        }
+    }
+
+    /// The single argument of `f( … )`.
+    fn call_argument(&mut self, fname: &str, span: Span) -> Result<NodeId, ParseError> {
+        match self.peek() {
+            Some(Token { tok: Tok::Open('('), .. }) => {
+                self.pos += 1;
+            }
+            _ => {
+                return Err(ParseError::new(format!("{fname} needs its argument in parentheses: {fname}(…)"), span));
+            }
+        }
+        let arg = self.expr(0)?;
+        match self.next() {
+            Some(Token { tok: Tok::Close(')'), .. }) => Ok(arg),
+            Some(Token { tok: Tok::Comma, span }) => {
+                Err(ParseError::new(format!("{fname} takes one argument"), span))
+            }
+            _ => Err(ParseError::new(format!("the '(' after {fname} is never closed"), span)),
+        }
+    }
+
+    /// Index arguments `(j, l)` of δ or ε.
+    fn index_arguments(&mut self, fname: &str, count: usize, span: Span) -> Result<Vec<Index>, ParseError> {
+        if !matches!(self.next(), Some(Token { tok: Tok::Open('('), .. })) {
+            return Err(ParseError::new(format!("{fname} needs {count} indices in parentheses"), span));
+        }
+        let mut out = Vec::new();
+        loop {
+            let Some(t) = self.next() else {
+                return Err(ParseError::new(format!("the '(' after {fname} is never closed"), span));
+            };
+            let idx = match &t.tok {
+                Tok::Ident(s) if s.chars().count() == 1 && s.chars().all(char::is_alphabetic) => {
+                    Index::Name(s.chars().next().unwrap_or('i'))
+                }
+                Tok::Num(v) if [1.0, 2.0, 3.0].contains(v) => Index::Fixed(*v as u8),
+                _ => {
+                    return Err(ParseError::new(
+                        "an index is a single letter (i, j, k, …) or one of 1, 2, 3",
+                        t.span,
+                    ));
+                }
+            };
+            out.push(idx);
+            match self.next() {
+                Some(Token { tok: Tok::Comma, .. }) => continue,
+                Some(Token { tok: Tok::Close(')'), span: close }) => {
+                    if out.len() != count {
+                        return Err(ParseError::new(
+                            format!("{fname} takes {count} indices, not {}", out.len()),
+                            span.to(close),
+                        ));
+                    }
+                    return Ok(out);
+                }
+                Some(t) => return Err(ParseError::new("expected ',' or ')' between indices", t.span)),
+                None => return Err(ParseError::new(format!("the '(' after {fname} is never closed"), span)),
+            }
+        }
+    }
+
+    fn name(&mut self, typed: String, span: Span) -> Result<NodeId, ParseError> {
+        let folded = names::fold(&typed);
+        if let Mode::Formula(scope) = self.mode {
+            if let Some(slot) = scope.resolve(&typed) {
+                return self.push(Node::Var(slot), span);
+            }
+        }
+        if matches!(self.mode, Mode::Index) {
+            if let Some(node) = self.index_symbol(&folded, span)? {
+                return self.push(node, span);
+            }
+        } else if ["delta", "eps", "epsilon", "kronecker", "levi"].contains(&folded.as_str())
+            || folded.starts_with("delta_")
+            || folded.starts_with("eps_")
+        {
+            return Err(ParseError::new(
+                format!("'{typed}' belongs to index answers; this answer is a formula"),
+                span,
+            ));
+        }
+        if let Some(f) = Func::lookup(&folded) {
+            let arg = self.call_argument(&typed, span)?;
+            return self.push(Node::Call(f, arg), span);
+        }
+        if let Some(c) = Constant::lookup(&folded) {
+            return self.push(Node::Const(c), span);
+        }
+        Err(self.unknown_name(&typed, &folded, span))
+    }
+
+    /// `delta(j,l)`, `eps(i,j,k)`, and the subscript spellings `delta_jl`, `eps_ijk`.
+    fn index_symbol(&mut self, folded: &str, span: Span) -> Result<Option<Node>, ParseError> {
+        let parse_suffix = |s: &str| -> Option<Vec<Index>> {
+            s.chars()
+                .map(|c| match c {
+                    '1'..='3' => Some(Index::Fixed(c as u8 - b'0')),
+                    c if c.is_alphabetic() => Some(Index::Name(c)),
+                    _ => None,
+                })
+                .collect()
+        };
+        let delta = |ix: &[Index]| Node::Delta(ix[0], ix[1]);
+        let eps = |ix: &[Index]| Node::Eps(ix[0], ix[1], ix[2]);
+        if ["delta", "kronecker"].contains(&folded) {
+            let ix = self.index_arguments("delta", 2, span)?;
+            return Ok(Some(delta(&ix)));
+        }
+        if ["eps", "epsilon", "levi"].contains(&folded) {
+            let ix = self.index_arguments("eps", 3, span)?;
+            return Ok(Some(eps(&ix)));
+        }
+        for (prefix, n) in [("delta_", 2), ("eps_", 3), ("epsilon_", 3)] {
+            if let Some(rest) = folded.strip_prefix(prefix) {
+                return match parse_suffix(rest) {
+                    Some(ix) if ix.len() == n => Ok(Some(if n == 2 { delta(&ix) } else { eps(&ix) })),
+                    _ => Err(ParseError::new(
+                        format!("{prefix}… takes exactly {n} index letters (leave a space before the next symbol)"),
+                        span,
+                    )),
+                };
+            }
+        }
+        Ok(None)
+    }
+
+    fn unknown_name(&self, typed: &str, folded: &str, span: Span) -> ParseError {
+        let Mode::Formula(scope) = self.mode else {
+            return ParseError::new(
+                format!("unknown name '{typed}': an index answer uses delta(a,b), eps(a,b,c), numbers and + − * /"),
+                span,
+            );
+        };
+        let allowed = if scope.is_empty() {
+            "this answer is a number and uses no variables".to_string()
+        } else {
+            format!("this answer may use {}", scope.names().join(", "))
+        };
+        let spellings = scope.spellings();
+        if let Some(parts) = names::segment(folded, &spellings)
+            .or_else(|| names::segment(folded, &[spellings.as_slice(), &["pi", "e"]].concat()))
+        {
+            let fixed: Vec<&str> = parts.iter().map(|p| scope.canonical(p).unwrap_or(p)).collect();
+            let s = fixed.join("*");
+            return ParseError::new(format!("unknown name '{typed}' (write a product with * or a space)"), span)
+                .with_suggestion(s);
+        }
+        if let Some(c) = spellings.iter().find(|s| s.to_lowercase() == folded.to_lowercase()) {
+            let c = scope.canonical(c).unwrap_or(c);
+            return ParseError::new(format!("unknown name '{typed}': names are case-sensitive"), span)
+                .with_suggestion(c.to_string());
+        }
+        let mut candidates: Vec<&str> = spellings.clone();
+        candidates.extend(Func::ALL_NAMES);
+        candidates.extend(["pi", "inf"]);
+        let best = candidates
+            .iter()
+            .map(|c| (names::edit_distance(folded, c), *c))
+            .filter(|(d, c)| *d <= 2 && *d < c.chars().count())
+            .min();
+        let mut err = ParseError::new(format!("unknown name '{typed}': {allowed}"), span);
+        if let Some((_, c)) = best {
+            err = err.with_suggestion(scope.canonical(c).unwrap_or(c).to_string());
+        }
+        err
+    }
+}

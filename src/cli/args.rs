@@ -1,0 +1,91 @@
+//! clap definitions. The help texts teach by example.
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "lagrange",
+    version,
+    about = "Study classical mechanics in the terminal, and check answers against a numeric core.",
+    long_about = "Study classical mechanics in the terminal, and check answers against a numeric core.\n\n\
+        Without a command, lagrange opens the study TUI on the bundled exercises. Every reference \
+        answer is computed when you check, from the exercise's parameters; formula answers are \
+        compared at sample points.",
+    after_help = "Examples:\n  lagrange                                   open the study TUI\n  lagrange list                              every exercise with its status\n  lagrange show 8.4-double-pendulum-modes    read one exercise\n  lagrange check 2.10-eps-contract-all 6     grade one answer (exit 0 right, 1 wrong, 2 unreadable)\n  lagrange validate exercises/               check exercise files"
+)]
+pub struct Cli {
+    #[command(flatten)]
+    pub global: Global,
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Debug, Args)]
+pub struct Global {
+    /// Read chapter files from this folder instead of the bundled exercises.
+    #[arg(long, global = true, value_name = "DIR", env = "LAGRANGE_EXERCISES")]
+    pub exercises: Option<PathBuf>,
+    /// Where study progress is kept [default: $XDG_DATA_HOME/lagrange/progress.json].
+    #[arg(long, global = true, value_name = "PATH", env = "LAGRANGE_PROGRESS")]
+    pub progress: Option<PathBuf>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Open the study TUI (the default).
+    #[command(after_help = "Keys: arrows or j/k move, Enter opens or submits, Esc goes back, Tab switches between the answer field and the text, h hint, s solution, ? help, q quit.")]
+    Study,
+    /// List chapters and exercises with id, title, answer kind and status.
+    #[command(after_help = "Examples:\n  lagrange list\n  lagrange list --json | jq '.[] | select(.status != \"solved\") | .id'")]
+    List {
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print one exercise as plain text: prompt, variables, answer format, hints count.
+    #[command(after_help = "Example:\n  lagrange show 9.2-legendre-power")]
+    Show {
+        /// Exercise id, as `lagrange list` shows it.
+        id: String,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Grade one answer. Exit status: 0 correct, 1 incorrect, 2 unreadable answer or unknown id.
+    #[command(after_help = "Examples:\n  lagrange check 2.10-eps-delta 'delta(j,l) delta(k,m) - delta(j,m) delta(k,l)'\n  lagrange check 8.4-double-pendulum-frequencies '(g/l)(2-√2), (g/l)(2+√2)'\n  lagrange check 12.7-euler-omega 'θ̇ cos ψ, …' --json\n  lagrange check 9.3-legendre-abs inf --param p=3\n\nQuote the answer so the shell passes it as one argument.")]
+    Check {
+        /// Exercise id.
+        id: String,
+        /// The answer, as you would type it in the TUI (may start with '-').
+        #[arg(allow_hyphen_values = true)]
+        answer: String,
+        /// Print a JSON report (verdict, parsed form, feedback, sample points).
+        #[arg(long)]
+        json: bool,
+        /// Override a parameter, e.g. --param beta=4 (repeatable).
+        #[arg(long = "param", value_name = "NAME=VALUE")]
+        params: Vec<String>,
+    },
+    /// Grade a submission file: {"student": "...", "answers": {"<id>": "<answer>", ...}}.
+    #[command(after_help = "Example submission:\n  {\"student\": \"ada\", \"answers\": {\"2.10-eps-contract-all\": \"6\", \"9.2-legendre-power\": \"2/3 abs(p)^(3/2)\"}}\n\nExit status: 0 graded (whatever the score), 1 some entries could not be graded, 2 the file could not be read.")]
+    Grade {
+        /// The submission file.
+        file: PathBuf,
+        /// Print a JSON report.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Check exercise files and report every problem with file and exercise id.
+    #[command(after_help = "Examples:\n  lagrange validate              the bundled exercises\n  lagrange validate exercises/   a folder of chapter files\n  lagrange validate --models     list the reference models an exercise can name\n\nExit status: 0 no problems, 1 problems found, 2 the folder could not be read.")]
+    Validate {
+        /// Folder of chapter files [default: the bundled exercises, or --exercises].
+        dir: Option<PathBuf>,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+        /// List the reference models with their inputs instead.
+        #[arg(long)]
+        models: bool,
+    },
+}

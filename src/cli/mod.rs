@@ -1,0 +1,10 @@
+//! Command-line front end: argument definitions and one function per subcommand.
+//!
+//! Each command returns its exit code; output goes to the writer it is given, so tests and
+//! the binary share the same code.
+
+mod args;
+mod commands;
+
+pub use args::{Cli, Command};
+pub use commands::run;

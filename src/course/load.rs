@@ -1,0 +1,323 @@
+//! Chapter files → [`Course`], with every problem reported by file and exercise id.
+//!
+//! A broken exercise is left out and reported; the rest of the course still loads, so the
+//! TUI always starts.
+
+use super::exercise::{Exercise, Slot};
+use super::references::{self, Shape, Value};
+use super::sampling;
+use super::schema::{AnswerSpec, ChapterFile, ExerciseSpec, Scale};
+use super::{Chapter, Course};
+use crate::answer::expr::{Scope, parse_formula};
+use std::collections::{BTreeSet, HashMap};
+use std::path::Path;
+
+/// One thing wrong with the exercise files.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct Problem {
+    pub file: String,
+    pub exercise: Option<String>,
+    pub message: String,
+}
+
+impl std::fmt::Display for Problem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.exercise {
+            Some(id) => write!(f, "{}: exercise {id}: {}", self.file, self.message),
+            None => write!(f, "{}: {}", self.file, self.message),
+        }
+    }
+}
+
+/// The loaded course and what was wrong on the way.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    pub course: Course,
+    pub problems: Vec<Problem>,
+}
+
+/// Upper bound on the samples an exercise may ask for.
+const MAX_SAMPLES: usize = 200;
+
+fn valid_id(id: &str) -> bool {
+    let Some((section, slug)) = id.split_once('-') else { return false };
+    !section.is_empty()
+        && section.chars().all(|c| c.is_ascii_alphanumeric() || c == '.')
+        && section.chars().next().is_some_and(|c| c.is_ascii_alphanumeric())
+        && !slug.is_empty()
+        && slug.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-')
+}
+
+fn valid_name(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars.next().is_some_and(|c| c.is_ascii_alphabetic()) && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+/// Validates one exercise and binds it to its model. Returns the problems found instead.
+fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec<String>> {
+    let mut errs = Vec::new();
+    if !valid_id(&spec.id) {
+        errs.push(format!("id '{}' is not of the form <section>-<slug> (e.g. 8.4-double-pendulum-modes)", spec.id));
+    } else if !(spec.id.starts_with(&format!("{chapter}.")) || spec.id.starts_with(&format!("{chapter}-"))) {
+        errs.push(format!("id '{}' does not start with this file's chapter number {chapter}", spec.id));
+    }
+    if spec.title.trim().is_empty() || spec.prompt.trim().is_empty() {
+        errs.push("title and prompt must not be empty".into());
+    }
+    if spec.hints.is_empty() || spec.hints.iter().any(|h| h.trim().is_empty()) {
+        errs.push("needs at least one hint, and no empty ones".into());
+    }
+    if spec.solution.trim().is_empty() {
+        errs.push("needs a worked solution".into());
+    }
+    let mut seen = BTreeSet::new();
+    for p in &spec.params {
+        if !valid_name(&p.name) || !seen.insert(p.name.clone()) {
+            errs.push(format!("parameter name '{}' is invalid or repeated", p.name));
+        }
+        let [lo, hi] = p.range;
+        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+            errs.push(format!("parameter {}: bad range [{lo}, {hi}]", p.name));
+        } else if !(lo..=hi).contains(&p.default) {
+            errs.push(format!("parameter {}: default {} is outside its range [{lo}, {hi}]", p.name, p.default));
+        }
+    }
+    for v in &spec.variables {
+        if !valid_name(&v.name) || !seen.insert(v.name.clone()) {
+            errs.push(format!("variable name '{}' is invalid or repeated", v.name));
+        }
+        let [lo, hi] = v.range;
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            errs.push(format!("variable {}: bad range [{lo}, {hi}] (need low < high)", v.name));
+        }
+        if v.scale == Scale::Log && lo <= 0.0 {
+            errs.push(format!("variable {}: a log scale needs a positive range", v.name));
+        }
+    }
+    let scope = Scope::new(spec.variables.iter().map(|v| (v.name.as_str(), v.aliases.as_slice())));
+    // Aliases must not collide with another variable's spelling.
+    let mut spell: HashMap<String, &str> = HashMap::new();
+    for v in &spec.variables {
+        for s in std::iter::once(&v.name).chain(&v.aliases) {
+            let folded = crate::answer::expr::names::fold(s);
+            if let Some(other) = spell.insert(folded.clone(), &v.name) {
+                if other != v.name {
+                    errs.push(format!("spelling '{s}' names both {other} and {}", v.name));
+                }
+            }
+        }
+    }
+    // Placeholders in the texts must be parameters.
+    let texts = std::iter::once(("prompt", &spec.prompt))
+        .chain(spec.hints.iter().map(|h| ("a hint", h)))
+        .chain(std::iter::once(("the solution", &spec.solution)));
+    for (what, text) in texts {
+        let mut rest = text.as_str();
+        while let Some(open) = rest.find('{') {
+            let after = &rest[open + 1..];
+            let Some(close) = after.find('}') else { break };
+            let name = &after[..close];
+            if valid_name(name) && !spec.params.iter().any(|p| p.name == name) {
+                errs.push(format!("{what} mentions {{{name}}} but there is no parameter {name}"));
+            }
+            rest = &after[close + 1..];
+        }
+    }
+    let all_names: Vec<(&str, &[String])> = spec
+        .params
+        .iter()
+        .map(|p| (p.name.as_str(), &[][..]))
+        .chain(spec.variables.iter().map(|v| (v.name.as_str(), &[][..])))
+        .collect();
+    let constraint_scope = Scope::new(all_names);
+    let mut constraints = Vec::new();
+    for c in &spec.require_positive {
+        match parse_formula(c, &constraint_scope) {
+            Ok(e) => constraints.push(e),
+            Err(e) => errs.push(format!("require_positive '{c}': {e}")),
+        }
+    }
+    match &spec.answer {
+        AnswerSpec::List { length }
+        | AnswerSpec::Vector { length }
+        | AnswerSpec::Direction { length }
+        | AnswerSpec::Set { length }
+            if *length == 0 || *length > 16 =>
+        {
+            errs.push(format!("answer length {length} must be between 1 and 16"))
+        }
+        AnswerSpec::Index { free } => {
+            let mut s = BTreeSet::new();
+            if free.len() > 4 || free.iter().any(|f| f.chars().count() != 1 || !f.chars().all(|c| c.is_ascii_lowercase()) || !s.insert(f)) {
+                errs.push("free indices must be at most 4 distinct single lowercase letters".into());
+            }
+            if !spec.variables.is_empty() {
+                errs.push("an index answer takes no variables".into());
+            }
+        }
+        AnswerSpec::Choice { options } => {
+            let mut keys = BTreeSet::new();
+            if options.len() < 2 || options.iter().any(|o| o.key.trim().is_empty() || !keys.insert(o.key.to_lowercase())) {
+                errs.push("a choice needs at least two options with distinct, non-empty keys".into());
+            }
+        }
+        _ => {}
+    }
+    if let Some(t) = spec.tolerance {
+        if !(t.rel >= 0.0 && t.abs >= 0.0 && t.rel < 1.0 && t.rel.is_finite() && t.abs.is_finite()) {
+            errs.push(format!("tolerance rel {} abs {} must be finite, non-negative, rel < 1", t.rel, t.abs));
+        }
+    }
+    let samples = spec.samples.unwrap_or(12);
+    if samples == 0 || samples > MAX_SAMPLES {
+        errs.push(format!("samples must be between 1 and {MAX_SAMPLES}"));
+    }
+    let Some(model) = references::find(&spec.model) else {
+        let names: Vec<&str> = references::MODELS.iter().map(|m| m.name).collect();
+        errs.push(format!("unknown model '{}' (known: {})", spec.model, names.join(", ")));
+        return Err(errs);
+    };
+    let free = match &spec.answer {
+        AnswerSpec::Index { free } => free.clone(),
+        _ => Vec::new(),
+    };
+    let mut inputs = Vec::new();
+    for input in model.inputs {
+        if let Some(i) = spec.params.iter().position(|p| p.name == *input) {
+            inputs.push(Slot::Param(i));
+        } else if let Some(i) = spec.variables.iter().position(|v| v.name == *input) {
+            inputs.push(Slot::Var(i));
+        } else if let Some(i) = free.iter().position(|f| f == input) {
+            inputs.push(Slot::Index(i));
+        } else {
+            errs.push(format!("model {} needs '{input}', which is not a parameter, variable or free index", model.name));
+        }
+    }
+    match (model.output, spec.answer.reference_len()) {
+        (Shape::Numbers(n), Some(m)) if n == m => {}
+        (Shape::Choice, None) => {}
+        (shape, _) => errs.push(format!(
+            "model {} returns {shape:?}, which does not fit a {} answer",
+            model.name,
+            spec.answer.kind_name()
+        )),
+    }
+    if !errs.is_empty() {
+        return Err(errs);
+    }
+    let ex = Exercise {
+        spec: spec.clone(),
+        chapter: chapter.to_string(),
+        source: file.to_string(),
+        model,
+        scope,
+        inputs,
+        constraints,
+        tolerance: spec.tolerance.unwrap_or_else(|| spec.answer.default_tolerance()),
+        samples,
+    };
+    // The reference must be computable at the defaults and at sample points.
+    let params = ex.default_params();
+    let check = match ex.answer() {
+        AnswerSpec::Index { .. } => sampling::index_samples(&ex, &params).map(|_| ()),
+        AnswerSpec::Choice { options } => sampling::sample(&ex, &params).and_then(|s| {
+            for r in &s.references {
+                if let Value::Choice(k) = r {
+                    if !options.iter().any(|o| &o.key == k) {
+                        return Err(sampling::SampleError(format!("the model answers '{k}', which is not an option key")));
+                    }
+                }
+            }
+            Ok(())
+        }),
+        _ => sampling::sample(&ex, &params).map(|_| ()),
+    };
+    if let Err(e) = check {
+        return Err(vec![e.0]);
+    }
+    Ok(ex)
+}
+
+fn chapter_order(number: &str) -> (u32, String) {
+    (number.parse().unwrap_or(u32::MAX), number.to_string())
+}
+
+/// Loads chapter files given as (file name, contents).
+pub fn load_sources(sources: &[(String, String)]) -> Loaded {
+    let mut problems = Vec::new();
+    let mut chapters: Vec<Chapter> = Vec::new();
+    let mut ids: HashMap<String, String> = HashMap::new();
+    for (file, text) in sources {
+        let parsed: ChapterFile = match serde_json::from_str(text) {
+            Ok(c) => c,
+            Err(e) => {
+                problems.push(Problem { file: file.clone(), exercise: None, message: format!("not a valid chapter file: {e}") });
+                continue;
+            }
+        };
+        if chapters.iter().any(|c| c.number == parsed.chapter) {
+            problems.push(Problem {
+                file: file.clone(),
+                exercise: None,
+                message: format!("chapter {} is defined in another file too", parsed.chapter),
+            });
+            continue;
+        }
+        let mut exercises = Vec::new();
+        for spec in &parsed.exercises {
+            if let Some(other) = ids.insert(spec.id.clone(), file.clone()) {
+                problems.push(Problem {
+                    file: file.clone(),
+                    exercise: Some(spec.id.clone()),
+                    message: format!("duplicate id (also in {other})"),
+                });
+                continue;
+            }
+            match build(spec, &parsed.chapter, file) {
+                Ok(ex) => exercises.push(ex),
+                Err(errs) => problems.extend(errs.into_iter().map(|message| Problem {
+                    file: file.clone(),
+                    exercise: Some(spec.id.clone()),
+                    message,
+                })),
+            }
+        }
+        chapters.push(Chapter { number: parsed.chapter, title: parsed.title, exercises });
+    }
+    chapters.sort_by_key(|c| chapter_order(&c.number));
+    Loaded { course: Course { chapters }, problems }
+}
+
+/// Loads every `*.json` file of a directory, in name order.
+pub fn load_dir(dir: &Path) -> Result<Loaded, String> {
+    let entries = std::fs::read_dir(dir).map_err(|e| format!("cannot read the exercise folder {}: {e}", dir.display()))?;
+    let mut files: Vec<_> = entries
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    let mut sources = Vec::new();
+    let mut problems = Vec::new();
+    for path in files {
+        let name = path.display().to_string();
+        match std::fs::read(&path) {
+            Ok(bytes) => match String::from_utf8(bytes) {
+                Ok(text) => sources.push((name, text)),
+                Err(_) => problems.push(Problem { file: name, exercise: None, message: "not UTF-8 text".into() }),
+            },
+            Err(e) => problems.push(Problem { file: name, exercise: None, message: format!("cannot read: {e}") }),
+        }
+    }
+    let mut loaded = load_sources(&sources);
+    problems.append(&mut loaded.problems);
+    loaded.problems = problems;
+    if loaded.course.chapters.is_empty() && loaded.problems.is_empty() {
+        loaded.problems.push(Problem {
+            file: dir.display().to_string(),
+            exercise: None,
+            message: "no chapter files (*.json) here".into(),
+        });
+    }
+    Ok(loaded)
+}

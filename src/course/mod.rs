@@ -1,0 +1,56 @@
+//! The course as data: chapter files → validated exercises bound to reference models.
+//!
+//! `schema` is the JSON form, `load` validates it, `references` maps model names to the
+//! numeric core, `sampling` draws the points a formula is compared at.
+
+pub mod exercise;
+pub mod load;
+pub mod references;
+pub mod sampling;
+pub mod schema;
+
+pub use exercise::Exercise;
+pub use load::{Loaded, Problem};
+
+/// The chapter files compiled into the binary (see build.rs), as (file name, contents).
+pub static BUNDLED: &[(&str, &str)] = include!(concat!(env!("OUT_DIR"), "/bundled_exercises.rs"));
+
+#[derive(Debug, Clone)]
+pub struct Chapter {
+    pub number: String,
+    pub title: String,
+    pub exercises: Vec<Exercise>,
+}
+
+#[derive(Debug, Clone, Default)]
+pub struct Course {
+    pub chapters: Vec<Chapter>,
+}
+
+impl Course {
+    pub fn find(&self, id: &str) -> Option<&Exercise> {
+        self.exercises().find(|e| e.id() == id)
+    }
+
+    pub fn exercises(&self) -> impl Iterator<Item = &Exercise> {
+        self.chapters.iter().flat_map(|c| c.exercises.iter())
+    }
+
+    /// Ids close to `id`, for "did you mean" messages.
+    pub fn similar_ids(&self, id: &str) -> Vec<&str> {
+        let mut scored: Vec<(usize, &str)> = self
+            .exercises()
+            .map(|e| (crate::answer::expr::names::edit_distance(id, e.id()), e.id()))
+            .filter(|(d, other)| *d <= 4 || other.contains(id) || id.contains(*other))
+            .collect();
+        scored.sort();
+        scored.into_iter().take(3).map(|(_, s)| s).collect()
+    }
+}
+
+/// The exercises bundled with the binary.
+pub fn bundled() -> Loaded {
+    let sources: Vec<(String, String)> =
+        BUNDLED.iter().map(|(name, text)| (format!("exercises/{name}"), text.to_string())).collect();
+    load::load_sources(&sources)
+}

@@ -1,0 +1,23 @@
+//! The numeric core: pure functions of numbers, no I/O, no UI, no knowledge of exercises.
+//!
+//! Everything the checker grades against is computed here. Each routine is tested against
+//! closed forms and invariants in its own module; the closed forms never leak back into the
+//! routines themselves (the core does not grade against the formula it is checking).
+
+pub mod legendre;
+pub mod oscillations;
+pub mod rigid_body;
+pub mod rotation;
+pub mod tensor;
+
+/// Errors the core reports for parameters outside a routine's domain.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CoreError {
+    /// A parameter is outside the domain where the routine is defined (a length ≤ 0, a mass
+    /// matrix that is not positive definite, two equal moments of inertia...).
+    #[error("{0}")]
+    Domain(String),
+    /// An iterative method did not reach its tolerance.
+    #[error("no convergence: {0}")]
+    NoConvergence(String),
+}

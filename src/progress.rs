@@ -1,0 +1,210 @@
+//! Study progress: what each exercise has seen (attempts, solved, hints, solution), saved
+//! between runs.
+//!
+//! The file is versioned JSON, written atomically (temp file in the same folder, fsync,
+//! rename), so a crash never leaves half a file. A file that cannot be read is moved aside
+//! with a warning rather than overwritten.
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+pub const VERSION: u32 = 1;
+/// Attempts kept per exercise (the answer-field history).
+pub const MAX_ATTEMPTS: usize = 50;
+/// Environment variable that overrides the progress file location.
+pub const ENV_VAR: &str = "LAGRANGE_PROGRESS";
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Attempt {
+    pub answer: String,
+    /// "correct", "incorrect" (invalid answers are not recorded as attempts).
+    pub verdict: String,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ExerciseProgress {
+    pub attempts: Vec<Attempt>,
+    pub solved: bool,
+    pub hints_used: usize,
+    pub solution_seen: bool,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Progress {
+    pub version: u32,
+    #[serde(default)]
+    pub exercises: BTreeMap<String, ExerciseProgress>,
+}
+
+impl Default for Progress {
+    fn default() -> Self {
+        Self { version: VERSION, exercises: BTreeMap::new() }
+    }
+}
+
+/// Status mark of an exercise in lists.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    New,
+    Attempted,
+    Solved,
+}
+
+impl Progress {
+    pub fn get(&self, id: &str) -> Option<&ExerciseProgress> {
+        self.exercises.get(id)
+    }
+
+    pub fn entry(&mut self, id: &str) -> &mut ExerciseProgress {
+        self.exercises.entry(id.to_string()).or_default()
+    }
+
+    pub fn status(&self, id: &str) -> Status {
+        match self.get(id) {
+            Some(p) if p.solved => Status::Solved,
+            Some(p) if !p.attempts.is_empty() => Status::Attempted,
+            _ => Status::New,
+        }
+    }
+
+    /// Records a graded attempt (trimming the oldest beyond [`MAX_ATTEMPTS`]).
+    pub fn record(&mut self, id: &str, answer: &str, correct: bool) {
+        let e = self.entry(id);
+        e.attempts.push(Attempt { answer: answer.to_string(), verdict: if correct { "correct" } else { "incorrect" }.into() });
+        if e.attempts.len() > MAX_ATTEMPTS {
+            let extra = e.attempts.len() - MAX_ATTEMPTS;
+            e.attempts.drain(..extra);
+        }
+        e.solved |= correct;
+    }
+}
+
+/// The outcome of reading a progress file.
+#[derive(Debug)]
+pub struct Loaded {
+    pub progress: Progress,
+    /// Said to the user when the file was unreadable and moved aside.
+    pub warning: Option<String>,
+}
+
+/// Where progress lives: the flag, else the environment variable, else the XDG data dir.
+pub fn default_path() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os(ENV_VAR).filter(|p| !p.is_empty()) {
+        return Some(PathBuf::from(p));
+    }
+    use etcetera::BaseStrategy;
+    etcetera::choose_base_strategy().ok().map(|s| s.data_dir().join("lagrange").join("progress.json"))
+}
+
+/// Reads progress from `path`. A missing file is a fresh start; an unreadable one is moved
+/// to `<path>.corrupt-<n>` and reported.
+pub fn load(path: &Path) -> Loaded {
+    let bytes = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Loaded { progress: Progress::default(), warning: None };
+        }
+        Err(e) => {
+            return Loaded {
+                progress: Progress::default(),
+                warning: Some(format!("could not read progress file {}: {e}; progress will not be saved over it", path.display())),
+            };
+        }
+    };
+    let problem = match serde_json::from_slice::<Progress>(&bytes) {
+        Ok(p) if p.version == VERSION => return Loaded { progress: p, warning: None },
+        Ok(p) => format!("it has version {}, this lagrange reads version {VERSION}", p.version),
+        Err(e) => format!("it is not valid progress JSON ({e})"),
+    };
+    let aside = aside_path(path);
+    let moved = std::fs::rename(path, &aside);
+    let warning = match moved {
+        Ok(()) => format!(
+            "progress file {} could not be used: {problem}. It was moved to {} and a fresh record started.",
+            path.display(),
+            aside.display()
+        ),
+        Err(e) => format!("progress file {} could not be used: {problem}, and moving it aside failed: {e}", path.display()),
+    };
+    Loaded { progress: Progress::default(), warning: Some(warning) }
+}
+
+fn aside_path(path: &Path) -> PathBuf {
+    for n in 1.. {
+        let mut name = path.as_os_str().to_owned();
+        name.push(format!(".corrupt-{n}"));
+        let candidate = PathBuf::from(name);
+        if !candidate.exists() {
+            return candidate;
+        }
+    }
+    unreachable!("some numbered name is free")
+}
+
+/// Writes progress atomically: a temp file in the same folder, synced, renamed over `path`.
+pub fn save(path: &Path, progress: &Progress) -> std::io::Result<()> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir)?;
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
+    let json = serde_json::to_vec_pretty(progress).map_err(std::io::Error::other)?;
+    tmp.write_all(&json)?;
+    tmp.write_all(b"\n")?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    // Make the rename itself durable.
+    if let Ok(d) = std::fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_and_status() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("sub").join("progress.json");
+        let mut p = load(&path).progress;
+        assert_eq!(p.status("a"), Status::New);
+        p.record("a", "1", false);
+        assert_eq!(p.status("a"), Status::Attempted);
+        p.record("a", "2", true);
+        assert_eq!(p.status("a"), Status::Solved);
+        p.entry("b").hints_used = 2;
+        save(&path, &p).unwrap();
+        let back = load(&path);
+        assert!(back.warning.is_none());
+        assert_eq!(back.progress, p);
+        for i in 0..(MAX_ATTEMPTS + 10) {
+            p.record("c", &i.to_string(), false);
+        }
+        assert_eq!(p.get("c").unwrap().attempts.len(), MAX_ATTEMPTS);
+        assert_eq!(p.get("c").unwrap().attempts[0].answer, "10");
+    }
+
+    #[test]
+    fn a_corrupt_file_is_moved_aside_not_overwritten() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("progress.json");
+        std::fs::write(&path, b"{ not json").unwrap();
+        let l = load(&path);
+        let w = l.warning.expect("a warning");
+        assert!(w.contains("moved to"), "{w}");
+        assert!(!path.exists());
+        let aside = dir.path().join("progress.json.corrupt-1");
+        assert_eq!(std::fs::read(&aside).unwrap(), b"{ not json");
+        // A second corrupt file gets the next free name.
+        std::fs::write(&path, b"[]").unwrap();
+        assert!(load(&path).warning.is_some());
+        assert!(dir.path().join("progress.json.corrupt-2").exists());
+        // A future version is not silently downgraded.
+        std::fs::write(&path, br#"{"version": 99, "exercises": {}}"#).unwrap();
+        assert!(load(&path).warning.unwrap().contains("version 99"));
+    }
+}

@@ -74,7 +74,10 @@ impl Progress {
     /// Records a graded attempt (trimming the oldest beyond [`MAX_ATTEMPTS`]).
     pub fn record(&mut self, id: &str, answer: &str, correct: bool) {
         let e = self.entry(id);
-        e.attempts.push(Attempt { answer: answer.to_string(), verdict: if correct { "correct" } else { "incorrect" }.into() });
+        e.attempts.push(Attempt {
+            answer: answer.to_string(),
+            verdict: if correct { "correct" } else { "incorrect" }.into(),
+        });
         if e.attempts.len() > MAX_ATTEMPTS {
             let extra = e.attempts.len() - MAX_ATTEMPTS;
             e.attempts.drain(..extra);
@@ -111,7 +114,10 @@ pub fn load(path: &Path) -> Loaded {
         Err(e) => {
             return Loaded {
                 progress: Progress::default(),
-                warning: Some(format!("could not read progress file {}: {e}; progress will not be saved over it", path.display())),
+                warning: Some(format!(
+                    "could not read progress file {}: {e}; progress will not be saved over it",
+                    path.display()
+                )),
             };
         }
     };
@@ -128,7 +134,9 @@ pub fn load(path: &Path) -> Loaded {
             path.display(),
             aside.display()
         ),
-        Err(e) => format!("progress file {} could not be used: {problem}, and moving it aside failed: {e}", path.display()),
+        Err(e) => {
+            format!("progress file {} could not be used: {problem}, and moving it aside failed: {e}", path.display())
+        }
     };
     Loaded { progress: Progress::default(), warning: Some(warning) }
 }

@@ -28,7 +28,9 @@ pub struct Num(pub f64);
 
 impl Serialize for Num {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        if self.0.is_finite() {
+        if self.0 == self.0.trunc() && self.0.abs() < 1e15 {
+            s.serialize_i64(self.0 as i64)
+        } else if self.0.is_finite() {
             s.serialize_f64(self.0)
         } else {
             s.serialize_str(&crate::answer::expr::format_number(self.0))
@@ -66,6 +68,8 @@ pub struct InputError {
     pub message: String,
     /// 1-based display column.
     pub column: usize,
+    /// Display width of the offending text (at least 1).
+    pub width: usize,
     pub suggestion: Option<String>,
     /// The answer with a caret line under the problem.
     pub display: String,
@@ -113,6 +117,7 @@ impl Verdict {
         self.error = Some(InputError {
             message: e.message.clone(),
             column: e.column(src),
+            width: e.width(src),
             suggestion: e.suggestion.clone(),
             display: e.render(src),
         });
@@ -243,7 +248,16 @@ fn dependency_note(ex: &Exercise, params: &[f64], s: &Samples, expr: &Expr, comp
     (!notes.is_empty()).then(|| notes.join("; "))
 }
 
-fn diagnosis_with_dependency(d: &Diagnosis, ex: &Exercise, params: &[f64], s: &Samples, e: &Expr, c: usize, got: &[f64], want: &[f64]) -> String {
+fn diagnosis_with_dependency(
+    d: &Diagnosis,
+    ex: &Exercise,
+    params: &[f64],
+    s: &Samples,
+    e: &Expr,
+    c: usize,
+    got: &[f64],
+    want: &[f64],
+) -> String {
     let base = explain(d, ex, s, got, want);
     match d {
         Diagnosis::Differs(_) | Diagnosis::Factor(_) => match dependency_note(ex, params, s, e, c) {
@@ -290,8 +304,9 @@ fn check_numeric(ex: &Exercise, params: &[f64], input: &str, v: Verdict) -> Verd
         let mut scratch = Vec::new();
         exprs.iter().map(|e| samples.points.iter().map(|p| e.eval_with(p, &mut scratch)).collect()).collect()
     };
-    let want: Vec<Vec<f64>> =
-        (0..want_len).map(|c| samples.references.iter().map(|r| reference_numbers(r).get(c).copied().unwrap_or(f64::NAN)).collect()).collect();
+    let want: Vec<Vec<f64>> = (0..want_len)
+        .map(|c| samples.references.iter().map(|r| reference_numbers(r).get(c).copied().unwrap_or(f64::NAN)).collect())
+        .collect();
     v.samples = samples
         .points
         .iter()
@@ -345,7 +360,15 @@ fn check_numeric(ex: &Exercise, params: &[f64], input: &str, v: Verdict) -> Verd
 
 /// Sets: at every point the answer's values must equal the reference values as multisets.
 /// An element counts as right when it matches some reference element at every point.
-fn judge_set(ex: &Exercise, params: &[f64], s: &Samples, exprs: &[Expr], got: &[Vec<f64>], want: &[Vec<f64>], v: Verdict) -> Verdict {
+fn judge_set(
+    ex: &Exercise,
+    params: &[f64],
+    s: &Samples,
+    exprs: &[Expr],
+    got: &[Vec<f64>],
+    want: &[Vec<f64>],
+    v: Verdict,
+) -> Verdict {
     let n = want.len();
     let tol = ex.tolerance;
     let points = s.points.len();
@@ -419,7 +442,10 @@ fn judge_direction(ex: &Exercise, s: &Samples, got: &[Vec<f64>], want: &[Vec<f64
         if sin > tol {
             let angle = cos.abs().min(1.0).acos().to_degrees();
             let mut msg = if sin < 1e-2 {
-                format!("Very nearly parallel (the angle is {}°) but outside the tolerance: use exact values such as sqrt(2) instead of decimals", short(angle))
+                format!(
+                    "Very nearly parallel (the angle is {}°) but outside the tolerance: use exact values such as sqrt(2) instead of decimals",
+                    short(angle)
+                )
             } else {
                 format!("Not parallel to the correct direction: the angle between them is {}°", short(angle))
             };
@@ -457,7 +483,9 @@ fn check_index(ex: &Exercise, params: &[f64], input: &str, mut v: Verdict) -> Ve
     let mut sorted = declared.clone();
     sorted.sort_unstable();
     if form.free != sorted {
-        let list = |x: &[char]| if x.is_empty() { "none".to_string() } else { x.iter().map(char::to_string).collect::<Vec<_>>().join(",") };
+        let list = |x: &[char]| {
+            if x.is_empty() { "none".to_string() } else { x.iter().map(char::to_string).collect::<Vec<_>>().join(",") }
+        };
         return v.judged(
             0.0,
             format!(
@@ -473,11 +501,8 @@ fn check_index(ex: &Exercise, params: &[f64], input: &str, mut v: Verdict) -> Ve
     };
     // The form orders its free indices alphabetically; the exercise declares an order.
     let order: Vec<usize> = form.free.iter().map(|c| declared.iter().position(|d| d == c).unwrap_or(0)).collect();
-    let got: Vec<f64> = samples
-        .assignments
-        .iter()
-        .map(|a| form.eval(&order.iter().map(|&k| a[k]).collect::<Vec<_>>()))
-        .collect();
+    let got: Vec<f64> =
+        samples.assignments.iter().map(|a| form.eval(&order.iter().map(|&k| a[k]).collect::<Vec<_>>())).collect();
     v.samples = samples
         .assignments
         .iter()

@@ -46,7 +46,10 @@ pub fn diagnose(got: &[f64], want: &[f64], tol: Tolerance) -> Diagnosis {
     if all(&|g, w| close(-g, w, tol)) {
         return Diagnosis::Sign;
     }
-    if (0..n).all(|i| want[i].abs() > 1e-12) && !(0..n).all(|i| (want[i].abs() - 1.0).abs() < 1e-9) && all(&|g, w| g != 0.0 && close(1.0 / g, w, tol)) {
+    if (0..n).all(|i| want[i].abs() > 1e-12)
+        && !(0..n).all(|i| (want[i].abs() - 1.0).abs() < 1e-9)
+        && all(&|g, w| g != 0.0 && close(1.0 / g, w, tol))
+    {
         return Diagnosis::Reciprocal;
     }
     let ratio_points: Vec<usize> = (0..n).filter(|&i| want[i].abs() > 1e-9).collect();
@@ -55,15 +58,15 @@ pub fn diagnose(got: &[f64], want: &[f64], tol: Tolerance) -> Diagnosis {
         let loose = Tolerance { rel: 1e-6, abs: 1e-12 };
         let consistent = ratio_points.iter().all(|&i| close(got[i] / want[i], c, loose))
             && (0..n).filter(|i| !ratio_points.contains(i)).all(|i| got[i].abs() <= 1e-9);
-        // With one point every value is "a constant times" the answer: only name tidy factors.
-        let believable = ratio_points.len() >= 2 || nice_factor(c).is_some();
+        // With one point every value is "a constant times" the answer: only name the small
+        // factors a slip produces (2, 1/2, 3/2, π, 2π, √2 …).
+        let believable = ratio_points.len() >= 2 || is_slip_factor(c);
         if consistent && believable && c.is_finite() && c != 0.0 && !close(c, 1.0, tol) {
             return Diagnosis::Factor(c);
         }
     }
-    let rel = (0..n)
-        .map(|i| (got[i] - want[i]).abs() / want[i].abs().max(got[i].abs()).max(1e-300))
-        .fold(0.0, f64::max);
+    let rel =
+        (0..n).map(|i| (got[i] - want[i]).abs() / want[i].abs().max(got[i].abs()).max(1e-300)).fold(0.0, f64::max);
     if rel < 1e-2 {
         return Diagnosis::Close(rel);
     }
@@ -106,6 +109,19 @@ pub fn nice_factor(c: f64) -> Option<String> {
         }
     }
     None
+}
+
+/// Factors of the form (p/q)·b or p/(q·b) with p, q ≤ 4 and b one of 1, π, √2, √3.
+pub fn is_slip_factor(c: f64) -> bool {
+    let a = c.abs();
+    [1.0, std::f64::consts::PI, 2f64.sqrt(), 3f64.sqrt()].iter().any(|&b| {
+        (1..=4).any(|p| {
+            (1..=4).any(|q| {
+                let (p, q) = (f64::from(p), f64::from(q));
+                (a - p / q * b).abs() < 1e-9 * a || (a - p / (q * b)).abs() < 1e-9 * a
+            })
+        })
+    })
 }
 
 fn gcd(a: u32, b: u32) -> u32 {
@@ -162,6 +178,8 @@ mod tests {
         // One point: only tidy factors are named.
         assert_eq!(diagnose(&[12.0], &[6.0], T), Diagnosis::Factor(2.0));
         assert_eq!(diagnose(&[6.37], &[6.0], T), Diagnosis::Differs(0));
+        assert_eq!(diagnose(&[27.0], &[6.0], T), Diagnosis::Differs(0));
+        assert_eq!(diagnose(&[6.0 * std::f64::consts::PI], &[6.0], T), Diagnosis::Factor(std::f64::consts::PI));
     }
 
     #[test]

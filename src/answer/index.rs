@@ -120,7 +120,12 @@ fn expand(e: &Expr) -> Result<Vec<Monomial>, IndexError> {
                     let single = Expr { nodes: vec![Node::Num(c), Node::Call(f, 0)], var_names: vec![] };
                     konst(single.eval(&[] as &[f64]))
                 }
-                None => return Err(IndexError::NotPolynomial(format!("{}( ) of δ or ε is not a tensor expression", f.name()))),
+                None => {
+                    return Err(IndexError::NotPolynomial(format!(
+                        "{}( ) of δ or ε is not a tensor expression",
+                        f.name()
+                    )));
+                }
             },
         };
         debug_assert_eq!(polys.len(), i);

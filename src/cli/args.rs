@@ -24,20 +24,24 @@ pub struct Cli {
 #[derive(Debug, Args)]
 pub struct Global {
     /// Read chapter files from this folder instead of the bundled exercises.
-    #[arg(long, global = true, value_name = "DIR", env = "LAGRANGE_EXERCISES")]
+    #[arg(long, global = true, value_name = "DIR", env = "LAGRANGE_EXERCISES", hide_env_values = true)]
     pub exercises: Option<PathBuf>,
     /// Where study progress is kept [default: $XDG_DATA_HOME/lagrange/progress.json].
-    #[arg(long, global = true, value_name = "PATH", env = "LAGRANGE_PROGRESS")]
+    #[arg(long, global = true, value_name = "PATH", env = "LAGRANGE_PROGRESS", hide_env_values = true)]
     pub progress: Option<PathBuf>,
 }
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Open the study TUI (the default).
-    #[command(after_help = "Keys: arrows or j/k move, Enter opens or submits, Esc goes back, Tab switches between the answer field and the text, h hint, s solution, ? help, q quit.")]
+    #[command(
+        after_help = "Keys: arrows or j/k move, Enter opens or submits, Esc goes back, Tab switches between the answer field and the text, h hint, s solution, ? help, q quit."
+    )]
     Study,
     /// List chapters and exercises with id, title, answer kind and status.
-    #[command(after_help = "Examples:\n  lagrange list\n  lagrange list --json | jq '.[] | select(.status != \"solved\") | .id'")]
+    #[command(
+        after_help = "Examples:\n  lagrange list\n  lagrange list --json | jq '.[] | select(.status != \"solved\") | .id'"
+    )]
     List {
         /// Print JSON instead of a table.
         #[arg(long)]
@@ -53,7 +57,9 @@ pub enum Command {
         json: bool,
     },
     /// Grade one answer. Exit status: 0 correct, 1 incorrect, 2 unreadable answer or unknown id.
-    #[command(after_help = "Examples:\n  lagrange check 2.10-eps-delta 'delta(j,l) delta(k,m) - delta(j,m) delta(k,l)'\n  lagrange check 8.4-double-pendulum-frequencies '(g/l)(2-√2), (g/l)(2+√2)'\n  lagrange check 12.7-euler-omega 'θ̇ cos ψ, …' --json\n  lagrange check 9.3-legendre-abs inf --param p=3\n\nQuote the answer so the shell passes it as one argument.")]
+    #[command(
+        after_help = "Examples:\n  lagrange check 2.10-eps-delta 'delta(j,l) delta(k,m) - delta(j,m) delta(k,l)'\n  lagrange check 8.4-double-pendulum-frequencies '(g/l)(2-√2), (g/l)(2+√2)'\n  lagrange check 12.7-euler-omega 'θ̇ cos ψ, …' --json\n  lagrange check 9.3-legendre-abs inf --param p=3\n\nQuote the answer so the shell passes it as one argument."
+    )]
     Check {
         /// Exercise id.
         id: String,
@@ -68,7 +74,9 @@ pub enum Command {
         params: Vec<String>,
     },
     /// Grade a submission file: {"student": "...", "answers": {"<id>": "<answer>", ...}}.
-    #[command(after_help = "Example submission:\n  {\"student\": \"ada\", \"answers\": {\"2.10-eps-contract-all\": \"6\", \"9.2-legendre-power\": \"2/3 abs(p)^(3/2)\"}}\n\nExit status: 0 graded (whatever the score), 1 some entries could not be graded, 2 the file could not be read.")]
+    #[command(
+        after_help = "Example submission:\n  {\"student\": \"ada\", \"answers\": {\"2.10-eps-contract-all\": \"6\", \"9.2-legendre-power\": \"2/3 abs(p)^(3/2)\"}}\n\nExit status: 0 graded (whatever the score), 1 some entries could not be graded, 2 the file could not be read."
+    )]
     Grade {
         /// The submission file.
         file: PathBuf,
@@ -77,7 +85,9 @@ pub enum Command {
         json: bool,
     },
     /// Check exercise files and report every problem with file and exercise id.
-    #[command(after_help = "Examples:\n  lagrange validate              the bundled exercises\n  lagrange validate exercises/   a folder of chapter files\n  lagrange validate --models     list the reference models an exercise can name\n\nExit status: 0 no problems, 1 problems found, 2 the folder could not be read.")]
+    #[command(
+        after_help = "Examples:\n  lagrange validate              the bundled exercises\n  lagrange validate exercises/   a folder of chapter files\n  lagrange validate --models     list the reference models an exercise can name\n\nExit status: 0 no problems, 1 problems found, 2 the folder could not be read."
+    )]
     Validate {
         /// Folder of chapter files [default: the bundled exercises, or --exercises].
         dir: Option<PathBuf>,

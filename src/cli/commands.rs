@@ -228,7 +228,8 @@ fn apply_params(ex: &Exercise, overrides: &[String]) -> Result<Vec<f64>, String>
         };
         let names: Vec<&str> = ex.spec.params.iter().map(|p| p.name.as_str()).collect();
         let Some(i) = names.iter().position(|n| *n == name.trim()) else {
-            let known = if names.is_empty() { "it has none".to_string() } else { format!("it has {}", names.join(", ")) };
+            let known =
+                if names.is_empty() { "it has none".to_string() } else { format!("it has {}", names.join(", ")) };
             return Err(format!("exercise {} has no parameter '{}'; {known}", ex.id(), name.trim()));
         };
         let v: f64 = value.trim().parse().map_err(|_| format!("--param {name}: '{value}' is not a number"))?;
@@ -376,22 +377,33 @@ fn grade_bytes(course: &Course, file: &str, bytes: &[u8]) -> GradeReport {
                     serde_json::Value::Array(_) => "an array",
                     _ => "an object",
                 };
-                report.entries.push(Entry { id: id.clone(), verdict: None, problem: Some(format!("the answer is {kind}; write it as a string")) });
+                report.entries.push(Entry {
+                    id: id.clone(),
+                    verdict: None,
+                    problem: Some(format!("the answer is {kind}; write it as a string")),
+                });
                 continue;
             }
         };
         let Some(ex) = course.find(id) else {
             let similar = course.similar_ids(id);
-            let hint = if similar.is_empty() { String::new() } else { format!(" (did you mean {}?)", similar.join(", ")) };
-            report.entries.push(Entry { id: id.clone(), verdict: None, problem: Some(format!("no exercise with this id{hint}")) });
+            let hint =
+                if similar.is_empty() { String::new() } else { format!(" (did you mean {}?)", similar.join(", ")) };
+            report.entries.push(Entry {
+                id: id.clone(),
+                verdict: None,
+                problem: Some(format!("no exercise with this id{hint}")),
+            });
             continue;
         };
         let v = check(ex, &ex.default_params(), &answer);
         report.score += v.score;
         report.entries.push(Entry { id: id.clone(), verdict: Some(v), problem: None });
     }
-    report.unanswered =
-        course.exercises().map(|e| e.id().to_string()).filter(|id| !answers.contains_key(id)).collect();
+    // Course order, unknown ids last, so reports read like the course.
+    let position = |id: &str| course.exercises().position(|e| e.id() == id).unwrap_or(usize::MAX);
+    report.entries.sort_by_key(|e| (position(&e.id), e.id.clone()));
+    report.unanswered = course.exercises().map(|e| e.id().to_string()).filter(|id| !answers.contains_key(id)).collect();
     report
 }
 
@@ -409,7 +421,13 @@ fn grade_text(r: &GradeReport) -> String {
                     Outcome::Invalid => "invalid",
                 };
                 let note = if v.verdict == Outcome::Correct { String::new() } else { v.feedback.clone() };
-                s.push_str(&format!("  {} {} {:>4.2}  {}\n", fit(&e.id, 32), fit(word, 9), v.score, fit(&note, 30).trim_end()));
+                s.push_str(&format!(
+                    "  {} {} {:>4.2}  {}\n",
+                    fit(&e.id, 32),
+                    fit(word, 9),
+                    v.score,
+                    fit(&note, 30).trim_end()
+                ));
             }
             (None, Some(p)) => s.push_str(&format!("  {} {}  {p}\n", fit(&e.id, 32), fit("ungraded", 9))),
             (None, None) => {}

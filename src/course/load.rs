@@ -148,7 +148,11 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
         }
         AnswerSpec::Index { free } => {
             let mut s = BTreeSet::new();
-            if free.len() > 4 || free.iter().any(|f| f.chars().count() != 1 || !f.chars().all(|c| c.is_ascii_lowercase()) || !s.insert(f)) {
+            if free.len() > 4
+                || free
+                    .iter()
+                    .any(|f| f.chars().count() != 1 || !f.chars().all(|c| c.is_ascii_lowercase()) || !s.insert(f))
+            {
                 errs.push("free indices must be at most 4 distinct single lowercase letters".into());
             }
             if !spec.variables.is_empty() {
@@ -157,7 +161,9 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
         }
         AnswerSpec::Choice { options } => {
             let mut keys = BTreeSet::new();
-            if options.len() < 2 || options.iter().any(|o| o.key.trim().is_empty() || !keys.insert(o.key.to_lowercase())) {
+            if options.len() < 2
+                || options.iter().any(|o| o.key.trim().is_empty() || !keys.insert(o.key.to_lowercase()))
+            {
                 errs.push("a choice needs at least two options with distinct, non-empty keys".into());
             }
         }
@@ -190,7 +196,10 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
         } else if let Some(i) = free.iter().position(|f| f == input) {
             inputs.push(Slot::Index(i));
         } else {
-            errs.push(format!("model {} needs '{input}', which is not a parameter, variable or free index", model.name));
+            errs.push(format!(
+                "model {} needs '{input}', which is not a parameter, variable or free index",
+                model.name
+            ));
         }
     }
     match (model.output, spec.answer.reference_len()) {
@@ -224,7 +233,9 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
             for r in &s.references {
                 if let Value::Choice(k) = r {
                     if !options.iter().any(|o| &o.key == k) {
-                        return Err(sampling::SampleError(format!("the model answers '{k}', which is not an option key")));
+                        return Err(sampling::SampleError(format!(
+                            "the model answers '{k}', which is not an option key"
+                        )));
                     }
                 }
             }
@@ -251,7 +262,11 @@ pub fn load_sources(sources: &[(String, String)]) -> Loaded {
         let parsed: ChapterFile = match serde_json::from_str(text) {
             Ok(c) => c,
             Err(e) => {
-                problems.push(Problem { file: file.clone(), exercise: None, message: format!("not a valid chapter file: {e}") });
+                problems.push(Problem {
+                    file: file.clone(),
+                    exercise: None,
+                    message: format!("not a valid chapter file: {e}"),
+                });
                 continue;
             }
         };
@@ -290,7 +305,8 @@ pub fn load_sources(sources: &[(String, String)]) -> Loaded {
 
 /// Loads every `*.json` file of a directory, in name order.
 pub fn load_dir(dir: &Path) -> Result<Loaded, String> {
-    let entries = std::fs::read_dir(dir).map_err(|e| format!("cannot read the exercise folder {}: {e}", dir.display()))?;
+    let entries =
+        std::fs::read_dir(dir).map_err(|e| format!("cannot read the exercise folder {}: {e}", dir.display()))?;
     let mut files: Vec<_> = entries
         .filter_map(Result::ok)
         .map(|e| e.path())

@@ -118,9 +118,7 @@ pub static MODELS: &[Model] = &[
         inputs: &["p"],
         output: Shape::Numbers(1),
         doc: "sup_v (p v − e^v), p > 0",
-        compute: |x| {
-one(legendre::exponential(positive("p", x[0])?)?)
-        },
+        compute: |x| one(legendre::exponential(positive("p", x[0])?)?),
     },
     Model {
         name: "modes.double_pendulum_omega2",
@@ -175,7 +173,9 @@ one(legendre::exponential(positive("p", x[0])?)?)
         inputs: &["phi", "theta", "psi", "dphi", "dtheta", "dpsi"],
         output: Shape::Numbers(3),
         doc: "body components of ω: the axial vector of Rᵀ Ṙ for R = Rz(φ)Rx(θ)Rz(ψ), Ṙ by exact differentiation",
-        compute: |x| Ok(Value::Numbers(rotation::body_angular_velocity([x[0], x[1], x[2]], [x[3], x[4], x[5]]).to_vec())),
+        compute: |x| {
+            Ok(Value::Numbers(rotation::body_angular_velocity([x[0], x[1], x[2]], [x[3], x[4], x[5]]).to_vec()))
+        },
     },
     Model {
         name: "rigid_body.unstable_axis",

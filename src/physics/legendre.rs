@@ -35,12 +35,7 @@ const REACH: f64 = 1e12;
 ///
 /// `f` is called on dual numbers so that `f′` comes exactly with `f`. Returns `+∞` when
 /// `p v − f(v)` keeps growing to the edge of the search, as for `f = |v|` and `|p| > 1`.
-pub fn conjugate_1d(
-    f: impl Fn(Dual64) -> Dual64,
-    p: f64,
-    domain: Interval,
-    start: f64,
-) -> Result<f64, CoreError> {
+pub fn conjugate_1d(f: impl Fn(Dual64) -> Dual64, p: f64, domain: Interval, start: f64) -> Result<f64, CoreError> {
     if !p.is_finite() {
         return Err(CoreError::Domain(format!("slope p = {p} is not finite")));
     }
@@ -146,9 +141,9 @@ pub fn conjugate_nd<const N: usize>(
         if grad_g.norm() <= 1e-14 * scale {
             return Ok(g);
         }
-        let chol = hess_f.cholesky().ok_or_else(|| {
-            CoreError::Domain(format!("f is not strictly convex at v = {:?}", v.as_slice()))
-        })?;
+        let chol = hess_f
+            .cholesky()
+            .ok_or_else(|| CoreError::Domain(format!("f is not strictly convex at v = {:?}", v.as_slice())))?;
         let dv = chol.solve(&grad_g);
         // Backtracking keeps every step an ascent of g = p·v − f.
         let mut t = 1.0;

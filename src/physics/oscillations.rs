@@ -29,18 +29,13 @@ pub fn normal_modes(m: &DMatrix<f64>, k: &DMatrix<f64>) -> Result<NormalModes, C
     if m.iter().chain(k.iter()).any(|x| !x.is_finite()) {
         return Err(CoreError::Domain("M and K must be finite".into()));
     }
-    let chol = m
-        .clone()
-        .cholesky()
-        .ok_or_else(|| CoreError::Domain("the mass matrix M is not positive definite".into()))?;
+    let chol =
+        m.clone().cholesky().ok_or_else(|| CoreError::Domain("the mass matrix M is not positive definite".into()))?;
     let l = chol.l();
     // X = L⁻¹ K, then C = L⁻¹ Xᵀ = L⁻¹ K L⁻ᵀ (K symmetric).
-    let x = l
-        .solve_lower_triangular(k)
-        .ok_or_else(|| CoreError::Domain("singular Cholesky factor".into()))?;
-    let mut c = l
-        .solve_lower_triangular(&x.transpose())
-        .ok_or_else(|| CoreError::Domain("singular Cholesky factor".into()))?;
+    let x = l.solve_lower_triangular(k).ok_or_else(|| CoreError::Domain("singular Cholesky factor".into()))?;
+    let mut c =
+        l.solve_lower_triangular(&x.transpose()).ok_or_else(|| CoreError::Domain("singular Cholesky factor".into()))?;
     c = (&c + c.transpose()) * 0.5; // remove rounding asymmetry before the symmetric solver
     let eig = c.symmetric_eigen();
     // SymmetricEigen does not sort its eigenvalues: sort them here.
@@ -52,9 +47,7 @@ pub fn normal_modes(m: &DMatrix<f64>, k: &DMatrix<f64>) -> Result<NormalModes, C
     let mut residual: f64 = 0.0;
     for &i in &order {
         let y = eig.eigenvectors.column(i).into_owned();
-        let a = lt
-            .solve_upper_triangular(&y)
-            .ok_or_else(|| CoreError::Domain("singular Cholesky factor".into()))?;
+        let a = lt.solve_upper_triangular(&y).ok_or_else(|| CoreError::Domain("singular Cholesky factor".into()))?;
         let w2 = eig.eigenvalues[i];
         residual = residual.max((k * &a - m * &a * w2).norm());
         omega_squared.push(w2);
@@ -69,7 +62,13 @@ pub fn normal_modes(m: &DMatrix<f64>, k: &DMatrix<f64>) -> Result<NormalModes, C
 /// `T = ½(m1+m2) l1² θ̇1² + m2 l1 l2 θ̇1 θ̇2 + ½ m2 l2² θ̇2²`,
 /// `U ≈ ½(m1+m2) g l1 θ1² + ½ m2 g l2 θ2²`. (The notes' 8.4 mixes relative and absolute
 /// angles and carries a spurious ½; these are the consistent matrices.)
-pub fn double_pendulum_matrices(m1: f64, m2: f64, l1: f64, l2: f64, g: f64) -> Result<(DMatrix<f64>, DMatrix<f64>), CoreError> {
+pub fn double_pendulum_matrices(
+    m1: f64,
+    m2: f64,
+    l1: f64,
+    l2: f64,
+    g: f64,
+) -> Result<(DMatrix<f64>, DMatrix<f64>), CoreError> {
     for (name, v) in [("m1", m1), ("m2", m2), ("l1", l1), ("l2", l2), ("g", g)] {
         if !(v > 0.0 && v.is_finite()) {
             return Err(CoreError::Domain(format!("{name} = {v} must be positive")));

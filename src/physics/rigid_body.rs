@@ -49,8 +49,7 @@ pub fn invariants(m: Moments, w: [f64; 3]) -> (f64, f64) {
 pub fn jacobian(m: Moments, w: [f64; 3]) -> Matrix3<f64> {
     let mut jac = Matrix3::zeros();
     for col in 0..3 {
-        let seeded: [Dual64; 3] =
-            std::array::from_fn(|i| Dual64::new(w[i], if i == col { 1.0 } else { 0.0 }));
+        let seeded: [Dual64; 3] = std::array::from_fn(|i| Dual64::new(w[i], if i == col { 1.0 } else { 0.0 }));
         let f = euler_rhs(m, seeded);
         for row in 0..3 {
             jac[(row, col)] = f[row].eps;

@@ -122,11 +122,7 @@ mod tests {
     fn contraction_gives_the_cross_product_and_the_hat_map() {
         let (a, b) = ([0.3, -1.2, 2.5], [1.7, 0.4, -0.9]);
         let c = cross_by_contraction(a, b);
-        let expect = [
-            a[1] * b[2] - a[2] * b[1],
-            a[2] * b[0] - a[0] * b[2],
-            a[0] * b[1] - a[1] * b[0],
-        ];
+        let expect = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
         let h = hat(a);
         for i in 0..3 {
             assert!((c[i] - expect[i]).abs() < 1e-15);

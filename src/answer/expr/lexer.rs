@@ -119,9 +119,8 @@ pub fn lex(src: &str) -> Result<Vec<Token>, ParseError> {
                 if text == "." {
                     return Err(ParseError::new("a lone '.' is not a number", span));
                 }
-                let value: f64 = text
-                    .parse()
-                    .map_err(|_| ParseError::new(format!("'{text}' is not a number"), span))?;
+                let value: f64 =
+                    text.parse().map_err(|_| ParseError::new(format!("'{text}' is not a number"), span))?;
                 if !value.is_finite() {
                     return Err(ParseError::new(
                         format!("the number {text} is too large (write inf for infinity)"),

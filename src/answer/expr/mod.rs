@@ -47,11 +47,19 @@ impl ParseError {
         prefix.width() + 1
     }
 
+    /// Display width of the offending span (at least 1).
+    pub fn width(&self, src: &str) -> usize {
+        let inside: String =
+            src.chars().skip(self.span.start).take(self.span.end.saturating_sub(self.span.start)).collect();
+        inside.width().max(1)
+    }
+
     /// The input line with a caret line under the offending span, then the message.
     pub fn render(&self, src: &str) -> String {
         let line: String = src.chars().map(|c| if c == '\n' || c == '\t' { ' ' } else { c }).collect();
         let before: String = line.chars().take(self.span.start).collect();
-        let inside: String = line.chars().skip(self.span.start).take(self.span.end.saturating_sub(self.span.start)).collect();
+        let inside: String =
+            line.chars().skip(self.span.start).take(self.span.end.saturating_sub(self.span.start)).collect();
         let pad = before.width();
         let carets = inside.width().max(1);
         let mut out = format!("{line}\n{}{} {}", " ".repeat(pad), "^".repeat(carets), self.message);

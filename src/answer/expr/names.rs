@@ -144,8 +144,7 @@ impl Func {
     }
 
     pub const ALL_NAMES: &'static [&'static str] = &[
-        "sqrt", "exp", "ln", "log", "log10", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh",
-        "abs",
+        "sqrt", "exp", "ln", "log", "log10", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "abs",
     ];
 }
 

@@ -239,10 +239,7 @@ impl Parser<'_> {
                     _ => Err(ParseError::new("this '(' is never closed", t.span)),
                 }
             }
-            Tok::Open(c) => Err(ParseError::new(
-                format!("'{c}' may only wrap a whole list; group with ( )"),
-                t.span,
-            )),
+            Tok::Open(c) => Err(ParseError::new(format!("'{c}' may only wrap a whole list; group with ( )"), t.span)),
             Tok::Ident(name) => self.name(name, t.span),
             Tok::Close(c) => Err(ParseError::new(format!("unexpected '{c}'"), t.span)),
             Tok::Comma => Err(ParseError::new("unexpected ','", t.span)),
@@ -266,9 +263,7 @@ impl Parser<'_> {
         let arg = self.expr(0)?;
         match self.next() {
             Some(Token { tok: Tok::Close(')'), .. }) => Ok(arg),
-            Some(Token { tok: Tok::Comma, span }) => {
-                Err(ParseError::new(format!("{fname} takes one argument"), span))
-            }
+            Some(Token { tok: Tok::Comma, span }) => Err(ParseError::new(format!("{fname} takes one argument"), span)),
             _ => Err(ParseError::new(format!("the '(' after {fname} is never closed"), span)),
         }
     }
@@ -289,10 +284,7 @@ impl Parser<'_> {
                 }
                 Tok::Num(v) if [1.0, 2.0, 3.0].contains(v) => Index::Fixed(*v as u8),
                 _ => {
-                    return Err(ParseError::new(
-                        "an index is a single letter (i, j, k, …) or one of 1, 2, 3",
-                        t.span,
-                    ));
+                    return Err(ParseError::new("an index is a single letter (i, j, k, …) or one of 1, 2, 3", t.span));
                 }
             };
             out.push(idx);
@@ -328,10 +320,7 @@ impl Parser<'_> {
             || folded.starts_with("delta_")
             || folded.starts_with("eps_")
         {
-            return Err(ParseError::new(
-                format!("'{typed}' belongs to index answers; this answer is a formula"),
-                span,
-            ));
+            return Err(ParseError::new(format!("'{typed}' belongs to index answers; this answer is a formula"), span));
         }
         if let Some(f) = Func::lookup(&folded) {
             let arg = self.call_argument(&typed, span)?;

@@ -1,0 +1,345 @@
+//! The TUI's whole state ([`App`]), the actions it understands, and [`App::update`], the
+//! one function that changes it. Nothing here draws or touches the terminal; side effects
+//! (saving progress, quitting) are returned as [`Effect`]s for the loop to carry out.
+
+use super::input::LineEditor;
+use crate::answer::{Outcome, Verdict, check};
+use crate::course::{Course, Exercise, Problem};
+use crate::progress::{Progress, Status};
+use std::cell::Cell;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Context {
+    /// The chapter and exercise lists.
+    Lists,
+    /// The exercise screen with the text pane focused (keys are commands).
+    Text,
+    /// The exercise screen with the answer field focused (keys type).
+    Answer,
+    /// The help overlay.
+    Help,
+    /// The terminal is below the minimum size: only quitting works.
+    TooSmall,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Action {
+    Up,
+    Down,
+    Open,
+    Back,
+    Quit,
+    ToggleHelp,
+    ScrollUp,
+    ScrollDown,
+    PageUp,
+    PageDown,
+    Hint,
+    Solution,
+    NextExercise,
+    PrevExercise,
+    FocusAnswer,
+    FocusText,
+    Submit,
+    HistoryPrev,
+    HistoryNext,
+    CursorLeft,
+    CursorRight,
+    Home,
+    End,
+    Backspace,
+    Delete,
+    ClearInput,
+    Insert(char),
+}
+
+/// What the loop must do after an update.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Effect {
+    SaveProgress,
+    Quit,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Screen {
+    Chapters,
+    Exercises,
+    Exercise,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Focus {
+    Answer,
+    Text,
+}
+
+/// The state of the exercise screen.
+#[derive(Debug, Clone)]
+pub struct Study {
+    pub chapter: usize,
+    pub exercise: usize,
+    pub params: Vec<f64>,
+    pub input: LineEditor,
+    pub focus: Focus,
+    /// Lines scrolled in the text pane; `u16::MAX` means "to the end".
+    pub scroll: u16,
+    /// The largest useful scroll, as last drawn (the view knows the pane's size).
+    pub max_scroll: Cell<u16>,
+    /// Height of the text pane as last drawn, for paging.
+    pub page: Cell<u16>,
+    pub verdict: Option<Verdict>,
+    pub hints_shown: usize,
+    pub solution_shown: bool,
+}
+
+pub struct App {
+    pub course: Course,
+    pub problems: Vec<Problem>,
+    pub progress: Progress,
+    pub screen: Screen,
+    pub chapter_cursor: usize,
+    pub exercise_cursor: usize,
+    pub help_open: bool,
+    /// A one-line message for the footer (warnings, reasons a key did nothing).
+    pub status: Option<String>,
+    pub study: Option<Study>,
+    /// Terminal size as last seen by the loop (columns, rows).
+    pub viewport: (u16, u16),
+}
+
+impl App {
+    pub fn new(course: Course, problems: Vec<Problem>, progress: Progress) -> Self {
+        let status = (!problems.is_empty()).then(|| {
+            format!(
+                "{} problem(s) in the exercise files; those exercises are left out (run lagrange validate)",
+                problems.len()
+            )
+        });
+        App {
+            course,
+            problems,
+            progress,
+            screen: Screen::Chapters,
+            chapter_cursor: 0,
+            exercise_cursor: 0,
+            help_open: false,
+            status,
+            study: None,
+            viewport: (80, 24),
+        }
+    }
+
+    pub fn context(&self) -> Context {
+        if self.viewport.0 < super::view::MIN_WIDTH || self.viewport.1 < super::view::MIN_HEIGHT {
+            return Context::TooSmall;
+        }
+        if self.help_open {
+            return Context::Help;
+        }
+        match (self.screen, self.study.as_ref().map(|s| s.focus)) {
+            (Screen::Exercise, Some(Focus::Answer)) => Context::Answer,
+            (Screen::Exercise, _) => Context::Text,
+            _ => Context::Lists,
+        }
+    }
+
+    pub fn current_exercise(&self) -> Option<&Exercise> {
+        let s = self.study.as_ref()?;
+        self.course.chapters.get(s.chapter)?.exercises.get(s.exercise)
+    }
+
+    /// Solved and total exercises of a chapter.
+    pub fn chapter_progress(&self, chapter: usize) -> (usize, usize) {
+        let exs = &self.course.chapters[chapter].exercises;
+        let solved = exs.iter().filter(|e| self.progress.status(e.id()) == Status::Solved).count();
+        (solved, exs.len())
+    }
+
+    fn history(&self) -> Vec<String> {
+        self.current_exercise()
+            .and_then(|e| self.progress.get(e.id()))
+            .map(|p| p.attempts.iter().map(|a| a.answer.clone()).collect())
+            .unwrap_or_default()
+    }
+
+    fn open_exercise(&mut self, chapter: usize, exercise: usize) {
+        let Some(ex) = self.course.chapters.get(chapter).and_then(|c| c.exercises.get(exercise)) else { return };
+        let saved = self.progress.get(ex.id()).cloned().unwrap_or_default();
+        self.study = Some(Study {
+            chapter,
+            exercise,
+            params: ex.default_params(),
+            input: LineEditor::default(),
+            focus: Focus::Answer,
+            scroll: 0,
+            max_scroll: Cell::new(0),
+            page: Cell::new(10),
+            verdict: None,
+            hints_shown: saved.hints_used.min(ex.spec.hints.len()),
+            solution_shown: saved.solution_seen,
+        });
+        self.exercise_cursor = exercise;
+        self.screen = Screen::Exercise;
+    }
+
+    /// Applies one action; returns what the loop must do.
+    pub fn update(&mut self, action: Action) -> Vec<Effect> {
+        if action != Action::ToggleHelp && !matches!(action, Action::Insert(_)) {
+            self.status = None;
+        }
+        match action {
+            Action::Quit => return vec![Effect::SaveProgress, Effect::Quit],
+            Action::ToggleHelp => self.help_open = !self.help_open,
+            _ if self.help_open => {}
+            _ => match self.screen {
+                Screen::Chapters => self.update_chapters(action),
+                Screen::Exercises => self.update_exercises(action),
+                Screen::Exercise => return self.update_exercise(action),
+            },
+        }
+        Vec::new()
+    }
+
+    fn update_chapters(&mut self, action: Action) {
+        let n = self.course.chapters.len();
+        match action {
+            Action::Up => self.chapter_cursor = self.chapter_cursor.saturating_sub(1),
+            Action::Down => self.chapter_cursor = (self.chapter_cursor + 1).min(n.saturating_sub(1)),
+            Action::Open if n > 0 => {
+                self.exercise_cursor = 0;
+                self.screen = Screen::Exercises;
+            }
+            Action::Back => self.status = Some("This is the top; press q to quit.".into()),
+            _ => {}
+        }
+    }
+
+    fn update_exercises(&mut self, action: Action) {
+        let n = self.course.chapters.get(self.chapter_cursor).map_or(0, |c| c.exercises.len());
+        match action {
+            Action::Up => self.exercise_cursor = self.exercise_cursor.saturating_sub(1),
+            Action::Down => self.exercise_cursor = (self.exercise_cursor + 1).min(n.saturating_sub(1)),
+            Action::Open if n > 0 => self.open_exercise(self.chapter_cursor, self.exercise_cursor),
+            Action::Back => self.screen = Screen::Chapters,
+            _ => {}
+        }
+    }
+
+    fn update_exercise(&mut self, action: Action) -> Vec<Effect> {
+        let history = self.history();
+        let Some(s) = self.study.as_mut() else {
+            self.screen = Screen::Exercises;
+            return Vec::new();
+        };
+        match action {
+            Action::Back => {
+                self.screen = Screen::Exercises;
+                self.exercise_cursor = s.exercise;
+                self.study = None;
+            }
+            Action::FocusAnswer => s.focus = Focus::Answer,
+            Action::FocusText => s.focus = Focus::Text,
+            Action::ScrollUp => s.scroll = s.scroll.min(s.max_scroll.get()).saturating_sub(1),
+            Action::ScrollDown => s.scroll = s.scroll.saturating_add(1).min(s.max_scroll.get()),
+            Action::PageUp => s.scroll = s.scroll.min(s.max_scroll.get()).saturating_sub(s.page.get().max(1)),
+            Action::PageDown => s.scroll = s.scroll.saturating_add(s.page.get().max(1)).min(s.max_scroll.get()),
+            Action::Insert(c) => s.input.insert(c),
+            Action::Backspace => s.input.backspace(),
+            Action::Delete => s.input.delete(),
+            Action::CursorLeft => s.input.left(),
+            Action::CursorRight => s.input.right(),
+            Action::Home => s.input.home(),
+            Action::End => s.input.end(),
+            Action::ClearInput => s.input.clear(),
+            Action::HistoryPrev => {
+                if history.is_empty() {
+                    self.status = Some("No earlier attempts at this exercise yet.".into());
+                } else {
+                    s.input.history_prev(&history);
+                }
+            }
+            Action::HistoryNext => s.input.history_next(&history),
+            Action::NextExercise | Action::PrevExercise => {
+                let (c, e) = (s.chapter, s.exercise);
+                let n = self.course.chapters[c].exercises.len();
+                let target = if action == Action::NextExercise { e + 1 } else { e.wrapping_sub(1) };
+                if target < n {
+                    self.open_exercise(c, target);
+                    if let Some(s) = self.study.as_mut() {
+                        s.focus = Focus::Text;
+                    }
+                } else {
+                    self.status = Some(if action == Action::NextExercise {
+                        "This is the last exercise of the chapter.".into()
+                    } else {
+                        "This is the first exercise of the chapter.".into()
+                    });
+                }
+            }
+            Action::Hint => return self.reveal_hint(),
+            Action::Solution => return self.reveal_solution(),
+            Action::Submit => return self.submit(),
+            _ => {}
+        }
+        Vec::new()
+    }
+
+    fn reveal_hint(&mut self) -> Vec<Effect> {
+        let Some(ex) = self.current_exercise() else { return Vec::new() };
+        let (id, total) = (ex.id().to_string(), ex.spec.hints.len());
+        let Some(s) = self.study.as_mut() else { return Vec::new() };
+        if s.hints_shown >= total {
+            self.status = Some(format!("All {total} hint(s) are shown; s shows the worked solution after an attempt."));
+            return Vec::new();
+        }
+        s.hints_shown += 1;
+        s.scroll = u16::MAX;
+        let shown = s.hints_shown;
+        let entry = self.progress.entry(&id);
+        entry.hints_used = entry.hints_used.max(shown);
+        vec![Effect::SaveProgress]
+    }
+
+    fn reveal_solution(&mut self) -> Vec<Effect> {
+        let Some(id) = self.current_exercise().map(|e| e.id().to_string()) else { return Vec::new() };
+        let attempted = self.progress.get(&id).is_some_and(|p| !p.attempts.is_empty());
+        let Some(s) = self.study.as_mut() else { return Vec::new() };
+        if !attempted && !s.solution_shown {
+            self.status = Some("Make one attempt first; then s shows the worked solution.".into());
+            return Vec::new();
+        }
+        s.solution_shown = true;
+        s.scroll = u16::MAX;
+        self.progress.entry(&id).solution_seen = true;
+        vec![Effect::SaveProgress]
+    }
+
+    fn submit(&mut self) -> Vec<Effect> {
+        let Some(ex) = self.current_exercise() else { return Vec::new() };
+        let Some(s) = self.study.as_ref() else { return Vec::new() };
+        let text = s.input.text();
+        if text.trim().is_empty() {
+            self.status = Some(format!("Type an answer first: {}", ex.format_text()));
+            return Vec::new();
+        }
+        let verdict = check(ex, &s.params, &text);
+        let id = ex.id().to_string();
+        let outcome = verdict.verdict;
+        let Some(s) = self.study.as_mut() else { return Vec::new() };
+        s.verdict = Some(verdict);
+        if outcome == Outcome::Invalid {
+            return Vec::new(); // unreadable answers are not attempts
+        }
+        let correct = outcome == Outcome::Correct;
+        if correct {
+            s.solution_shown = true;
+            s.scroll = u16::MAX;
+            s.input.clear();
+        }
+        self.progress.record(&id, &text, correct);
+        if correct {
+            self.progress.entry(&id).solution_seen = true;
+        }
+        vec![Effect::SaveProgress]
+    }
+}

@@ -1,0 +1,224 @@
+//! One table of key bindings: it maps key events to actions and also writes the help
+//! overlay, so the two can never disagree.
+
+use super::app::{Action, Context};
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Key {
+    Char(char),
+    Code(KeyCode),
+    Ctrl(char),
+    /// Any printable character (typed into the answer field).
+    Printable,
+}
+
+pub struct Binding {
+    pub contexts: &'static [Context],
+    pub keys: &'static [Key],
+    pub action: Action,
+    /// How the help overlay names the keys, and what they do.
+    pub label: &'static str,
+    pub help: &'static str,
+}
+
+use Context::{Answer, Help, Lists, Text, TooSmall};
+use Key::{Char, Code, Ctrl, Printable};
+
+const ALL: &[Context] = &[Lists, Text, Answer, Help, TooSmall];
+
+pub static BINDINGS: &[Binding] = &[
+    Binding {
+        contexts: ALL,
+        keys: &[Ctrl('c')],
+        action: Action::Quit,
+        label: "Ctrl-C",
+        help: "quit (progress is kept)",
+    },
+    Binding {
+        contexts: &[Help],
+        keys: &[Code(KeyCode::Esc), Char('?'), Char('q'), Code(KeyCode::Enter), Code(KeyCode::F(1))],
+        action: Action::ToggleHelp,
+        label: "Esc ? q",
+        help: "close this help",
+    },
+    Binding { contexts: &[Lists, Text], keys: &[Char('q')], action: Action::Quit, label: "q", help: "quit" },
+    Binding {
+        contexts: &[TooSmall],
+        keys: &[Char('q'), Code(KeyCode::Esc)],
+        action: Action::Quit,
+        label: "q",
+        help: "quit",
+    },
+    Binding {
+        contexts: &[Lists, Text, Answer],
+        keys: &[Char('?'), Code(KeyCode::F(1))],
+        action: Action::ToggleHelp,
+        label: "? F1",
+        help: "this help",
+    },
+    Binding {
+        contexts: &[Lists],
+        keys: &[Code(KeyCode::Up), Char('k')],
+        action: Action::Up,
+        label: "↑↓ j k",
+        help: "move",
+    },
+    Binding { contexts: &[Lists], keys: &[Code(KeyCode::Down), Char('j')], action: Action::Down, label: "", help: "" },
+    Binding {
+        contexts: &[Lists],
+        keys: &[Code(KeyCode::Enter), Code(KeyCode::Right), Char('l')],
+        action: Action::Open,
+        label: "Enter",
+        help: "open",
+    },
+    Binding {
+        contexts: &[Lists, Text],
+        keys: &[Code(KeyCode::Esc), Code(KeyCode::Backspace), Code(KeyCode::Left)],
+        action: Action::Back,
+        label: "Esc",
+        help: "go back",
+    },
+    Binding {
+        contexts: &[Text],
+        keys: &[Code(KeyCode::Up), Char('k')],
+        action: Action::ScrollUp,
+        label: "↑↓ j k",
+        help: "scroll the text",
+    },
+    Binding {
+        contexts: &[Text],
+        keys: &[Code(KeyCode::Down), Char('j')],
+        action: Action::ScrollDown,
+        label: "",
+        help: "",
+    },
+    Binding {
+        contexts: &[Text, Answer],
+        keys: &[Code(KeyCode::PageUp)],
+        action: Action::PageUp,
+        label: "PgUp PgDn",
+        help: "scroll a page",
+    },
+    Binding {
+        contexts: &[Text, Answer],
+        keys: &[Code(KeyCode::PageDown)],
+        action: Action::PageDown,
+        label: "",
+        help: "",
+    },
+    Binding { contexts: &[Text], keys: &[Char('h')], action: Action::Hint, label: "h", help: "next hint" },
+    Binding {
+        contexts: &[Text],
+        keys: &[Char('s')],
+        action: Action::Solution,
+        label: "s",
+        help: "solution (after a try)",
+    },
+    Binding { contexts: &[Answer], keys: &[Code(KeyCode::F(2))], action: Action::Hint, label: "F2", help: "next hint" },
+    Binding {
+        contexts: &[Answer],
+        keys: &[Code(KeyCode::F(3))],
+        action: Action::Solution,
+        label: "F3",
+        help: "worked solution",
+    },
+    Binding {
+        contexts: &[Text],
+        keys: &[Char('n')],
+        action: Action::NextExercise,
+        label: "n p",
+        help: "next / previous exercise",
+    },
+    Binding { contexts: &[Text], keys: &[Char('p')], action: Action::PrevExercise, label: "", help: "" },
+    Binding {
+        contexts: &[Text],
+        keys: &[Code(KeyCode::Tab), Code(KeyCode::Enter), Char('i'), Char('a')],
+        action: Action::FocusAnswer,
+        label: "Tab i",
+        help: "to the answer field",
+    },
+    Binding {
+        contexts: &[Answer],
+        keys: &[Code(KeyCode::Tab), Code(KeyCode::Esc)],
+        action: Action::FocusText,
+        label: "Tab Esc",
+        help: "leave the field",
+    },
+    Binding {
+        contexts: &[Answer],
+        keys: &[Code(KeyCode::Enter)],
+        action: Action::Submit,
+        label: "Enter",
+        help: "check the answer",
+    },
+    Binding {
+        contexts: &[Answer],
+        keys: &[Code(KeyCode::Up)],
+        action: Action::HistoryPrev,
+        label: "↑ ↓",
+        help: "earlier attempts",
+    },
+    Binding { contexts: &[Answer], keys: &[Code(KeyCode::Down)], action: Action::HistoryNext, label: "", help: "" },
+    Binding {
+        contexts: &[Answer],
+        keys: &[Code(KeyCode::Left)],
+        action: Action::CursorLeft,
+        label: "← →",
+        help: "move the cursor",
+    },
+    Binding { contexts: &[Answer], keys: &[Code(KeyCode::Right)], action: Action::CursorRight, label: "", help: "" },
+    Binding {
+        contexts: &[Answer],
+        keys: &[Code(KeyCode::Home), Ctrl('a')],
+        action: Action::Home,
+        label: "Home End",
+        help: "line start / end (^A ^E)",
+    },
+    Binding { contexts: &[Answer], keys: &[Code(KeyCode::End), Ctrl('e')], action: Action::End, label: "", help: "" },
+    Binding {
+        contexts: &[Answer],
+        keys: &[Code(KeyCode::Backspace)],
+        action: Action::Backspace,
+        label: "Bksp Del",
+        help: "delete a character",
+    },
+    Binding { contexts: &[Answer], keys: &[Code(KeyCode::Delete)], action: Action::Delete, label: "", help: "" },
+    Binding {
+        contexts: &[Answer],
+        keys: &[Ctrl('u')],
+        action: Action::ClearInput,
+        label: "Ctrl-U",
+        help: "clear the field",
+    },
+    Binding { contexts: &[Answer], keys: &[Printable], action: Action::Insert(' '), label: "", help: "" },
+];
+
+fn matches(key: Key, ev: &KeyEvent) -> bool {
+    let ctrl = ev.modifiers.contains(KeyModifiers::CONTROL);
+    match key {
+        Key::Char(c) => !ctrl && ev.code == KeyCode::Char(c),
+        Key::Code(code) => !ctrl && ev.code == code,
+        Key::Ctrl(c) => ctrl && ev.code == KeyCode::Char(c),
+        Key::Printable => !ctrl && matches!(ev.code, KeyCode::Char(c) if !c.is_control()),
+    }
+}
+
+/// The action a key press means in `ctx`, if any.
+pub fn action_for(ctx: Context, ev: &KeyEvent) -> Option<Action> {
+    if ev.kind == KeyEventKind::Release {
+        return None;
+    }
+    BINDINGS.iter().filter(|b| b.contexts.contains(&ctx)).find_map(|b| {
+        let key = b.keys.iter().find(|k| matches(**k, ev))?;
+        Some(match (key, ev.code) {
+            (Key::Printable, KeyCode::Char(c)) => Action::Insert(c),
+            _ => b.action,
+        })
+    })
+}
+
+/// Help rows (keys, description) for a context, in table order.
+pub fn help_rows(ctx: Context) -> Vec<(&'static str, &'static str)> {
+    BINDINGS.iter().filter(|b| b.contexts.contains(&ctx) && !b.label.is_empty()).map(|b| (b.label, b.help)).collect()
+}

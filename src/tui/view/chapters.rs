@@ -1,0 +1,64 @@
+//! The first screen: chapters with completion gauges.
+
+use super::{App, bar};
+use crate::text::fit;
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::{Modifier, Style};
+use ratatui::text::Line;
+use ratatui::widgets::{Block, List, ListItem, ListState, Paragraph, Wrap};
+
+pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
+    let wide = area.width >= super::WIDE;
+    let [list_area, side] = if wide {
+        Layout::horizontal([Constraint::Percentage(55), Constraint::Percentage(45)]).areas(area)
+    } else {
+        [area, Rect::default()]
+    };
+    let inner_width = list_area.width.saturating_sub(4) as usize;
+    let title_width = inner_width.saturating_sub(4 + 10 + 8).max(10);
+    let items: Vec<ListItem> = app
+        .course
+        .chapters
+        .iter()
+        .enumerate()
+        .map(|(i, ch)| {
+            let (done, total) = app.chapter_progress(i);
+            ListItem::new(format!(
+                "{:>3}  {} {} {done}/{total}",
+                ch.number,
+                fit(&ch.title, title_width),
+                bar(done, total, 8)
+            ))
+        })
+        .collect();
+    let solved: usize = (0..app.course.chapters.len()).map(|i| app.chapter_progress(i).0).sum();
+    let total: usize = app.course.exercises().count();
+    let block = Block::bordered().title(format!(" lagrange · chapters · {solved}/{total} solved "));
+    if items.is_empty() {
+        let msg = Paragraph::new("No exercises could be loaded. Run `lagrange validate` to see why.")
+            .block(block)
+            .wrap(Wrap { trim: true });
+        frame.render_widget(msg, list_area);
+        return;
+    }
+    let list = List::new(items)
+        .block(block)
+        .highlight_style(Style::new().add_modifier(Modifier::REVERSED))
+        .highlight_symbol("> ");
+    let mut state = ListState::default().with_selected(Some(app.chapter_cursor));
+    frame.render_stateful_widget(list, list_area, &mut state);
+    if wide {
+        if let Some(ch) = app.course.chapters.get(app.chapter_cursor) {
+            let lines: Vec<Line> = ch
+                .exercises
+                .iter()
+                .map(|e| Line::from(format!("{} {}", super::mark(app.progress.status(e.id())), e.spec.title)))
+                .collect();
+            let preview = Paragraph::new(lines)
+                .block(Block::bordered().title(format!(" Chapter {} · {} ", ch.number, ch.title)))
+                .wrap(Wrap { trim: true });
+            frame.render_widget(preview, side);
+        }
+    }
+}

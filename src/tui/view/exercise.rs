@@ -1,0 +1,192 @@
+//! The exercise screen: the prompt with variables, format, hints and solution in a scrolling
+//! text pane; the verdict of the last answer; the answer field.
+
+use super::{App, WIDE};
+use crate::answer::{Outcome, Verdict};
+use crate::course::Exercise;
+use crate::text::{fit, wrap};
+use crate::tui::app::{Focus, Study};
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Position, Rect};
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, List, ListState, Padding, Paragraph};
+use unicode_width::UnicodeWidthStr;
+
+/// The text pane's content, wrapped to `width`.
+fn text_lines(ex: &Exercise, s: &Study, attempts: usize, width: usize) -> Vec<Line<'static>> {
+    let mut out: Vec<Line> = Vec::new();
+    let push_wrapped = |out: &mut Vec<Line>, text: &str, style: Style| {
+        for l in wrap(text, width) {
+            out.push(Line::from(Span::styled(l, style)));
+        }
+    };
+    let plain = Style::new();
+    let dim = Style::new().add_modifier(Modifier::DIM);
+    let heading = Style::new().add_modifier(Modifier::BOLD);
+    push_wrapped(&mut out, &ex.prompt_text(&s.params), plain);
+    out.push(Line::default());
+    let vars = ex.variable_lines();
+    if !vars.is_empty() {
+        push_wrapped(&mut out, &format!("Variables: {}", vars.join(" · ")), plain);
+    }
+    if let crate::course::schema::AnswerSpec::Choice { options } = ex.answer() {
+        let opts: Vec<String> = options.iter().map(|o| format!("{} = {}", o.key, o.label)).collect();
+        push_wrapped(&mut out, &format!("Options: {}", opts.join(" · ")), plain);
+    }
+    push_wrapped(&mut out, &format!("Answer ({}): {}", ex.answer().kind_name(), ex.format_text()), plain);
+    let total = ex.spec.hints.len();
+    for i in 0..s.hints_shown.min(total) {
+        out.push(Line::default());
+        out.push(Line::from(Span::styled(format!("Hint {} of {total}", i + 1), heading)));
+        push_wrapped(&mut out, &ex.hint_text(i, &s.params).unwrap_or_default(), plain);
+    }
+    if s.solution_shown {
+        out.push(Line::default());
+        out.push(Line::from(Span::styled("Worked solution", heading)));
+        push_wrapped(&mut out, &ex.solution_text(&s.params), plain);
+    } else {
+        out.push(Line::default());
+        let left = total - s.hints_shown.min(total);
+        let (h, k) = if s.focus == Focus::Answer { ("F2", "F3") } else { ("h", "s") };
+        let hint = if left > 0 { format!("{h}: a hint ({left} left)") } else { "no hints left".to_string() };
+        let sol = if attempts > 0 {
+            format!("{k}: the worked solution")
+        } else {
+            format!("{k}: the worked solution, after a first attempt")
+        };
+        push_wrapped(&mut out, &format!("{hint} · {sol}"), dim);
+    }
+    out
+}
+
+fn verdict_lines(v: &Verdict, width: usize) -> Vec<Line<'static>> {
+    let (head, color) = match v.verdict {
+        Outcome::Correct => ("✓ Correct".to_string(), Color::Green),
+        Outcome::Incorrect if v.score > 0.0 => (format!("✗ Not yet: {:.0}% right", v.score * 100.0), Color::Red),
+        Outcome::Incorrect => ("✗ Not yet".to_string(), Color::Red),
+        Outcome::Invalid => ("? Could not read that answer".to_string(), Color::Yellow),
+    };
+    let mut lines = vec![Line::from(Span::styled(head, Style::new().fg(color).add_modifier(Modifier::BOLD)))];
+    if let Some(e) = &v.error {
+        // The answer line, windowed so the caret is on screen, then the message.
+        let answer = e.display.lines().next().unwrap_or_default();
+        let col = e.column.saturating_sub(1);
+        let start = col.saturating_sub(width / 2).min(answer.width().saturating_sub(width.min(answer.width())));
+        let window: String = {
+            let mut w = String::new();
+            let mut c = 0;
+            for ch in answer.chars() {
+                let cw = unicode_width::UnicodeWidthChar::width(ch).unwrap_or(0);
+                if c >= start && w.width() + cw <= width {
+                    w.push(ch);
+                }
+                c += cw;
+            }
+            w
+        };
+        lines.push(Line::from(window));
+        let carets = e.width.min(width.saturating_sub(col - start).max(1));
+        lines.push(Line::from(Span::styled(
+            format!("{}{}", " ".repeat(col - start), "^".repeat(carets)),
+            Style::new().fg(Color::Yellow),
+        )));
+        let mut msg = e.message.clone();
+        if let Some(s) = &e.suggestion {
+            msg.push_str(&format!(" — did you mean {s}?"));
+        }
+        for l in wrap(&msg, width) {
+            lines.push(Line::from(l));
+        }
+        return lines;
+    }
+    if let Some(p) = &v.parsed {
+        for l in wrap(&format!("read as: {p}"), width) {
+            lines.push(Line::from(Span::styled(l, Style::new().add_modifier(Modifier::DIM))));
+        }
+    }
+    if v.verdict != Outcome::Correct || v.feedback != "Correct." {
+        for l in wrap(&v.feedback, width) {
+            lines.push(Line::from(l));
+        }
+    }
+    lines
+}
+
+pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
+    let (Some(s), Some(ex)) = (app.study.as_ref(), app.current_exercise()) else { return };
+    let main = if area.width >= WIDE {
+        let [side, main] = Layout::horizontal([Constraint::Length(38), Constraint::Min(40)]).areas(area);
+        let ch = &app.course.chapters[s.chapter];
+        let list = List::new(super::exercises::items(app, s.chapter, 32, false))
+            .block(Block::bordered().title(format!(" Chapter {} ", ch.number)))
+            .highlight_style(Style::new().add_modifier(Modifier::REVERSED))
+            .highlight_symbol("> ");
+        let mut state = ListState::default().with_selected(Some(s.exercise));
+        frame.render_stateful_widget(list, side, &mut state);
+        main
+    } else {
+        area
+    };
+    // Borders and one column of padding on each side.
+    let inner_width = main.width.saturating_sub(4) as usize;
+    let verdict = s.verdict.as_ref().map(|v| verdict_lines(v, inner_width)).unwrap_or_default();
+    // The verdict pane gets what it needs up to a third of the screen.
+    let verdict_height = if verdict.is_empty() { 0 } else { (verdict.len() as u16 + 2).min(main.height / 3).max(3) };
+    let [text_area, verdict_area, answer_area] =
+        Layout::vertical([Constraint::Min(3), Constraint::Length(verdict_height), Constraint::Length(3)]).areas(main);
+
+    // Text pane.
+    let attempts = app.progress.get(ex.id()).map_or(0, |p| p.attempts.len());
+    let lines = text_lines(ex, s, attempts, inner_width);
+    let visible = text_area.height.saturating_sub(2);
+    let max_scroll = (lines.len() as u16).saturating_sub(visible);
+    s.max_scroll.set(max_scroll);
+    s.page.set(visible.saturating_sub(1).max(1));
+    let scroll = s.scroll.min(max_scroll);
+    let focus_style = |focused: bool| if focused { Style::new().fg(Color::Cyan) } else { Style::new() };
+    let title = fit(&format!(" {} · {} ", ex.id(), ex.spec.title), inner_width + 2).trim_end().to_string() + " ";
+    let mut block = Block::bordered()
+        .title(title)
+        .border_style(focus_style(s.focus == Focus::Text))
+        .padding(Padding::horizontal(1));
+    if scroll < max_scroll {
+        block = block.title_bottom(Line::from(" ↓ more ").right_aligned());
+    } else if scroll > 0 {
+        block = block.title_bottom(Line::from(" ↑ more ").right_aligned());
+    }
+    frame.render_widget(Paragraph::new(lines).block(block).scroll((scroll, 0)), text_area);
+
+    if verdict_height > 0 {
+        let block = Block::bordered().title(" Verdict ").padding(Padding::horizontal(1));
+        frame.render_widget(Paragraph::new(verdict).block(block), verdict_area);
+    }
+
+    // Answer field, scrolled horizontally so the cursor stays visible.
+    let field_width = answer_area.width.saturating_sub(4) as usize;
+    let text = s.input.text();
+    let cursor = s.input.cursor_column();
+    let skip_cols = cursor.saturating_sub(field_width.saturating_sub(1));
+    let mut shown = String::new();
+    let mut col = 0;
+    for c in text.chars() {
+        let w = unicode_width::UnicodeWidthChar::width(c).unwrap_or(0);
+        if col >= skip_cols && shown.width() + w <= field_width {
+            shown.push(c);
+        }
+        col += w;
+    }
+    let focused = s.focus == Focus::Answer;
+    let placeholder = text.is_empty() && !focused;
+    let content = if placeholder {
+        Line::from(Span::styled("Tab or i to type an answer", Style::new().add_modifier(Modifier::DIM)))
+    } else {
+        Line::from(format!("> {shown}"))
+    };
+    let answer_block = Block::bordered().title(" Answer ").border_style(focus_style(focused));
+    frame.render_widget(Paragraph::new(content).block(answer_block), answer_area);
+    if focused {
+        let x = answer_area.x + 3 + (cursor - skip_cols) as u16;
+        frame.set_cursor_position(Position::new(x.min(answer_area.right().saturating_sub(2)), answer_area.y + 1));
+    }
+}

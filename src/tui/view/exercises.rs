@@ -1,0 +1,39 @@
+//! The exercises of one chapter, with status marks.
+
+use super::{App, mark};
+use crate::text::fit;
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::{Modifier, Style};
+use ratatui::widgets::{Block, List, ListItem, ListState};
+
+/// The exercise list of a chapter, as list items sized for `width` columns.
+pub fn items(app: &App, chapter: usize, width: usize, with_ids: bool) -> Vec<ListItem<'static>> {
+    let Some(ch) = app.course.chapters.get(chapter) else { return Vec::new() };
+    let id_width = ch.exercises.iter().map(|e| e.id().len()).max().unwrap_or(0);
+    ch.exercises
+        .iter()
+        .map(|e| {
+            let m = mark(app.progress.status(e.id()));
+            let text = if with_ids && width > id_width + 20 {
+                format!("{m} {} {}", fit(e.id(), id_width), e.spec.title)
+            } else {
+                format!("{m} {}", e.spec.title)
+            };
+            ListItem::new(fit(&text, width))
+        })
+        .collect()
+}
+
+pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
+    let Some(ch) = app.course.chapters.get(app.chapter_cursor) else { return };
+    let (done, total) = app.chapter_progress(app.chapter_cursor);
+    let block = Block::bordered().title(format!(" Chapter {} · {} · {done}/{total} solved ", ch.number, ch.title));
+    let width = area.width.saturating_sub(4) as usize;
+    let list = List::new(items(app, app.chapter_cursor, width, true))
+        .block(block)
+        .highlight_style(Style::new().add_modifier(Modifier::REVERSED))
+        .highlight_symbol("> ");
+    let mut state = ListState::default().with_selected(Some(app.exercise_cursor));
+    frame.render_stateful_widget(list, area, &mut state);
+}

@@ -1,0 +1,130 @@
+//! The CLI's text and JSON output, snapshotted, and its exit codes.
+
+mod common;
+use common::snapshot_settings;
+use insta_cmd::{assert_cmd_snapshot, get_cargo_bin};
+use std::process::Command;
+
+fn lagrange(dir: &tempfile::TempDir) -> Command {
+    let mut c = Command::new(get_cargo_bin("lagrange"));
+    // A relative path inside the temp dir keeps snapshot metadata free of random paths.
+    c.current_dir(dir.path()).env("LAGRANGE_PROGRESS", "progress.json");
+    c.env_remove("LAGRANGE_EXERCISES");
+    c
+}
+
+#[test]
+fn list_show_check_outputs() {
+    let dir = tempfile::tempdir().unwrap();
+    snapshot_settings().bind(|| {
+        assert_cmd_snapshot!("cli_list", lagrange(&dir).arg("list"));
+        assert_cmd_snapshot!("cli_list_json", lagrange(&dir).args(["list", "--json"]));
+        assert_cmd_snapshot!("cli_show_modes", lagrange(&dir).args(["show", "8.4-double-pendulum-modes"]));
+        assert_cmd_snapshot!("cli_show_choice", lagrange(&dir).args(["show", "13.2-unstable-axis"]));
+        assert_cmd_snapshot!("cli_show_json", lagrange(&dir).args(["show", "9.2-legendre-power", "--json"]));
+        assert_cmd_snapshot!(
+            "cli_check_correct",
+            lagrange(&dir).args(["check", "2.10-eps-delta", "δ(j,l)δ(k,m) − δ(j,m)δ(k,l)"])
+        );
+        assert_cmd_snapshot!("cli_check_wrong", lagrange(&dir).args(["check", "9.2-legendre-power", "abs(p)^(3/2)/3"]));
+        assert_cmd_snapshot!(
+            "cli_check_invalid",
+            lagrange(&dir).args(["check", "8.4-double-pendulum-frequencies", "(g/l)(2-√2), 2gl"])
+        );
+        assert_cmd_snapshot!(
+            "cli_check_json",
+            lagrange(&dir).args(["check", "8.4-double-pendulum-modes", "1, -sqrt(2)", "--json"])
+        );
+        assert_cmd_snapshot!(
+            "cli_check_json_formula",
+            lagrange(&dir).args(["check", "13.2-growth-rate", "omega0 sqrt((I3-I2)/I1)", "--json"])
+        );
+        assert_cmd_snapshot!(
+            "cli_check_json_index",
+            lagrange(&dir).args(["check", "2.10-eps-contract-two", "3 delta(k,m)", "--json"])
+        );
+        assert_cmd_snapshot!("cli_check_unknown_id", lagrange(&dir).args(["check", "9.2-legendre-powr", "1"]));
+        assert_cmd_snapshot!(
+            "cli_check_bad_param",
+            lagrange(&dir).args(["check", "9.2-legendre-power", "1", "--param", "gamma=2"])
+        );
+    });
+}
+
+fn code(c: &mut Command) -> i32 {
+    c.output().expect("run lagrange").status.code().expect("exit code")
+}
+
+#[test]
+fn exit_codes() {
+    let dir = tempfile::tempdir().unwrap();
+    assert_eq!(code(lagrange(&dir).args(["check", "2.10-eps-contract-all", "6"])), 0);
+    assert_eq!(code(lagrange(&dir).args(["check", "2.10-eps-contract-all", "7"])), 1);
+    assert_eq!(code(lagrange(&dir).args(["check", "2.10-eps-contract-all", "6 +"])), 2);
+    assert_eq!(code(lagrange(&dir).args(["check", "no-such-id", "6"])), 2);
+    assert_eq!(code(lagrange(&dir).args(["check", "9.2-legendre-power", "-2/3 abs(p)^(3/2)"])), 1);
+    assert_eq!(code(lagrange(&dir).args(["check", "9.2-legendre-power", "3/4 abs(p)^(4/3)", "--param", "beta=4"])), 0);
+    assert_eq!(code(lagrange(&dir).args(["check", "9.2-legendre-power", "1", "--param", "beta=40"])), 2);
+    assert_eq!(code(lagrange(&dir).args(["show", "nope"])), 2);
+    assert_eq!(code(lagrange(&dir).args(["validate"])), 0);
+    assert_eq!(code(lagrange(&dir).args(["bogus"])), 2);
+}
+
+#[test]
+fn the_tui_refuses_a_non_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = lagrange(&dir).stdin(std::process::Stdio::null()).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("needs a terminal"), "{err}");
+    assert_eq!(err.lines().count(), 1);
+}
+
+#[test]
+fn grade_reports_per_exercise_and_total() {
+    let dir = tempfile::tempdir().unwrap();
+    let sub = dir.path().join("ada.json");
+    std::fs::write(
+        &sub,
+        r#"{"student": "ada", "answers": {
+            "2.10-eps-contract-all": "6",
+            "9.2-legendre-power": "abs(p)^(3/2)/3",
+            "8.4-double-pendulum-frequencies": "(g/l)(2-sqrt(2)), 2 g/l",
+            "13.2-unstable-axis": 3,
+            "12.7-euler-omega": ["not", "a", "string"],
+            "1.1-no-such": "x",
+            "2.10-eps-delta": "delta(j,"
+        }}"#,
+    )
+    .unwrap();
+    snapshot_settings().bind(|| {
+        let mut c = lagrange(&dir);
+        c.args(["grade", "ada.json"]);
+        assert_cmd_snapshot!("cli_grade_text", c);
+        let mut c = lagrange(&dir);
+        c.args(["grade", "ada.json", "--json"]);
+        let out = c.output().unwrap();
+        assert_eq!(out.status.code(), Some(1), "ungradable entries give exit 1");
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["student"], "ada");
+        assert_eq!(v["score"], 2.5);
+        assert_eq!(v["entries"].as_array().unwrap().len(), 7);
+    });
+    for bad in [&b"{ nope"[..], b"[1, 2]", b"{\"answers\": {}}", b"\xff\xfe"] {
+        std::fs::write(&sub, bad).unwrap();
+        let out = lagrange(&dir).args(["grade"]).arg(&sub).output().unwrap();
+        assert_eq!(out.status.code(), Some(1), "{:?}", String::from_utf8_lossy(bad));
+        assert!(String::from_utf8_lossy(&out.stdout).contains("problem:"));
+    }
+    let out = lagrange(&dir).args(["grade", "/nonexistent/file.json"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn help_teaches_by_example() {
+    snapshot_settings().bind(|| {
+        let dir = tempfile::tempdir().unwrap();
+        assert_cmd_snapshot!("cli_help", lagrange(&dir).arg("--help"));
+        assert_cmd_snapshot!("cli_help_check", lagrange(&dir).args(["check", "--help"]));
+    });
+}

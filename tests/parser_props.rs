@@ -1,0 +1,117 @@
+//! Property tests for the answer parsers: no input panics, limits hold, and printing a
+//! parsed formula gives text that parses back to the same values.
+
+use lagrange::answer::expr::{Scope, parse_formula, parse_index, parse_list};
+use lagrange::answer::index::IndexForm;
+use proptest::prelude::*;
+
+fn scope() -> Scope {
+    let empty: Vec<String> = Vec::new();
+    Scope::new(["g", "l", "omega0", "dtheta", "p1"].iter().map(|n| (*n, empty.as_slice())))
+}
+
+/// Formula-like text: tokens students type, glued in random order.
+fn formula_text() -> impl Strategy<Value = String> {
+    let token = prop_oneof![
+        Just("g".to_string()),
+        Just("l".to_string()),
+        Just("ω0".to_string()),
+        Just("θ̇".to_string()),
+        Just("p1".to_string()),
+        Just("pi".to_string()),
+        Just("e".to_string()),
+        Just("inf".to_string()),
+        (0u32..1000).prop_map(|n| n.to_string()),
+        Just("1.5e3".to_string()),
+        Just("+".to_string()),
+        Just("-".to_string()),
+        Just("−".to_string()),
+        Just("*".to_string()),
+        Just("/".to_string()),
+        Just("^".to_string()),
+        Just("**".to_string()),
+        Just("²".to_string()),
+        Just("√".to_string()),
+        Just("(".to_string()),
+        Just(")".to_string()),
+        Just(",".to_string()),
+        Just(" ".to_string()),
+        Just("sqrt(".to_string()),
+        Just("sin(".to_string()),
+        Just("abs(".to_string()),
+        Just("ln(".to_string()),
+        Just("delta(j,k)".to_string()),
+    ];
+    prop::collection::vec(token, 0..40).prop_map(|v| v.concat())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+
+    #[test]
+    fn arbitrary_text_never_panics(s in any::<String>()) {
+        let sc = scope();
+        let _ = parse_formula(&s, &sc);
+        let _ = parse_list(&s, &sc);
+        if let Ok(e) = parse_index(&s) {
+            let _ = IndexForm::new(&e);
+        }
+    }
+
+    #[test]
+    fn formula_like_text_never_panics_and_evaluates(s in formula_text(), x in prop::array::uniform5(-10.0f64..10.0)) {
+        let sc = scope();
+        if let Ok(e) = parse_formula(&s, &sc) {
+            let _ = e.eval(&x);
+        }
+        let _ = parse_list(&s, &sc);
+    }
+
+    #[test]
+    fn printed_form_parses_back_to_the_same_values(s in formula_text(), x in prop::array::uniform5(0.1f64..3.0)) {
+        let sc = scope();
+        if let Ok(e) = parse_formula(&s, &sc) {
+            let printed = e.to_string();
+            let back = parse_formula(&printed, &sc).unwrap_or_else(|err| panic!("'{s}' printed as '{printed}' does not parse: {err}"));
+            let (a, b) = (e.eval(&x), back.eval(&x));
+            prop_assert!(a == b || (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-12 * a.abs().max(1.0),
+                "'{}' → '{}': {} vs {}", s, printed, a, b);
+        }
+    }
+
+    #[test]
+    fn errors_point_inside_the_input(s in formula_text()) {
+        if let Err(e) = parse_formula(&s, &scope()) {
+            let n = s.chars().count();
+            prop_assert!(e.span.start <= n + 1 && e.span.end <= n + 1, "span {:?} for {} chars", e.span, n);
+            let _ = e.render(&s);
+        }
+    }
+
+    #[test]
+    fn deep_nesting_is_refused_not_overflowed(depth in 60usize..5000, kind in 0usize..4) {
+        let s = match kind {
+            0 => format!("{}1{}", "(".repeat(depth), ")".repeat(depth)),
+            1 => format!("{}1", "-".repeat(depth)),
+            2 => format!("{}1", "√".repeat(depth)),
+            _ => vec!["2"; depth].join("^"),
+        };
+        let sc = scope();
+        let r = parse_formula(&s, &sc);
+        if depth > 64 {
+            prop_assert!(r.is_err());
+        }
+    }
+}
+
+#[test]
+fn hundred_thousand_parentheses_are_refused_quickly() {
+    let s = format!("{}1{}", "(".repeat(100_000), ")".repeat(100_000));
+    let e = parse_formula(&s, &scope()).unwrap_err();
+    assert!(e.message.contains("bytes"), "{}", e.message);
+    // Within the byte limit, nesting is what stops it.
+    let s = format!("{}1{}", "(".repeat(2000), ")".repeat(2000));
+    assert!(parse_formula(&s, &scope()).unwrap_err().message.contains("deeply"));
+    let s = format!("{}delta(i,j){}", "(".repeat(2000), ")".repeat(2000));
+    assert!(parse_index(&s).is_err());
+}

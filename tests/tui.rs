@@ -1,0 +1,174 @@
+//! The study TUI rendered headlessly after scripted key sequences.
+
+mod common;
+use common::{K, app, open, press, render, screen_text, snapshot_settings};
+use lagrange::tui::app::{Action, Context, Effect, Screen};
+use ratatui::crossterm::event::KeyCode;
+
+const FLAGSHIP: &[&str] = &[
+    "2.10-eps-delta",
+    "2.10-eps-contract-two",
+    "2.10-eps-contract-all",
+    "9.1-legendre-quadratic",
+    "9.2-legendre-power",
+    "9.3-legendre-abs",
+    "8.4-double-pendulum-frequencies",
+    "8.4-double-pendulum-modes",
+    "12.7-euler-omega",
+    "13.2-unstable-axis",
+    "13.2-growth-rate",
+];
+
+#[test]
+fn chapter_and_exercise_lists() {
+    snapshot_settings().bind(|| {
+        let mut a = app(80, 24);
+        insta::assert_snapshot!("tui_chapters", render(&a));
+        press(&mut a, &[K::Code(KeyCode::Down), K::Code(KeyCode::Enter)]);
+        insta::assert_snapshot!("tui_exercises_chapter_8", render(&a));
+    });
+}
+
+#[test]
+fn every_flagship_exercise_fresh() {
+    snapshot_settings().bind(|| {
+        for id in FLAGSHIP {
+            let mut a = app(80, 24);
+            open(&mut a, id);
+            insta::assert_snapshot!(format!("tui_fresh_{id}"), render(&a));
+        }
+    });
+}
+
+#[test]
+fn wrong_answers_show_feedback() {
+    snapshot_settings().bind(|| {
+        let mut a = app(80, 24);
+        open(&mut a, "8.4-double-pendulum-frequencies");
+        press(&mut a, &[K::Text("(g/l)(2-sqrt(2)), 2 g/l"), K::Code(KeyCode::Enter)]);
+        insta::assert_snapshot!("tui_wrong_set_partial", render(&a));
+
+        let mut a = app(80, 24);
+        open(&mut a, "9.2-legendre-power");
+        press(&mut a, &[K::Text("2/3 p^(3/2)"), K::Code(KeyCode::Enter)]);
+        insta::assert_snapshot!("tui_wrong_undefined", render(&a));
+
+        let mut a = app(80, 24);
+        open(&mut a, "13.2-growth-rate");
+        press(&mut a, &[K::Text("omega0 sqrt((I3-I2)(I2-I1)/(I1 I3)) + 2 gl"), K::Code(KeyCode::Enter)]);
+        insta::assert_snapshot!("tui_parse_error", render(&a));
+    });
+}
+
+#[test]
+fn a_correct_answer_shows_the_solution() {
+    snapshot_settings().bind(|| {
+        let mut a = app(80, 24);
+        open(&mut a, "2.10-eps-delta");
+        press(&mut a, &[K::Text("delta(j,l) delta(k,m) - delta(j,m) delta(k,l)"), K::Code(KeyCode::Enter)]);
+        let s = a.study.as_ref().unwrap();
+        assert!(s.solution_shown);
+        assert!(a.progress.get("2.10-eps-delta").unwrap().solved);
+        insta::assert_snapshot!("tui_correct_with_solution", render(&a));
+    });
+}
+
+#[test]
+fn help_overlay_and_too_small() {
+    snapshot_settings().bind(|| {
+        let mut a = app(80, 24);
+        press(&mut a, &[K::Text("?")]);
+        insta::assert_snapshot!("tui_help_lists", render(&a));
+        let mut a = app(80, 24);
+        open(&mut a, "9.2-legendre-power");
+        press(&mut a, &[K::Text("?")]);
+        assert_eq!(a.context(), Context::Help);
+        insta::assert_snapshot!("tui_help_exercise", render(&a));
+        let a = app(50, 12);
+        insta::assert_snapshot!("tui_too_small", render(&a));
+    });
+}
+
+#[test]
+fn wide_terminals_show_the_chapter_beside_the_exercise() {
+    snapshot_settings().bind(|| {
+        let mut a = app(130, 30);
+        insta::assert_snapshot!("tui_chapters_wide", render(&a));
+        open(&mut a, "12.7-euler-omega");
+        insta::assert_snapshot!("tui_exercise_wide", render(&a));
+    });
+}
+
+#[test]
+fn hints_solution_and_focus_follow_the_keys() {
+    let mut a = app(80, 24);
+    open(&mut a, "9.2-legendre-power");
+    assert_eq!(a.context(), Context::Answer);
+    // In the answer field, h and s are typed, not commands.
+    press(&mut a, &[K::Text("hs")]);
+    assert_eq!(a.study.as_ref().unwrap().input.text(), "hs");
+    assert_eq!(a.study.as_ref().unwrap().hints_shown, 0);
+    press(&mut a, &[K::Ctrl('u'), K::Code(KeyCode::Tab), K::Text("h")]);
+    assert_eq!(a.context(), Context::Text);
+    assert_eq!(a.study.as_ref().unwrap().hints_shown, 1);
+    assert!(screen_text(&a).contains("Hint 1 of 3"));
+    // The solution waits for a first attempt.
+    press(&mut a, &[K::Text("s")]);
+    assert!(!a.study.as_ref().unwrap().solution_shown);
+    assert!(a.status.as_deref().unwrap().contains("attempt first"));
+    press(&mut a, &[K::Text("i"), K::Text("abs(p)"), K::Code(KeyCode::Enter), K::Code(KeyCode::F(3))]);
+    assert!(a.study.as_ref().unwrap().solution_shown);
+    // Hints beyond the last say so.
+    press(&mut a, &[K::Code(KeyCode::F(2)), K::Code(KeyCode::F(2)), K::Code(KeyCode::F(2))]);
+    assert!(a.status.as_deref().unwrap().contains("All 3 hint(s)"));
+    // History brings back the attempt; Esc twice returns to the list.
+    press(&mut a, &[K::Code(KeyCode::Up)]);
+    assert_eq!(a.study.as_ref().unwrap().input.text(), "abs(p)");
+    press(&mut a, &[K::Code(KeyCode::Esc), K::Code(KeyCode::Esc)]);
+    assert_eq!(a.screen, Screen::Exercises);
+    assert_eq!(a.update(Action::Quit), vec![Effect::SaveProgress, Effect::Quit]);
+}
+
+#[test]
+fn invalid_answers_are_not_attempts_and_keep_the_text() {
+    let mut a = app(80, 24);
+    open(&mut a, "2.10-eps-contract-all");
+    press(&mut a, &[K::Text("6 +"), K::Code(KeyCode::Enter)]);
+    assert!(a.progress.get("2.10-eps-contract-all").is_none());
+    assert_eq!(a.study.as_ref().unwrap().input.text(), "6 +");
+    assert!(screen_text(&a).contains("Could not read"));
+    press(&mut a, &[K::Code(KeyCode::Enter)]);
+    press(&mut a, &[K::Ctrl('u'), K::Code(KeyCode::Enter)]);
+    assert!(a.status.as_deref().unwrap().contains("Type an answer first"));
+}
+
+#[test]
+fn every_size_renders_without_panicking() {
+    for w in [1u16, 10, 40, 59, 60, 80, 120, 200] {
+        for h in [1u16, 5, 17, 18, 24, 60] {
+            let mut a = app(80, 24);
+            a.viewport = (w, h);
+            render(&a);
+            a.viewport = (80, 24);
+            open(&mut a, "12.7-euler-omega");
+            press(&mut a, &[K::Text(&"x".repeat(300)), K::Code(KeyCode::Enter)]);
+            a.viewport = (w, h);
+            render(&a);
+            a.viewport = (80, 24);
+            press(&mut a, &[K::Text("?")]);
+            a.viewport = (w, h);
+            render(&a);
+        }
+    }
+}
+
+#[test]
+fn too_small_terminal_only_quits() {
+    let mut a = app(40, 10);
+    assert_eq!(a.context(), Context::TooSmall);
+    assert!(screen_text(&a).contains("At least 60×18"));
+    let ev = ratatui::crossterm::event::KeyEvent::from(KeyCode::Char('q'));
+    assert_eq!(lagrange::tui::keymap::action_for(a.context(), &ev), Some(Action::Quit));
+    a.viewport = (80, 24);
+    assert_eq!(a.context(), Context::Lists);
+}

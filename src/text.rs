@@ -68,7 +68,7 @@ mod tests {
 
     #[test]
     fn wraps_and_fits() {
-        assert_eq!(wrap("a bb ccc dddd", 6), vec!["a bb", "ccc", "dddd"]);
+        assert_eq!(wrap("a bb ccc dddd eeeee", 8), vec!["a bb ccc", "dddd", "eeeee"]);
         assert_eq!(wrap("one\n\ntwo", 10), vec!["one", "", "two"]);
         assert_eq!(wrap("abcdefghijkl", 8), vec!["abcdefgh", "ijkl"]);
         assert_eq!(fit("abc", 5), "abc  ");

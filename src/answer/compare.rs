@@ -210,11 +210,11 @@ fn dependence(ex: &Exercise, params: &[f64], s: &Samples, f: &dyn Fn(&[f64]) -> 
             if !ex.constraints_hold(params, &q) {
                 continue;
             }
-            if let (Some(x), Some(y)) = (f(&s.points[a]), f(&q)) {
-                if !close(x, y, ex.tolerance) {
-                    *dep = true;
-                    break;
-                }
+            if let (Some(x), Some(y)) = (f(&s.points[a]), f(&q))
+                && !close(x, y, ex.tolerance)
+            {
+                *dep = true;
+                break;
             }
         }
     }
@@ -248,19 +248,19 @@ fn dependency_note(ex: &Exercise, params: &[f64], s: &Samples, expr: &Expr, comp
     (!notes.is_empty()).then(|| notes.join("; "))
 }
 
-fn diagnosis_with_dependency(
-    d: &Diagnosis,
-    ex: &Exercise,
-    params: &[f64],
-    s: &Samples,
-    e: &Expr,
-    c: usize,
-    got: &[f64],
-    want: &[f64],
-) -> String {
-    let base = explain(d, ex, s, got, want);
+/// What an explanation needs besides the values: the exercise, its parameters, the points.
+struct Ctx<'a> {
+    ex: &'a Exercise,
+    params: &'a [f64],
+    s: &'a Samples,
+}
+
+/// Explains component `c` (answer `e`), adding a note on variable dependence when the
+/// values alone do not tell the story.
+fn diagnosis_with_dependency(cx: &Ctx, d: &Diagnosis, e: &Expr, c: usize, got: &[f64], want: &[f64]) -> String {
+    let base = explain(d, cx.ex, cx.s, got, want);
     match d {
-        Diagnosis::Differs(_) | Diagnosis::Factor(_) => match dependency_note(ex, params, s, e, c) {
+        Diagnosis::Differs(_) | Diagnosis::Factor(_) => match dependency_note(cx.ex, cx.params, cx.s, e, c) {
             Some(note) => format!("{note}; {base}"),
             None => base,
         },
@@ -324,7 +324,7 @@ fn check_numeric(ex: &Exercise, params: &[f64], input: &str, v: Verdict) -> Verd
             if d == Diagnosis::Correct {
                 return v.judged(1.0, "Correct.".into());
             }
-            let msg = diagnosis_with_dependency(&d, ex, params, &samples, &exprs[0], 0, &got[0], &want[0]);
+            let msg = diagnosis_with_dependency(&Ctx { ex, params, s: &samples }, &d, &exprs[0], 0, &got[0], &want[0]);
             v.judged(0.0, capitalize(&msg))
         }
         AnswerSpec::List { .. } | AnswerSpec::Vector { .. } => {
@@ -334,7 +334,14 @@ fn check_numeric(ex: &Exercise, params: &[f64], input: &str, v: Verdict) -> Verd
                 let d = diagnose(&got[c], &want[c], tol);
                 if d != Diagnosis::Correct {
                     if first_message.is_none() {
-                        let msg = diagnosis_with_dependency(&d, ex, params, &samples, &exprs[c], c, &got[c], &want[c]);
+                        let msg = diagnosis_with_dependency(
+                            &Ctx { ex, params, s: &samples },
+                            &d,
+                            &exprs[c],
+                            c,
+                            &got[c],
+                            &want[c],
+                        );
                         first_message = Some(format!("Component {}: {msg}.", c + 1));
                     }
                     wrong.push(c + 1);
@@ -415,7 +422,7 @@ fn judge_set(
         let missing = (0..n).filter(|&r| owner[r].is_none());
         if let Some(r) = missing.min_by(|&a, &b| misfit(c, a).total_cmp(&misfit(c, b))) {
             let d = diagnose(&got[c], &want[r], tol);
-            let why = diagnosis_with_dependency(&d, ex, params, s, &exprs[c], r, &got[c], &want[r]);
+            let why = diagnosis_with_dependency(&Ctx { ex, params, s }, &d, &exprs[c], r, &got[c], &want[r]);
             parts.push(format!("for {}, compared with the nearest missing value: {why}", exprs[c]));
         }
     }

@@ -98,13 +98,13 @@ pub fn nice_factor(c: f64) -> Option<String> {
                 return Some(format!("{sign}{s}"));
             }
             // a = p/(q·b)
-            if !name.is_empty() {
-                if let Some(p) = integer(a * b * f64::from(q)) {
-                    let g = gcd(p, q);
-                    let (p, q) = (p / g, q / g);
-                    let s = if q == 1 { format!("{p}/{name}") } else { format!("{p}/({q}{name})") };
-                    return Some(format!("{sign}{s}"));
-                }
+            if !name.is_empty()
+                && let Some(p) = integer(a * b * f64::from(q))
+            {
+                let g = gcd(p, q);
+                let (p, q) = (p / g, q / g);
+                let s = if q == 1 { format!("{p}/{name}") } else { format!("{p}/({q}{name})") };
+                return Some(format!("{sign}{s}"));
             }
         }
     }

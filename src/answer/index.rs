@@ -240,7 +240,7 @@ mod tests {
         assert!(matches!(form("delta(j,k) + 1"), Err(IndexError::MixedFree(..))));
         assert!(matches!(form("1/delta(j,k)"), Err(IndexError::NotPolynomial(_))));
         assert!(matches!(form("sqrt(delta(j,k))"), Err(IndexError::NotPolynomial(_))));
-        let big = vec!["(delta(a,b)+delta(c,d))"; 12].join("*");
+        let big = ["(delta(a,b)+delta(c,d))"; 12].join("*");
         assert!(matches!(form(&big), Err(IndexError::TooLarge)));
     }
 }

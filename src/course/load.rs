@@ -100,10 +100,10 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
     for v in &spec.variables {
         for s in std::iter::once(&v.name).chain(&v.aliases) {
             let folded = crate::answer::expr::names::fold(s);
-            if let Some(other) = spell.insert(folded.clone(), &v.name) {
-                if other != v.name {
-                    errs.push(format!("spelling '{s}' names both {other} and {}", v.name));
-                }
+            if let Some(other) = spell.insert(folded.clone(), &v.name)
+                && other != v.name
+            {
+                errs.push(format!("spelling '{s}' names both {other} and {}", v.name));
             }
         }
     }
@@ -169,10 +169,10 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
         }
         _ => {}
     }
-    if let Some(t) = spec.tolerance {
-        if !(t.rel >= 0.0 && t.abs >= 0.0 && t.rel < 1.0 && t.rel.is_finite() && t.abs.is_finite()) {
-            errs.push(format!("tolerance rel {} abs {} must be finite, non-negative, rel < 1", t.rel, t.abs));
-        }
+    if let Some(t) = spec.tolerance
+        && !(t.rel >= 0.0 && t.abs >= 0.0 && t.rel < 1.0 && t.rel.is_finite() && t.abs.is_finite())
+    {
+        errs.push(format!("tolerance rel {} abs {} must be finite, non-negative, rel < 1", t.rel, t.abs));
     }
     let samples = spec.samples.unwrap_or(12);
     if samples == 0 || samples > MAX_SAMPLES {
@@ -231,12 +231,10 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
         AnswerSpec::Index { .. } => sampling::index_samples(&ex, &params).map(|_| ()),
         AnswerSpec::Choice { options } => sampling::sample(&ex, &params).and_then(|s| {
             for r in &s.references {
-                if let Value::Choice(k) = r {
-                    if !options.iter().any(|o| &o.key == k) {
-                        return Err(sampling::SampleError(format!(
-                            "the model answers '{k}', which is not an option key"
-                        )));
-                    }
+                if let Value::Choice(k) = r
+                    && !options.iter().any(|o| &o.key == k)
+                {
+                    return Err(sampling::SampleError(format!("the model answers '{k}', which is not an option key")));
                 }
             }
             Ok(())

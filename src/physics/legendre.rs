@@ -197,7 +197,7 @@ fn check_samples(vs: &[f64], fs: &[f64]) -> Result<(), CoreError> {
     if vs.len() != fs.len() || vs.len() < 2 {
         return Err(CoreError::Domain("need at least two samples, as many v as f".into()));
     }
-    if vs.windows(2).any(|w| !(w[1] > w[0])) || fs.iter().any(|f| !f.is_finite()) {
+    if vs.windows(2).any(|w| w[1] <= w[0] || w[1].is_nan() || w[0].is_nan()) || fs.iter().any(|f| !f.is_finite()) {
         return Err(CoreError::Domain("samples need strictly increasing v and finite f".into()));
     }
     Ok(())

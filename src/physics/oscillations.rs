@@ -87,7 +87,7 @@ pub fn double_pendulum(m1: f64, m2: f64, l1: f64, l2: f64, g: f64) -> Result<Nor
 
 /// Mass and stiffness matrices of n equal masses m on a ring joined by n equal springs k.
 pub fn ring_matrices(n: usize, m: f64, k: f64) -> Result<(DMatrix<f64>, DMatrix<f64>), CoreError> {
-    if n < 2 || !(m > 0.0) || !(k > 0.0) {
+    if n < 2 || !(m.is_finite() && m > 0.0 && k.is_finite() && k > 0.0) {
         return Err(CoreError::Domain("a ring needs n ≥ 2 masses, m > 0 and k > 0".into()));
     }
     let mm = DMatrix::identity(n, n) * m;

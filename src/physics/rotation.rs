@@ -141,11 +141,8 @@ mod tests {
         let id = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
         assert!(max_abs_diff(&rtr, &id) < 1e-15);
         let om = mat_mul(&transpose(&r), &rd);
-        for i in 0..3 {
-            for j in 0..3 {
-                assert!((om[i][j] + om[j][i]).abs() < 1e-15);
-            }
-        }
+        let omt = transpose(&om);
+        assert!(om.iter().flatten().zip(omt.iter().flatten()).all(|(a, b)| (a + b).abs() < 1e-15));
     }
 
     #[test]

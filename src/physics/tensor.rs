@@ -130,8 +130,8 @@ mod tests {
             assert!((hx - expect[i]).abs() < 1e-15);
         }
         // V in the kernel of its own hat map.
-        for i in 0..3 {
-            let hv: f64 = (0..3).map(|j| h[i][j] * a[j]).sum();
+        for row in &h {
+            let hv: f64 = row.iter().zip(&a).map(|(x, y)| x * y).sum();
             assert!(hv.abs() < 1e-15);
         }
     }

@@ -56,10 +56,10 @@ fn event_loop(
         for effect in app.update(action) {
             match effect {
                 Effect::SaveProgress => {
-                    if let Some(p) = path {
-                        if let Err(e) = progress::save(p, &app.progress) {
-                            app.status = Some(format!("could not save progress to {}: {e}", p.display()));
-                        }
+                    if let Some(p) = path
+                        && let Err(e) = progress::save(p, &app.progress)
+                    {
+                        app.status = Some(format!("could not save progress to {}: {e}", p.display()));
                     }
                 }
                 Effect::Quit => return Ok(()),

@@ -166,8 +166,7 @@ impl Parser<'_> {
 
     fn expr_inner(&mut self, min_bp: u8) -> Result<NodeId, ParseError> {
         let mut lhs = self.prefix()?;
-        loop {
-            let Some(t) = self.peek().cloned() else { break };
+        while let Some(t) = self.peek().cloned() {
             let (lbp, rbp, explicit) = match t.tok {
                 Tok::Plus | Tok::Minus => (1, 2, true),
                 Tok::Star | Tok::Slash => (3, 4, true),
@@ -189,10 +188,11 @@ impl Parser<'_> {
             }
             if explicit {
                 self.pos += 1;
-            } else if let (Tok::Num(_), Some(Node::Num(_))) = (&t.tok, self.nodes.get(lhs)) {
-                if self.pos > 0 && matches!(self.toks[self.pos - 1].tok, Tok::Num(_)) {
-                    return Err(ParseError::new("two numbers in a row: write * between them", t.span));
-                }
+            } else if let (Tok::Num(_), Some(Node::Num(_))) = (&t.tok, self.nodes.get(lhs))
+                && self.pos > 0
+                && matches!(self.toks[self.pos - 1].tok, Tok::Num(_))
+            {
+                return Err(ParseError::new("two numbers in a row: write * between them", t.span));
             }
             if explicit && self.peek().is_none() {
                 return Err(ParseError::new("the formula ends after an operator", t.span));
@@ -307,10 +307,10 @@ impl Parser<'_> {
 
     fn name(&mut self, typed: String, span: Span) -> Result<NodeId, ParseError> {
         let folded = names::fold(&typed);
-        if let Mode::Formula(scope) = self.mode {
-            if let Some(slot) = scope.resolve(&typed) {
-                return self.push(Node::Var(slot), span);
-            }
+        if let Mode::Formula(scope) = self.mode
+            && let Some(slot) = scope.resolve(&typed)
+        {
+            return self.push(Node::Var(slot), span);
         }
         if matches!(self.mode, Mode::Index) {
             if let Some(node) = self.index_symbol(&folded, span)? {

@@ -48,17 +48,15 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
         .highlight_symbol("> ");
     let mut state = ListState::default().with_selected(Some(app.chapter_cursor));
     frame.render_stateful_widget(list, list_area, &mut state);
-    if wide {
-        if let Some(ch) = app.course.chapters.get(app.chapter_cursor) {
-            let lines: Vec<Line> = ch
-                .exercises
-                .iter()
-                .map(|e| Line::from(format!("{} {}", super::mark(app.progress.status(e.id())), e.spec.title)))
-                .collect();
-            let preview = Paragraph::new(lines)
-                .block(Block::bordered().title(format!(" Chapter {} · {} ", ch.number, ch.title)))
-                .wrap(Wrap { trim: true });
-            frame.render_widget(preview, side);
-        }
+    if wide && let Some(ch) = app.course.chapters.get(app.chapter_cursor) {
+        let lines: Vec<Line> = ch
+            .exercises
+            .iter()
+            .map(|e| Line::from(format!("{} {}", super::mark(app.progress.status(e.id())), e.spec.title)))
+            .collect();
+        let preview = Paragraph::new(lines)
+            .block(Block::bordered().title(format!(" Chapter {} · {} ", ch.number, ch.title)))
+            .wrap(Wrap { trim: true });
+        frame.render_widget(preview, side);
     }
 }

@@ -68,7 +68,7 @@ fn draw_footer(frame: &mut Frame, area: Rect, app: &App) {
 
 /// A completion bar such as `████░░░░`.
 pub fn bar(done: usize, total: usize, width: usize) -> String {
-    let filled = if total == 0 { 0 } else { (done * width + total / 2) / total };
+    let filled = (done * width + total / 2).checked_div(total).unwrap_or(0).min(width);
     format!("{}{}", "█".repeat(filled), "░".repeat(width - filled))
 }
 

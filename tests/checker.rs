@@ -259,7 +259,7 @@ fn verdicts_are_deterministic_and_report_samples() {
     assert_eq!(a, b);
     assert_eq!(a.samples.len(), 12);
     for s in &a.samples {
-        let v: Vec<f64> = s.at.0.iter().map(|(_, x)| x.0).collect();
+        let v = &s.at.values;
         assert!(v[0] < v[1] && v[1] < v[2] && v[2] < v[0] + v[1], "sampled moments obey the constraints: {v:?}");
     }
     let idx = verdict(&c, "2.10-eps-delta", "delta(j,l)");
@@ -283,4 +283,56 @@ fn the_notes_errata_are_pinned_by_the_core() {
     let v = ex.reference(&[], &[1.0, 1.0 + 1e-6, 1.5, 2.0], &[]).unwrap();
     let lagrange::course::references::Value::Numbers(w) = v else { panic!() };
     assert!((w[0] - 2.0 * 0.5 / 1.0).abs() < 1e-5);
+}
+
+/// The closed forms the solutions state, checked against the core over random parameter
+/// values inside each exercise's declared ranges (the variants of the grading issue).
+#[test]
+fn solution_closed_forms_hold_over_random_parameters() {
+    let c = common::bundled();
+    let mut rng = lagrange::rng::SplitMix64::from_text("closed-forms");
+    let mut draw = |ex: &lagrange::course::Exercise| -> Vec<f64> {
+        ex.spec.params.iter().map(|p| rng.uniform(p.range[0], p.range[1])).collect()
+    };
+    let fmt = |x: f64| format!("({x:e})");
+    for _ in 0..100 {
+        let ex = c.find("9.1-legendre-quadratic").unwrap();
+        let mut p = draw(ex);
+        // Keep M positive definite: |M12| < √(M11 M22).
+        p[1] = p[1].clamp(-0.9, 0.9) * (p[0] * p[2]).sqrt() / 2.0;
+        let (a, b, d) = (fmt(p[0]), fmt(p[1]), fmt(p[2]));
+        let answer = format!("({d} p1^2 - 2 {b} p1 p2 + {a} p2^2) / (2 ({a} {d} - {b}^2))");
+        let v = check(ex, &p, &answer);
+        assert_eq!(v.verdict, Outcome::Correct, "{p:?}: {}", v.feedback);
+
+        let ex = c.find("9.2-legendre-power").unwrap();
+        let p = draw(ex);
+        let alpha = fmt(p[0] / (p[0] - 1.0));
+        let v = check(ex, &p, &format!("abs(p)^{alpha} / {alpha}"));
+        assert_eq!(v.verdict, Outcome::Correct, "β = {}: {}", p[0], v.feedback);
+
+        let ex = c.find("8.4-double-pendulum-unequal").unwrap();
+        let p = draw(ex);
+        let (g_over_l, mu) = (p[3] / p[2], p[1] / (p[0] + p[1]));
+        let answer = format!("{}/(1 - sqrt({})), {}/(1 + sqrt({}))", fmt(g_over_l), fmt(mu), fmt(g_over_l), fmt(mu));
+        let v = check(ex, &p, &answer);
+        assert_eq!(v.verdict, Outcome::Correct, "{p:?}: {}", v.feedback);
+
+        let ex = c.find("13.2-unstable-axis").unwrap();
+        let p = draw(ex);
+        let mut order = [0usize, 1, 2];
+        order.sort_by(|&i, &j| p[i].total_cmp(&p[j]));
+        if (p[order[1]] - p[order[0]]).abs() > 1e-6 && (p[order[2]] - p[order[1]]).abs() > 1e-6 {
+            let v = check(ex, &p, &(order[1] + 1).to_string());
+            assert_eq!(v.verdict, Outcome::Correct, "{p:?}: {}", v.feedback);
+        }
+
+        let ex = c.find("9.3-legendre-abs").unwrap();
+        assert_eq!(check(ex, &draw(ex), "inf").verdict, Outcome::Correct);
+        let ex = c.find("9.3-legendre-abs-inside").unwrap();
+        assert_eq!(check(ex, &draw(ex), "0").verdict, Outcome::Correct);
+
+        let ex = c.find("8.4-double-pendulum-modes").unwrap();
+        assert_eq!(check(ex, &draw(ex), "1, sqrt(2)").verdict, Outcome::Correct);
+    }
 }

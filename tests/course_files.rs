@@ -37,7 +37,7 @@ fn problems_name_file_and_exercise() {
         (exercise("").replace("9.2-test", "8.1-test"), "chapter number 9"),
         (exercise("").replace("[\"h\"]", "[]"), "at least one hint"),
         (exercise(", \"require_positive\": [\"p +\"]"), "require_positive"),
-        (exercise(", \"require_positive\": [\"-1\"]"), "constraints are never met"),
+        (exercise(", \"require_positive\": [\"-1\"]"), "must be positive and never are: -1"),
         (exercise(", \"tolerance\": {\"rel\": -1, \"abs\": 0}"), "tolerance"),
         (
             exercise("").replace("\"kind\": \"formula\"", "\"kind\": \"list\", \"length\": 2"),

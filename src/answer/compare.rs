@@ -12,6 +12,7 @@ use crate::course::references::Value;
 use crate::course::sampling::{self, Samples};
 use crate::course::schema::{AnswerSpec, Tolerance};
 use serde::Serialize;
+use std::sync::Arc;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -38,16 +39,26 @@ impl Serialize for Num {
     }
 }
 
-/// Named values, written as a JSON object in their given order.
+/// Named values, written as a JSON object in their given order. The names are shared by
+/// all points of a verdict, so reporting 81 index assignments costs no string copies.
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct Named(pub Vec<(String, Num)>);
+pub struct Named {
+    pub names: Arc<[String]>,
+    pub values: Vec<f64>,
+}
+
+impl Named {
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.names.iter().position(|n| n == name).and_then(|i| self.values.get(i).copied())
+    }
+}
 
 impl Serialize for Named {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeMap;
-        let mut m = s.serialize_map(Some(self.0.len()))?;
-        for (k, v) in &self.0 {
-            m.serialize_entry(k, v)?;
+        let mut m = s.serialize_map(Some(self.values.len()))?;
+        for (k, v) in self.names.iter().zip(&self.values) {
+            m.serialize_entry(k, &Num(*v))?;
         }
         m.end()
     }
@@ -102,7 +113,7 @@ impl Verdict {
             error: None,
             score: 0.0,
             tolerance: ex.tolerance,
-            params: Named(ex.spec.params.iter().zip(params).map(|(p, v)| (p.name.clone(), Num(*v))).collect()),
+            params: Named { names: ex.param_names(), values: params.to_vec() },
             samples: Vec::new(),
         }
     }
@@ -295,7 +306,7 @@ fn check_numeric(ex: &Exercise, params: &[f64], input: &str, v: Verdict) -> Verd
             spec.default_format()
         ));
     }
-    let samples = match sampling::sample(ex, params) {
+    let samples = match sampling::sample_cached(ex, params) {
         Ok(s) => s,
         Err(e) => return v.invalid(format!("this exercise cannot be checked: {e}")),
     };
@@ -307,12 +318,13 @@ fn check_numeric(ex: &Exercise, params: &[f64], input: &str, v: Verdict) -> Verd
     let want: Vec<Vec<f64>> = (0..want_len)
         .map(|c| samples.references.iter().map(|r| reference_numbers(r).get(c).copied().unwrap_or(f64::NAN)).collect())
         .collect();
+    let names = ex.variable_names();
     v.samples = samples
         .points
         .iter()
         .enumerate()
         .map(|(i, p)| SamplePoint {
-            at: Named(ex.spec.variables.iter().zip(p).map(|(var, x)| (var.name.clone(), Num(*x))).collect()),
+            at: Named { names: names.clone(), values: p.clone() },
             expected: (0..want_len).map(|c| Num(want[c][i])).collect(),
             got: (0..want_len).map(|c| Num(got[c][i])).collect(),
         })
@@ -502,21 +514,31 @@ fn check_index(ex: &Exercise, params: &[f64], input: &str, mut v: Verdict) -> Ve
             ),
         );
     }
-    let samples = match sampling::index_samples(ex, params) {
+    let samples = match sampling::index_samples_cached(ex, params) {
         Ok(s) => s,
         Err(e) => return v.invalid(format!("this exercise cannot be checked: {e}")),
     };
     // The form orders its free indices alphabetically; the exercise declares an order.
     let order: Vec<usize> = form.free.iter().map(|c| declared.iter().position(|d| d == c).unwrap_or(0)).collect();
-    let got: Vec<f64> =
-        samples.assignments.iter().map(|a| form.eval(&order.iter().map(|&k| a[k]).collect::<Vec<_>>())).collect();
+    let mut values = vec![0usize; order.len()];
+    let got: Vec<f64> = samples
+        .assignments
+        .iter()
+        .map(|a| {
+            for (v, &k) in values.iter_mut().zip(&order) {
+                *v = a[k];
+            }
+            form.eval(&values)
+        })
+        .collect();
+    let names: Arc<[String]> = declared.iter().map(char::to_string).collect();
     v.samples = samples
         .assignments
         .iter()
         .zip(&samples.references)
         .zip(&got)
         .map(|((a, r), g)| SamplePoint {
-            at: Named(declared.iter().zip(a).map(|(c, x)| (c.to_string(), Num(*x as f64))).collect()),
+            at: Named { names: names.clone(), values: a.iter().map(|&x| x as f64).collect() },
             expected: vec![Num(*r)],
             got: vec![Num(*g)],
         })

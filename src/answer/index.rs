@@ -13,6 +13,7 @@ use std::collections::BTreeMap;
 /// Expansion limits: answers to these exercises have a handful of terms.
 const MAX_MONOMIALS: usize = 512;
 const MAX_DUMMIES: usize = 6;
+const MAX_FREE: usize = 4;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Atom {
@@ -26,10 +27,26 @@ struct Monomial {
     atoms: Vec<Atom>,
 }
 
+/// An index position in a compiled term: a slot in the assignment array, or a fixed value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Pos {
+    Slot(usize),
+    Fixed(usize),
+}
+
+/// A monomial with its indices resolved to slots: free indices first, then its dummies.
+#[derive(Debug, Clone, PartialEq)]
+struct Term {
+    coef: f64,
+    deltas: Vec<[Pos; 2]>,
+    epsilons: Vec<[Pos; 3]>,
+    dummies: usize,
+}
+
 /// An index expression ready to evaluate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct IndexForm {
-    terms: Vec<(Monomial, Vec<char>)>, // each term with its dummy indices
+    terms: Vec<Term>,
     /// The free indices, sorted.
     pub free: Vec<char>,
 }
@@ -117,7 +134,7 @@ fn expand(e: &Expr) -> Result<Vec<Monomial>, IndexError> {
             }
             Node::Call(f, a) => match constant_of(&polys[a]) {
                 Some(c) => {
-                    let single = Expr { nodes: vec![Node::Num(c), Node::Call(f, 0)], var_names: vec![] };
+                    let single = Expr::new(vec![Node::Num(c), Node::Call(f, 0)], vec![]);
                     konst(single.eval(&[] as &[f64]))
                 }
                 None => {
@@ -158,45 +175,78 @@ impl IndexForm {
             }
             let f: Vec<char> = count.iter().filter(|(_, n)| **n == 1).map(|(c, _)| *c).collect();
             let d: Vec<char> = count.iter().filter(|(_, n)| **n == 2).map(|(c, _)| *c).collect();
-            if d.len() > MAX_DUMMIES {
+            if d.len() > MAX_DUMMIES || f.len() + d.len() > MAX_FREE + MAX_DUMMIES {
                 return Err(IndexError::TooLarge);
             }
             match &free {
                 Some(prev) if *prev != f => return Err(IndexError::MixedFree(names(prev), names(&f))),
-                _ => free = Some(f),
+                _ => free = Some(f.clone()),
             }
-            terms.push((m, d));
+            // Resolve letters to slots: free indices (sorted) first, then this term's dummies.
+            let pos = |i: &Index| match i {
+                Index::Fixed(n) => Pos::Fixed(usize::from(*n)),
+                Index::Name(c) => Pos::Slot(
+                    f.iter()
+                        .position(|x| x == c)
+                        .unwrap_or_else(|| f.len() + d.iter().position(|x| x == c).unwrap_or(0)),
+                ),
+            };
+            let mut term = Term { coef: m.coef, deltas: Vec::new(), epsilons: Vec::new(), dummies: d.len() };
+            for atom in &m.atoms {
+                match atom {
+                    Atom::Delta(a, b) => term.deltas.push([pos(a), pos(b)]),
+                    Atom::Eps(a, b, c) => term.epsilons.push([pos(a), pos(b), pos(c)]),
+                }
+            }
+            terms.push(term);
         }
         Ok(Self { terms, free: free.unwrap_or_default() })
     }
 
     /// The value for an assignment of the free indices (`values[i]` for `self.free[i]`).
     pub fn eval(&self, values: &[usize]) -> f64 {
+        let nf = self.free.len();
+        let mut slots = [1usize; MAX_FREE + MAX_DUMMIES];
+        slots[..nf].copy_from_slice(&values[..nf]);
         let mut total = 0.0;
-        let mut bound: BTreeMap<char, usize> = self.free.iter().copied().zip(values.iter().copied()).collect();
-        for (m, dummies) in &self.terms {
-            let mut sum = 0.0;
-            tensor::for_each_assignment(dummies.len(), |d| {
-                for (c, v) in dummies.iter().zip(d) {
-                    bound.insert(*c, *v);
-                }
-                let get = |i: &Index| match i {
-                    Index::Fixed(n) => usize::from(*n),
-                    Index::Name(c) => bound.get(c).copied().unwrap_or(1),
+        for t in &self.terms {
+            slots[nf..nf + t.dummies].fill(1);
+            loop {
+                let get = |p: Pos| match p {
+                    Pos::Slot(i) => slots[i],
+                    Pos::Fixed(n) => n,
                 };
-                let mut prod = m.coef;
-                for atom in &m.atoms {
-                    prod *= match atom {
-                        Atom::Delta(a, b) => tensor::delta(get(a), get(b)),
-                        Atom::Eps(a, b, c) => tensor::eps(get(a), get(b), get(c)),
-                    };
-                    if prod == 0.0 {
+                let mut prod = t.coef;
+                for [a, b] in &t.deltas {
+                    prod *= tensor::delta(get(*a), get(*b));
+                }
+                if prod != 0.0 {
+                    for [a, b, c] in &t.epsilons {
+                        prod *= tensor::eps(get(*a), get(*b), get(*c));
+                    }
+                }
+                total += prod;
+                // Next assignment of this term's dummies (odometer over 1..=3).
+                let mut k = nf + t.dummies;
+                loop {
+                    if k == nf {
+                        break;
+                    }
+                    k -= 1;
+                    if slots[k] < DIM {
+                        slots[k] += 1;
+                        break;
+                    }
+                    slots[k] = 1;
+                    if k == nf {
+                        k = usize::MAX;
                         break;
                     }
                 }
-                sum += prod;
-            });
-            total += sum;
+                if k == usize::MAX || t.dummies == 0 {
+                    break;
+                }
+            }
         }
         total
     }

@@ -1,9 +1,16 @@
 //! A validated exercise, bound to its reference model.
 
 use super::references::{Model, Value};
+use super::sampling::{IndexSamples, Samples};
 use super::schema::{AnswerSpec, ExerciseSpec, Tolerance};
 use crate::answer::expr::{Expr, Scope, format_number};
 use crate::physics::CoreError;
+use std::sync::{Arc, Mutex};
+
+/// Most inputs a reference model takes.
+pub const MAX_MODEL_INPUTS: usize = 8;
+/// Most parameters, and most variables, an exercise declares.
+pub const MAX_SYMBOLS: usize = 16;
 
 /// Where a model input comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -29,6 +36,17 @@ pub struct Exercise {
     pub(super) constraints: Vec<Expr>,
     pub tolerance: Tolerance,
     pub samples: usize,
+    /// The sample points and references for the last parameter values checked: the same
+    /// exercise with the same parameters always gets the same points, so repeated checks
+    /// (a student retrying, a class on one variant) skip the core.
+    pub(super) cache: Arc<Mutex<Option<(Vec<u64>, Cached)>>>,
+}
+
+/// What the cache holds: samples for formula-like kinds, assignments for index kinds.
+#[derive(Debug, Clone)]
+pub(super) enum Cached {
+    Samples(Arc<Samples>),
+    Index(Arc<IndexSamples>),
 }
 
 impl Exercise {
@@ -40,6 +58,21 @@ impl Exercise {
         &self.spec.answer
     }
 
+    pub fn param_names(&self) -> Arc<[String]> {
+        self.spec.params.iter().map(|p| p.name.clone()).collect()
+    }
+
+    pub fn variable_names(&self) -> Arc<[String]> {
+        self.spec.variables.iter().map(|v| v.name.clone()).collect()
+    }
+
+    /// Forgets the cached sample points (benchmarks measure the cold path with it).
+    pub fn clear_cache(&self) {
+        if let Ok(mut c) = self.cache.lock() {
+            *c = None;
+        }
+    }
+
     /// Parameter values as the exercise file gives them.
     pub fn default_params(&self) -> Vec<f64> {
         self.spec.params.iter().map(|p| p.default).collect()
@@ -47,16 +80,17 @@ impl Exercise {
 
     /// The reference at one point: parameter values, variable values, free-index values.
     pub fn reference(&self, params: &[f64], vars: &[f64], indices: &[usize]) -> Result<Value, CoreError> {
-        let args: Vec<f64> = self
-            .inputs
-            .iter()
-            .map(|s| match *s {
+        // Models take at most MAX_MODEL_INPUTS numbers (checked at load): no allocation here,
+        // this runs at every sample point.
+        let mut args = [f64::NAN; MAX_MODEL_INPUTS];
+        for (a, s) in args.iter_mut().zip(&self.inputs) {
+            *a = match *s {
                 Slot::Param(i) => params.get(i).copied().unwrap_or(f64::NAN),
                 Slot::Var(i) => vars.get(i).copied().unwrap_or(f64::NAN),
                 Slot::Index(i) => indices.get(i).map(|&v| v as f64).unwrap_or(f64::NAN),
-            })
-            .collect();
-        (self.model.compute)(&args)
+            };
+        }
+        (self.model.compute)(&args[..self.inputs.len()])
     }
 
     /// Whether every `require_positive` formula is positive at this point.
@@ -64,8 +98,13 @@ impl Exercise {
         if self.constraints.is_empty() {
             return true;
         }
-        let all: Vec<f64> = params.iter().chain(vars).copied().collect();
-        self.constraints.iter().all(|c| c.eval(&all) > 0.0)
+        let mut all = [f64::NAN; 2 * MAX_SYMBOLS];
+        let n = (params.len() + vars.len()).min(all.len());
+        for (a, v) in all.iter_mut().zip(params.iter().chain(vars)) {
+            *a = *v;
+        }
+        let mut scratch = Vec::new();
+        self.constraints.iter().all(|c| c.eval_with(&all[..n], &mut scratch) > 0.0)
     }
 
     /// `text` with `{param}` placeholders replaced by the parameter values.

@@ -3,7 +3,7 @@
 //! A broken exercise is left out and reported; the rest of the course still loads, so the
 //! TUI always starts.
 
-use super::exercise::{Exercise, Slot};
+use super::exercise::{Exercise, MAX_SYMBOLS, Slot};
 use super::references::{self, Shape, Value};
 use super::sampling;
 use super::schema::{AnswerSpec, ChapterFile, ExerciseSpec, Scale};
@@ -69,6 +69,9 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
     }
     if spec.solution.trim().is_empty() {
         errs.push("needs a worked solution".into());
+    }
+    if spec.params.len() > MAX_SYMBOLS || spec.variables.len() > MAX_SYMBOLS {
+        errs.push(format!("at most {MAX_SYMBOLS} parameters and {MAX_SYMBOLS} variables"));
     }
     let mut seen = BTreeSet::new();
     for p in &spec.params {
@@ -224,6 +227,7 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
         constraints,
         tolerance: spec.tolerance.unwrap_or_else(|| spec.answer.default_tolerance()),
         samples,
+        cache: Default::default(),
     };
     // The reference must be computable at the defaults and at sample points.
     let params = ex.default_params();

@@ -193,8 +193,13 @@ pub static MODELS: &[Model] = &[
         output: Shape::Numbers(1),
         doc: "largest real part of the eigenvalues of Euler's equations linearized about spin ω0 about the unstable axis",
         compute: |x| {
-            let (m, axis) = middle_axis([x[0], x[1], x[2]])?;
-            one(rigid_body::growth_rate(m, axis, x[3])?)
+            // The axis is picked by ordering the moments; the rate itself comes from the
+            // eigenvalues of the linearized equations about that axis.
+            let i = [x[0], x[1], x[2]];
+            let m = rigid_body::Moments::distinct(i, 1e-9)?;
+            let mut order = [0, 1, 2];
+            order.sort_by(|&a, &b| i[a].total_cmp(&i[b]));
+            one(rigid_body::growth_rate(m, order[1], x[3])?)
         },
     },
     Model {
@@ -225,6 +230,7 @@ mod tests {
     #[test]
     fn model_names_are_unique_and_outputs_match_their_shape() {
         for (i, a) in MODELS.iter().enumerate() {
+            assert!(a.inputs.len() <= crate::course::exercise::MAX_MODEL_INPUTS, "{}", a.name);
             assert!(MODELS[i + 1..].iter().all(|b| b.name != a.name), "{}", a.name);
         }
         let v = (find("rotation.body_omega").unwrap().compute)(&[0.1, 0.2, 0.3, 1.0, 2.0, 3.0]).unwrap();

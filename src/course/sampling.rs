@@ -5,11 +5,12 @@
 //! the same answer always gets the same verdict. Points where a constraint fails or the
 //! reference is undefined are redrawn.
 
-use super::exercise::Exercise;
+use super::exercise::{Cached, Exercise};
 use super::references::Value;
 use super::schema::{AnswerSpec, Scale};
 use crate::physics::tensor;
 use crate::rng::{SplitMix64, fnv1a64};
+use std::sync::Arc;
 
 /// Draws per point before giving up on a region where the reference is undefined.
 const MAX_TRIES: usize = 200;
@@ -83,7 +84,9 @@ pub fn sample(ex: &Exercise, params: &[f64]) -> Result<Samples, SampleError> {
             }
         }
         if !found {
-            let why = last_error.unwrap_or_else(|| "the require_positive constraints are never met".into());
+            let why = last_error.unwrap_or_else(|| {
+                format!("these must be positive and never are: {}", ex.spec.require_positive.join(", "))
+            });
             return Err(SampleError(format!("no sample point where the reference can be computed: {why}")));
         }
     }
@@ -111,4 +114,42 @@ pub fn index_samples(ex: &Exercise, params: &[f64]) -> Result<IndexSamples, Samp
         Some(e) => Err(SampleError(e)),
         None => Ok(out),
     }
+}
+
+fn key(params: &[f64]) -> Vec<u64> {
+    params.iter().map(|p| p.to_bits()).collect()
+}
+
+/// [`sample`], remembered for the exercise's last parameter values.
+pub fn sample_cached(ex: &Exercise, params: &[f64]) -> Result<Arc<Samples>, SampleError> {
+    let k = key(params);
+    if let Ok(guard) = ex.cache.lock() {
+        if let Some((ck, Cached::Samples(s))) = guard.as_ref() {
+            if *ck == k {
+                return Ok(s.clone());
+            }
+        }
+    }
+    let s = Arc::new(sample(ex, params)?);
+    if let Ok(mut guard) = ex.cache.lock() {
+        *guard = Some((k, Cached::Samples(s.clone())));
+    }
+    Ok(s)
+}
+
+/// [`index_samples`], remembered for the exercise's last parameter values.
+pub fn index_samples_cached(ex: &Exercise, params: &[f64]) -> Result<Arc<IndexSamples>, SampleError> {
+    let k = key(params);
+    if let Ok(guard) = ex.cache.lock() {
+        if let Some((ck, Cached::Index(s))) = guard.as_ref() {
+            if *ck == k {
+                return Ok(s.clone());
+            }
+        }
+    }
+    let s = Arc::new(index_samples(ex, params)?);
+    if let Ok(mut guard) = ex.cache.lock() {
+        *guard = Some((k, Cached::Index(s.clone())));
+    }
+    Ok(s)
 }

@@ -53,7 +53,6 @@ impl Expr {
     /// As [`Expr::eval`], reusing a buffer across calls (the checker's hot loop).
     pub fn eval_with<T: DualNum<Primitive = f64> + Copy>(&self, vars: &[T], v: &mut Vec<T>) -> T {
         v.clear();
-        let constant = self.constant_nodes();
         for (i, node) in self.nodes.iter().enumerate() {
             let x = match *node {
                 Node::Num(n) => T::from(n),
@@ -64,7 +63,7 @@ impl Expr {
                 Node::Sub(a, b) => v[a] - v[b],
                 Node::Mul(a, b) => v[a] * v[b],
                 Node::Div(a, b) => v[a] / v[b],
-                Node::Pow(a, b) => pow(v[a], v[b], constant[b]),
+                Node::Pow(a, b) => pow(v[a], v[b], self.constant[b]),
                 Node::Call(f, a) => call(f, v[a]),
                 Node::Delta(..) | Node::Eps(..) => T::from(f64::NAN),
             };
@@ -72,21 +71,6 @@ impl Expr {
             v.push(x);
         }
         v.last().copied().unwrap_or(T::from(f64::NAN))
-    }
-
-    /// For each node: does its value depend on no variable?
-    fn constant_nodes(&self) -> Vec<bool> {
-        let mut c: Vec<bool> = Vec::with_capacity(self.nodes.len());
-        for node in &self.nodes {
-            let k = match *node {
-                Node::Num(_) | Node::Const(_) | Node::Delta(..) | Node::Eps(..) => true,
-                Node::Var(_) => false,
-                Node::Neg(a) | Node::Call(_, a) => c[a],
-                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Pow(a, b) => c[a] && c[b],
-            };
-            c.push(k);
-        }
-        c
     }
 
     fn prec(&self, id: usize) -> u8 {

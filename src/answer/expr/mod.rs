@@ -125,9 +125,27 @@ pub struct Expr {
     pub nodes: Vec<Node>,
     /// Names of the variable slots, as the scope spells them (for display).
     pub var_names: Vec<String>,
+    /// For each node: does its value depend on no variable? (Chooses how to raise powers.)
+    constant: Vec<bool>,
 }
 
 impl Expr {
+    pub fn new(nodes: Vec<Node>, var_names: Vec<String>) -> Self {
+        let mut constant: Vec<bool> = Vec::with_capacity(nodes.len());
+        for node in &nodes {
+            let k = match *node {
+                Node::Num(_) | Node::Const(_) | Node::Delta(..) | Node::Eps(..) => true,
+                Node::Var(_) => false,
+                Node::Neg(a) | Node::Call(_, a) => constant[a],
+                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Pow(a, b) => {
+                    constant[a] && constant[b]
+                }
+            };
+            constant.push(k);
+        }
+        Self { nodes, var_names, constant }
+    }
+
     pub fn root(&self) -> NodeId {
         self.nodes.len() - 1
     }

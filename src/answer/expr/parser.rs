@@ -127,7 +127,7 @@ fn parse_one(toks: Vec<Token>, mode: Mode, src: &str, scope: &Scope) -> Result<E
         };
         return Err(ParseError::new(msg, t.span));
     }
-    Ok(Expr { nodes: p.nodes, var_names: scope.names().to_vec() })
+    Ok(Expr::new(p.nodes, scope.names().to_vec()))
 }
 
 impl Parser<'_> {

@@ -39,8 +39,11 @@ pub struct Exercise {
     /// The sample points and references for the last parameter values checked: the same
     /// exercise with the same parameters always gets the same points, so repeated checks
     /// (a student retrying, a class on one variant) skip the core.
-    pub(super) cache: Arc<Mutex<Option<(Vec<u64>, Cached)>>>,
+    pub(super) cache: CacheSlot,
 }
+
+/// Parameter values (as bits) and what was computed for them.
+pub(super) type CacheSlot = Arc<Mutex<Option<(Vec<u64>, Cached)>>>;
 
 /// What the cache holds: samples for formula-like kinds, assignments for index kinds.
 #[derive(Debug, Clone)]

@@ -120,36 +120,37 @@ fn key(params: &[f64]) -> Vec<u64> {
     params.iter().map(|p| p.to_bits()).collect()
 }
 
+/// Looks `params` up in the exercise's one-entry cache, computing and storing on a miss.
+fn cached<T>(
+    ex: &Exercise,
+    params: &[f64],
+    get: fn(&Cached) -> Option<&Arc<T>>,
+    wrap: fn(Arc<T>) -> Cached,
+    compute: impl FnOnce() -> Result<T, SampleError>,
+) -> Result<Arc<T>, SampleError> {
+    let k = key(params);
+    if let Ok(guard) = ex.cache.lock()
+        && let Some((ck, c)) = guard.as_ref()
+        && *ck == k
+        && let Some(hit) = get(c)
+    {
+        return Ok(hit.clone());
+    }
+    let value = Arc::new(compute()?);
+    if let Ok(mut guard) = ex.cache.lock() {
+        *guard = Some((k, wrap(value.clone())));
+    }
+    Ok(value)
+}
+
 /// [`sample`], remembered for the exercise's last parameter values.
 pub fn sample_cached(ex: &Exercise, params: &[f64]) -> Result<Arc<Samples>, SampleError> {
-    let k = key(params);
-    if let Ok(guard) = ex.cache.lock() {
-        if let Some((ck, Cached::Samples(s))) = guard.as_ref() {
-            if *ck == k {
-                return Ok(s.clone());
-            }
-        }
-    }
-    let s = Arc::new(sample(ex, params)?);
-    if let Ok(mut guard) = ex.cache.lock() {
-        *guard = Some((k, Cached::Samples(s.clone())));
-    }
-    Ok(s)
+    let get = |c: &Cached| if let Cached::Samples(s) = c { Some(s) } else { None };
+    cached(ex, params, get, Cached::Samples, || sample(ex, params))
 }
 
 /// [`index_samples`], remembered for the exercise's last parameter values.
 pub fn index_samples_cached(ex: &Exercise, params: &[f64]) -> Result<Arc<IndexSamples>, SampleError> {
-    let k = key(params);
-    if let Ok(guard) = ex.cache.lock() {
-        if let Some((ck, Cached::Index(s))) = guard.as_ref() {
-            if *ck == k {
-                return Ok(s.clone());
-            }
-        }
-    }
-    let s = Arc::new(index_samples(ex, params)?);
-    if let Ok(mut guard) = ex.cache.lock() {
-        *guard = Some((k, Cached::Index(s.clone())));
-    }
-    Ok(s)
+    let get = |c: &Cached| if let Cached::Index(s) = c { Some(s) } else { None };
+    cached(ex, params, get, Cached::Index, || index_samples(ex, params))
 }

@@ -145,12 +145,16 @@ fn cached<T>(
 
 /// [`sample`], remembered for the exercise's last parameter values.
 pub fn sample_cached(ex: &Exercise, params: &[f64]) -> Result<Arc<Samples>, SampleError> {
-    let get = |c: &Cached| if let Cached::Samples(s) = c { Some(s) } else { None };
+    fn get(c: &Cached) -> Option<&Arc<Samples>> {
+        if let Cached::Samples(s) = c { Some(s) } else { None }
+    }
     cached(ex, params, get, Cached::Samples, || sample(ex, params))
 }
 
 /// [`index_samples`], remembered for the exercise's last parameter values.
 pub fn index_samples_cached(ex: &Exercise, params: &[f64]) -> Result<Arc<IndexSamples>, SampleError> {
-    let get = |c: &Cached| if let Cached::Index(s) = c { Some(s) } else { None };
+    fn get(c: &Cached) -> Option<&Arc<IndexSamples>> {
+        if let Cached::Index(s) = c { Some(s) } else { None }
+    }
     cached(ex, params, get, Cached::Index, || index_samples(ex, params))
 }

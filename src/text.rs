@@ -62,6 +62,21 @@ pub fn fit(s: &str, width: usize) -> String {
     out + &" ".repeat(pad)
 }
 
+/// The part of `s` from display column `start` that fits in `width` columns: a horizontal
+/// window onto a long line.
+pub fn window(s: &str, start: usize, width: usize) -> String {
+    let mut out = String::new();
+    let mut col = 0;
+    for c in s.chars() {
+        let w = unicode_width::UnicodeWidthChar::width(c).unwrap_or(0);
+        if col >= start && out.width() + w <= width {
+            out.push(c);
+        }
+        col += w;
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -74,5 +89,7 @@ mod tests {
         assert_eq!(fit("abc", 5), "abc  ");
         assert_eq!(fit("abcdefgh", 5), "abcd…");
         assert_eq!(fit("θ̇ ω", 4), "θ̇ ω ");
+        assert_eq!(window("abcdefgh", 2, 3), "cde");
+        assert_eq!(window("ab", 5, 3), "");
     }
 }

@@ -226,24 +226,7 @@ impl IndexForm {
                     }
                 }
                 total += prod;
-                // Next assignment of this term's dummies (odometer over 1..=3).
-                let mut k = nf + t.dummies;
-                loop {
-                    if k == nf {
-                        break;
-                    }
-                    k -= 1;
-                    if slots[k] < DIM {
-                        slots[k] += 1;
-                        break;
-                    }
-                    slots[k] = 1;
-                    if k == nf {
-                        k = usize::MAX;
-                        break;
-                    }
-                }
-                if k == usize::MAX || t.dummies == 0 {
+                if !tensor::next_assignment(&mut slots[nf..nf + t.dummies]) {
                     break;
                 }
             }

@@ -19,23 +19,27 @@ pub fn eps(i: usize, j: usize, k: usize) -> f64 {
     ((b - a) * (c - a) * (c - b)) as f64 / 2.0
 }
 
+/// Advances `idx` (values in 1..=3) to the next assignment in lexicographic order; returns
+/// false, with every index back at 1, after the last one.
+pub fn next_assignment(idx: &mut [usize]) -> bool {
+    for pos in (0..idx.len()).rev() {
+        if idx[pos] < DIM {
+            idx[pos] += 1;
+            return true;
+        }
+        idx[pos] = 1;
+    }
+    false
+}
+
 /// Calls `f` with every assignment of `n` indices, each in 1..=3, in lexicographic order
 /// (the first index varies slowest).
 pub fn for_each_assignment(n: usize, mut f: impl FnMut(&[usize])) {
     let mut idx = vec![1usize; n];
     loop {
         f(&idx);
-        let mut pos = n;
-        loop {
-            if pos == 0 {
-                return;
-            }
-            pos -= 1;
-            if idx[pos] < DIM {
-                idx[pos] += 1;
-                break;
-            }
-            idx[pos] = 1;
+        if !next_assignment(&mut idx) {
+            return;
         }
     }
 }

@@ -4,7 +4,7 @@
 use super::{App, WIDE};
 use crate::answer::{Outcome, Verdict};
 use crate::course::Exercise;
-use crate::text::{fit, wrap};
+use crate::text::{fit, window, wrap};
 use crate::tui::app::{Focus, Study};
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Position, Rect};
@@ -73,19 +73,7 @@ fn verdict_lines(v: &Verdict, width: usize) -> Vec<Line<'static>> {
         let answer = e.display.lines().next().unwrap_or_default();
         let col = e.column.saturating_sub(1);
         let start = col.saturating_sub(width / 2).min(answer.width().saturating_sub(width.min(answer.width())));
-        let window: String = {
-            let mut w = String::new();
-            let mut c = 0;
-            for ch in answer.chars() {
-                let cw = unicode_width::UnicodeWidthChar::width(ch).unwrap_or(0);
-                if c >= start && w.width() + cw <= width {
-                    w.push(ch);
-                }
-                c += cw;
-            }
-            w
-        };
-        lines.push(Line::from(window));
+        lines.push(Line::from(window(answer, start, width)));
         let carets = e.width.min(width.saturating_sub(col - start).max(1));
         lines.push(Line::from(Span::styled(
             format!("{}{}", " ".repeat(col - start), "^".repeat(carets)),
@@ -167,15 +155,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     let text = s.input.text();
     let cursor = s.input.cursor_column();
     let skip_cols = cursor.saturating_sub(field_width.saturating_sub(1));
-    let mut shown = String::new();
-    let mut col = 0;
-    for c in text.chars() {
-        let w = unicode_width::UnicodeWidthChar::width(c).unwrap_or(0);
-        if col >= skip_cols && shown.width() + w <= field_width {
-            shown.push(c);
-        }
-        col += w;
-    }
+    let shown = window(&text, skip_cols, field_width);
     let focused = s.focus == Focus::Answer;
     let placeholder = text.is_empty() && !focused;
     let content = if placeholder {

@@ -172,3 +172,57 @@ fn too_small_terminal_only_quits() {
     a.viewport = (80, 24);
     assert_eq!(a.context(), Context::Lists);
 }
+
+#[test]
+fn progress_survives_a_restart() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("progress.json");
+    let mut a = lagrange::tui::build_app(lagrange::course::bundled(), Some(&path));
+    a.viewport = (80, 24);
+    open(&mut a, "9.2-legendre-power");
+    press(&mut a, &[K::Code(KeyCode::F(2)), K::Text("abs(p)"), K::Code(KeyCode::Enter)]);
+    lagrange::progress::save(&path, &a.progress).unwrap();
+
+    let mut b = lagrange::tui::build_app(lagrange::course::bundled(), Some(&path));
+    b.viewport = (80, 24);
+    assert!(b.status.is_none());
+    press(&mut b, &[K::Code(KeyCode::Down), K::Code(KeyCode::Down), K::Code(KeyCode::Enter)]);
+    assert!(screen_text(&b).contains("✗ 9.2-legendre-power"), "{}", screen_text(&b));
+    let mut b = lagrange::tui::build_app(lagrange::course::bundled(), Some(&path));
+    b.viewport = (80, 24);
+    open(&mut b, "9.2-legendre-power");
+    assert_eq!(b.study.as_ref().unwrap().hints_shown, 1, "the hint seen before is shown again");
+    press(&mut b, &[K::Code(KeyCode::Up)]);
+    assert_eq!(b.study.as_ref().unwrap().input.text(), "abs(p)", "history comes from the saved attempts");
+
+    // A corrupt file is moved aside and the app says so.
+    std::fs::write(&path, "garbage").unwrap();
+    let c = lagrange::tui::build_app(lagrange::course::bundled(), Some(&path));
+    assert!(c.status.as_deref().unwrap().contains("moved to"));
+    assert!(c.progress.exercises.is_empty());
+}
+
+#[test]
+fn broken_exercise_files_are_announced_not_fatal() {
+    let loaded = lagrange::course::load::load_sources(&[
+        ("good.json".into(), lagrange::course::BUNDLED[0].1.to_string()),
+        ("bad.json".into(), "{".into()),
+    ]);
+    assert_eq!(loaded.problems.len(), 1);
+    let mut a = lagrange::tui::build_app(loaded, None);
+    a.viewport = (80, 24);
+    // With no progress path the warning about saving wins; the problems are counted in App::new.
+    assert!(a.status.is_some());
+    let a2 = lagrange::tui::app::App::new(
+        lagrange::course::load::load_sources(&[("bad.json".into(), "{".into())]).course,
+        vec![lagrange::course::Problem { file: "bad.json".into(), exercise: None, message: "x".into() }],
+        Default::default(),
+    );
+    assert!(a2.status.as_deref().unwrap().contains("1 problem(s)"));
+    assert!(screen_text(&a).contains("Chapter") || screen_text(&a).contains("chapters"));
+    let empty = lagrange::tui::app::App::new(Default::default(), vec![], Default::default());
+    let mut empty = empty;
+    empty.viewport = (80, 24);
+    assert!(screen_text(&empty).contains("No exercises could be loaded"));
+    press(&mut empty, &[K::Code(KeyCode::Enter), K::Code(KeyCode::Down)]);
+}

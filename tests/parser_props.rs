@@ -115,3 +115,44 @@ fn hundred_thousand_parentheses_are_refused_quickly() {
     let s = format!("{}delta(i,j){}", "(".repeat(2000), ")".repeat(2000));
     assert!(parse_index(&s).is_err());
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    /// Exercise files, submissions and progress files are untrusted too.
+    #[test]
+    fn file_parsers_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..400), text in any::<String>()) {
+        let course = lagrange::course::bundled().course;
+        let _ = lagrange::course::load::load_sources(&[("f.json".into(), text.clone())]);
+        let _ = lagrange::cli::grade_bytes(&course, "s.json", &bytes);
+        let _ = lagrange::cli::grade_bytes(&course, "s.json", text.as_bytes());
+        let quoted = serde_json::to_string(&text).unwrap();
+        let wrapped = format!(r#"{{"student": "x", "answers": {{"2.10-eps-delta": {quoted}, "9.2-legendre-power": {quoted}}}}}"#);
+        let r = lagrange::cli::grade_bytes(&course, "s.json", wrapped.as_bytes());
+        prop_assert!(r.problems.is_empty());
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("progress.json");
+        std::fs::write(&path, &bytes).unwrap();
+        let _ = lagrange::progress::load(&path);
+    }
+
+    /// Structurally valid chapter files with random field values load or report problems.
+    #[test]
+    fn random_exercise_fields_are_reported_not_fatal(lo in -1e3f64..1e3, hi in -1e3f64..1e3, def in -1e3f64..1e3,
+                                                       kind in 0usize..4, model in 0usize..6) {
+        let kinds = [r#"{"kind": "formula"}"#, r#"{"kind": "set", "length": 2}"#, r#"{"kind": "index", "free": ["k","m"]}"#, r#"{"kind": "choice", "options": []}"#];
+        let models = ["legendre.power", "modes.double_pendulum_omega2", "levi_civita.contract_two", "rigid_body.unstable_axis", "nope", "legendre.abs"];
+        let json = format!(
+            r#"{{"chapter": "9", "title": "t", "exercises": [{{"id": "9.1-x", "title": "t", "prompt": "p",
+               "answer": {}, "model": "{}",
+               "params": [{{"name": "beta", "default": {def}, "range": [{lo}, {hi}]}}],
+               "variables": [{{"name": "p", "range": [{lo}, {hi}]}}, {{"name": "g", "range": [1, 2]}}, {{"name": "l", "range": [1, 2]}}, {{"name": "m", "range": [1, 2]}}],
+               "hints": ["h"], "solution": "s"}}]}}"#,
+            kinds[kind], models[model]);
+        let l = lagrange::course::load::load_sources(&[("f.json".into(), json)]);
+        prop_assert!(l.course.exercises().count() + l.problems.len() >= 1);
+        for ex in l.course.exercises() {
+            let _ = lagrange::answer::check(ex, &ex.default_params(), "p");
+        }
+    }
+}

@@ -292,24 +292,26 @@ fn check_one(course: &Course, id: &str, answer: &str, overrides: &[String], json
 
 /// One graded (or ungradable) entry of a submission.
 #[derive(Serialize)]
-struct Entry {
-    id: String,
+pub struct Entry {
+    pub id: String,
     #[serde(flatten)]
-    verdict: Option<Verdict>,
+    pub verdict: Option<Verdict>,
     /// Why the entry could not be graded.
-    problem: Option<String>,
+    pub problem: Option<String>,
 }
 
+/// The result of grading one submission file.
 #[derive(Serialize)]
-struct GradeReport {
-    file: String,
-    student: Option<String>,
-    entries: Vec<Entry>,
+pub struct GradeReport {
+    pub file: String,
+    pub student: Option<String>,
+    pub entries: Vec<Entry>,
     /// Exercises of the course the submission did not answer.
-    unanswered: Vec<String>,
-    score: f64,
-    max_score: f64,
-    problems: Vec<String>,
+    pub unanswered: Vec<String>,
+    pub score: f64,
+    pub max_score: f64,
+    /// Problems with the file as a whole (not JSON, no student, no answers).
+    pub problems: Vec<String>,
 }
 
 fn grade(course: &Course, file: &Path, json: bool, out: Out, err: Out) -> i32 {
@@ -329,7 +331,8 @@ fn grade(course: &Course, file: &Path, json: bool, out: Out, err: Out) -> i32 {
     if report.problems.is_empty() && report.entries.iter().all(|e| e.problem.is_none()) { OK } else { FAILED }
 }
 
-fn grade_bytes(course: &Course, file: &str, bytes: &[u8]) -> GradeReport {
+/// Grades the bytes of one submission file; never fails, problems go into the report.
+pub fn grade_bytes(course: &Course, file: &str, bytes: &[u8]) -> GradeReport {
     let mut report = GradeReport {
         file: file.to_string(),
         student: None,

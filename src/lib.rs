@@ -3,6 +3,8 @@ pub mod answer;
 pub mod cli;
 pub mod course;
 pub mod physics;
+pub mod plot;
+pub mod plots;
 pub mod progress;
 pub mod rng;
 pub mod text;

@@ -84,6 +84,26 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Draw a plot in plain characters: phase portraits, orbits, modes, transforms.
+    #[command(
+        after_help = "Examples:\n  lagrange plot                                  list the plots and their parameters\n  lagrange plot pendulum\n  lagrange plot pendulum --param theta0=3 --param p0=0 --width 120 --height 40\n  lagrange plot rigid-body --unicode\n\n--width and --height bound the whole output, title and legend included."
+    )]
+    Plot {
+        /// Which plot; omit to list them.
+        name: Option<String>,
+        /// Set a parameter, e.g. --param g=9.81 (repeatable).
+        #[arg(long = "param", value_name = "NAME=VALUE")]
+        params: Vec<String>,
+        /// Columns of output (at least 40).
+        #[arg(long, default_value_t = 80)]
+        width: usize,
+        /// Lines of output (at least 12).
+        #[arg(long, default_value_t = 24)]
+        height: usize,
+        /// Braille dots and box-drawing characters instead of plain ASCII.
+        #[arg(long)]
+        unicode: bool,
+    },
     /// Check exercise files and report every problem with file and exercise id.
     #[command(
         after_help = "Examples:\n  lagrange validate              the bundled exercises\n  lagrange validate exercises/   a folder of chapter files\n  lagrange validate --models     list the reference models an exercise can name\n\nExit status: 0 no problems, 1 problems found, 2 the folder could not be read."

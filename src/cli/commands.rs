@@ -19,6 +19,9 @@ type Out<'a> = &'a mut dyn Write;
 /// Runs a parsed command line.
 pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
     let code = match &cli.command {
+        Some(Command::Plot { name, params, width, height, unicode }) => {
+            return plot(name.as_deref(), params, *width, *height, *unicode, out, err);
+        }
         Some(Command::Validate { dir, json, models }) => {
             if *models {
                 return list_models(out);
@@ -52,7 +55,7 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
         Command::Show { id, json } => show(&loaded.course, &id, json, out, err),
         Command::Check { id, answer, json, params } => check_one(&loaded.course, &id, &answer, &params, json, out, err),
         Command::Grade { file, json } => grade(&loaded.course, &file, json, out, err),
-        Command::Validate { .. } => unreachable!("handled above"),
+        Command::Validate { .. } | Command::Plot { .. } => unreachable!("handled above"),
     }
 }
 
@@ -475,6 +478,41 @@ fn validate(dir: Option<&Path>, json: bool, out: Out, err: Out) -> i32 {
         }
     }
     if loaded.problems.is_empty() { OK } else { FAILED }
+}
+
+fn plot(name: Option<&str>, params: &[String], width: usize, height: usize, unicode: bool, out: Out, err: Out) -> i32 {
+    let Some(name) = name else {
+        let _ = writeln!(out, "Plots (lagrange plot NAME [--param k=v] [--width W --height H] [--unicode]):");
+        for p in crate::plots::PLOTS {
+            let _ = writeln!(out, "\n  {:<16} {}", p.name, p.about);
+            for (n, v, what) in p.params {
+                let _ = writeln!(out, "      {n:<8} = {:<8} {what}", crate::answer::expr::format_number(*v));
+            }
+        }
+        return OK;
+    };
+    let Some(spec) = crate::plots::find(name) else {
+        let names: Vec<&str> = crate::plots::PLOTS.iter().map(|p| p.name).collect();
+        let _ = writeln!(err, "lagrange: no plot '{name}'; the plots are {}", names.join(", "));
+        return USAGE;
+    };
+    if width < 40 || height < 12 || width > 1000 || height > 500 {
+        let _ = writeln!(err, "lagrange: --width must be 40..1000 and --height 12..500 (got {width}×{height})");
+        return USAGE;
+    }
+    match spec.build_with(params) {
+        Ok(p) => {
+            let mode = if unicode { crate::plot::Mode::Unicode } else { crate::plot::Mode::Ascii };
+            for line in crate::plot::render(&p, width, height, mode).lines {
+                let _ = writeln!(out, "{line}");
+            }
+            OK
+        }
+        Err(e) => {
+            let _ = writeln!(err, "lagrange: plot {name}: {e}");
+            USAGE
+        }
+    }
 }
 
 fn list_models(out: Out) -> i32 {

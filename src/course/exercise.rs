@@ -151,6 +151,19 @@ impl Exercise {
             .collect()
     }
 
+    /// The plot that explains this exercise, built with the given parameter values.
+    pub fn build_plot(&self, params: &[f64]) -> Option<Result<crate::plot::Plot, String>> {
+        let link = self.spec.plot.as_ref()?;
+        let spec = crate::plots::find(&link.name)?;
+        let mut overrides: Vec<String> = link.params.iter().map(|(k, v)| format!("{k}={v}")).collect();
+        for name in &link.from_params {
+            if let Some(i) = self.spec.params.iter().position(|p| &p.name == name) {
+                overrides.push(format!("{name}={}", params[i]));
+            }
+        }
+        Some(spec.build_with(&overrides))
+    }
+
     pub fn free_indices(&self) -> Vec<char> {
         match &self.spec.answer {
             AnswerSpec::Index { free } => free.iter().filter_map(|s| s.chars().next()).collect(),

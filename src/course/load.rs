@@ -177,6 +177,24 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
     {
         errs.push(format!("tolerance rel {} abs {} must be finite, non-negative, rel < 1", t.rel, t.abs));
     }
+    if let Some(link) = &spec.plot {
+        match crate::plots::find(&link.name) {
+            None => errs.push(format!("unknown plot '{}' (see lagrange plot)", link.name)),
+            Some(plot) => {
+                let known = |n: &str| plot.params.iter().any(|(p, _, _)| *p == n);
+                for n in link.params.keys().chain(&link.from_params) {
+                    if !known(n) {
+                        errs.push(format!("plot {} has no parameter '{n}'", link.name));
+                    }
+                }
+                for n in &link.from_params {
+                    if !spec.params.iter().any(|p| &p.name == n) {
+                        errs.push(format!("plot from_params names '{n}', which is not a parameter of the exercise"));
+                    }
+                }
+            }
+        }
+    }
     let samples = spec.samples.unwrap_or(12);
     if samples == 0 || samples > MAX_SAMPLES {
         errs.push(format!("samples must be between 1 and {MAX_SAMPLES}"));

@@ -45,6 +45,24 @@ pub struct ExerciseSpec {
     pub format: Option<String>,
     pub hints: Vec<String>,
     pub solution: String,
+    /// The plot that explains the exercise, shown with `p` in the TUI.
+    #[serde(default)]
+    pub plot: Option<PlotLink>,
+}
+
+/// Which plot an exercise shows, with which parameters.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlotLink {
+    /// A name from `lagrange plot`.
+    pub name: String,
+    /// Plot parameters set to fixed values.
+    #[serde(default)]
+    pub params: std::collections::BTreeMap<String, f64>,
+    /// Exercise parameters passed to the plot parameter of the same name (so a student's
+    /// own numbers show up in the plot).
+    #[serde(default)]
+    pub from_params: Vec<String>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]

@@ -5,9 +5,11 @@
 //! routines themselves (the core does not grade against the formula it is checking).
 
 pub mod legendre;
+pub mod ode;
 pub mod oscillations;
 pub mod rigid_body;
 pub mod rotation;
+pub mod systems;
 pub mod tensor;
 
 /// Errors the core reports for parameters outside a routine's domain.

@@ -7,6 +7,7 @@ use crate::answer::{Outcome, Verdict, check};
 use crate::course::{Course, Exercise, Problem};
 use crate::progress::{Progress, Status};
 use std::cell::Cell;
+use std::rc::Rc;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Context {
@@ -36,6 +37,7 @@ pub enum Action {
     PageDown,
     Hint,
     Solution,
+    TogglePlot,
     NextExercise,
     PrevExercise,
     FocusAnswer,
@@ -90,6 +92,10 @@ pub struct Study {
     pub verdict: Option<Verdict>,
     pub hints_shown: usize,
     pub solution_shown: bool,
+    /// Whether the plot pane replaces the text pane.
+    pub plot_open: bool,
+    /// The exercise's plot, built the first time it is opened.
+    pub plot: Option<Rc<Result<crate::plot::Plot, String>>>,
 }
 
 pub struct App {
@@ -177,6 +183,8 @@ impl App {
             verdict: None,
             hints_shown: saved.hints_used.min(ex.spec.hints.len()),
             solution_shown: saved.solution_seen,
+            plot_open: false,
+            plot: None,
         });
         self.exercise_cursor = exercise;
         self.screen = Screen::Exercise;
@@ -276,12 +284,39 @@ impl App {
                     });
                 }
             }
+            Action::TogglePlot => self.toggle_plot(),
             Action::Hint => return self.reveal_hint(),
             Action::Solution => return self.reveal_solution(),
             Action::Submit => return self.submit(),
             _ => {}
         }
         Vec::new()
+    }
+
+    fn toggle_plot(&mut self) {
+        let Some(ex) = self.current_exercise() else { return };
+        let Some(s) = self.study.as_ref() else { return };
+        if s.plot_open {
+            if let Some(s) = self.study.as_mut() {
+                s.plot_open = false;
+            }
+            return;
+        }
+        let built = match &s.plot {
+            Some(p) => Some(p.clone()),
+            None => ex.build_plot(&s.params).map(Rc::new),
+        };
+        let Some(built) = built else {
+            self.status = Some("This exercise has no plot.".into());
+            return;
+        };
+        if let Err(e) = built.as_ref() {
+            self.status = Some(format!("The plot could not be drawn: {e}"));
+        }
+        if let Some(s) = self.study.as_mut() {
+            s.plot_open = built.is_ok();
+            s.plot = Some(built);
+        }
     }
 
     fn reveal_hint(&mut self) -> Vec<Effect> {

@@ -125,12 +125,26 @@ pub static BINDINGS: &[Binding] = &[
     },
     Binding {
         contexts: &[Text],
+        keys: &[Char('p')],
+        action: Action::TogglePlot,
+        label: "p",
+        help: "show or hide the plot",
+    },
+    Binding {
+        contexts: &[Answer],
+        keys: &[Code(KeyCode::F(4))],
+        action: Action::TogglePlot,
+        label: "F4",
+        help: "show or hide the plot",
+    },
+    Binding {
+        contexts: &[Text],
         keys: &[Char('n')],
         action: Action::NextExercise,
-        label: "n p",
+        label: "n N",
         help: "next / previous exercise",
     },
-    Binding { contexts: &[Text], keys: &[Char('p')], action: Action::PrevExercise, label: "", help: "" },
+    Binding { contexts: &[Text], keys: &[Char('N')], action: Action::PrevExercise, label: "", help: "" },
     Binding {
         contexts: &[Text],
         keys: &[Code(KeyCode::Tab), Code(KeyCode::Enter), Char('i'), Char('a')],

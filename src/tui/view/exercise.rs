@@ -55,7 +55,12 @@ fn text_lines(ex: &Exercise, s: &Study, attempts: usize, width: usize) -> Vec<Li
         } else {
             format!("{k}: the worked solution, after a first attempt")
         };
-        push_wrapped(&mut out, &format!("{hint} · {sol}"), dim);
+        let plot = match (&ex.spec.plot, s.focus) {
+            (Some(_), Focus::Answer) => " · F4: the plot",
+            (Some(_), Focus::Text) => " · p: the plot",
+            (None, _) => "",
+        };
+        push_wrapped(&mut out, &format!("{hint} · {sol}{plot}"), dim);
     }
     out
 }
@@ -143,7 +148,18 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     } else if scroll > 0 {
         block = block.title_bottom(Line::from(" ↑ more ").right_aligned());
     }
-    frame.render_widget(Paragraph::new(lines).block(block).scroll((scroll, 0)), text_area);
+    if let (true, Some(Ok(plot))) = (s.plot_open, s.plot.as_deref()) {
+        let key = if s.focus == Focus::Answer { "F4" } else { "p" };
+        let block =
+            Block::bordered().title(format!(" Plot · {key} closes ")).border_style(focus_style(s.focus == Focus::Text));
+        let inner = block.inner(text_area);
+        let rendered =
+            crate::plot::render(plot, inner.width as usize, inner.height as usize, crate::plot::Mode::Unicode);
+        let plot_lines: Vec<Line> = rendered.lines.into_iter().map(Line::from).collect();
+        frame.render_widget(Paragraph::new(plot_lines).block(block), text_area);
+    } else {
+        frame.render_widget(Paragraph::new(lines).block(block).scroll((scroll, 0)), text_area);
+    }
 
     if verdict_height > 0 {
         let block = Block::bordered().title(" Verdict ").padding(Padding::horizontal(1));

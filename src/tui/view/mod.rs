@@ -53,7 +53,7 @@ fn key_hints(app: &App) -> &'static str {
         Context::TooSmall => "q quit",
         Context::Lists if app.screen == Screen::Chapters => "↑↓ move · Enter open · ? help · q quit",
         Context::Lists => "↑↓ move · Enter open · Esc back · ? help · q quit",
-        Context::Text => "h hint · s solution · Tab answer · n/p next/prev · Esc back · ? help",
+        Context::Text => "h hint · s solution · p plot · Tab answer · n/N next/prev · Esc back · ? help",
         Context::Answer => "Enter check · ↑↓ history · F2 hint · F3 solution · Tab/Esc keys · ? help",
     }
 }

@@ -1,0 +1,470 @@
+//! The plots themselves, one builder each.
+
+use super::{Params, PlotSpec, get, positive};
+use crate::physics::ode::{self, Tolerances};
+use crate::plot::{Layer, Panel, Plot, Style};
+use std::f64::consts::PI;
+
+pub static PLOTS: &[PlotSpec] = &[
+    PlotSpec {
+        name: "pendulum",
+        about: "phase portrait on the cylinder: librations, rotations, the separatrix, centre and saddles",
+        params: &[
+            ("g", 9.81, "gravitational acceleration"),
+            ("l", 1.0, "length"),
+            ("theta0", 1.0, "trajectory start angle (rad)"),
+            ("p0", 0.0, "trajectory start momentum (per m l², i.e. θ̇)"),
+            ("t", 2.0, "trajectory duration"),
+        ],
+        build: pendulum,
+    },
+    PlotSpec {
+        name: "oscillator",
+        about: "harmonic-oscillator orbits: ellipses in (q, p), circles in (ω q, p)",
+        params: &[("omega", 2.0, "angular frequency")],
+        build: oscillator,
+    },
+    PlotSpec {
+        name: "damped",
+        about: "under-, critically and over-damped trajectories in phase space",
+        params: &[("omega", 1.0, "undamped angular frequency"), ("q0", 1.0, "start position"), ("t", 12.0, "duration")],
+        build: damped,
+    },
+    PlotSpec {
+        name: "kapitza",
+        about: "the inverted pendulum on a vibrating pivot: stable when a²ω² > 2 g l",
+        params: &[
+            ("g", 9.81, "gravitational acceleration"),
+            ("l", 0.2, "length"),
+            ("a", 0.02, "drive amplitude"),
+            ("omega", 200.0, "drive angular frequency"),
+            ("phi0", 0.1, "start angle from the upward vertical"),
+            ("t", 2.0, "duration"),
+        ],
+        build: kapitza,
+    },
+    PlotSpec {
+        name: "kepler",
+        about: "effective potential with the energy and turning points, and the orbit in the plane",
+        params: &[
+            ("k", 1.0, "force constant"),
+            ("mu", 1.0, "reduced mass"),
+            ("E", -0.3, "energy"),
+            ("J", 0.9, "angular momentum"),
+        ],
+        build: kepler,
+    },
+    PlotSpec {
+        name: "double-pendulum",
+        about: "the two normal modes as sketches, and a chaotic trajectory at high energy",
+        params: &[
+            ("g", 9.81, "gravitational acceleration"),
+            ("l", 1.0, "rod length"),
+            ("theta0", 2.0, "start angles (rad)"),
+            ("t", 20.0, "duration"),
+        ],
+        build: double_pendulum,
+    },
+    PlotSpec {
+        name: "chain",
+        about: "dispersion ω(q) of a ring of springs with the discrete modes marked",
+        params: &[("n", 8.0, "number of masses"), ("k", 1.0, "spring constant"), ("m", 1.0, "mass")],
+        build: chain,
+    },
+    PlotSpec {
+        name: "legendre",
+        about: "f(v) = |v|^β/β with the tangent of slope p and its intercept, and Lf beside it",
+        params: &[("beta", 3.0, "exponent β > 1"), ("p", 1.5, "slope")],
+        build: legendre,
+    },
+    PlotSpec {
+        name: "rigid-body",
+        about: "ω1, ω2, ω3 for a spin near each principal axis (the middle one flips), and the polhodes",
+        params: &[
+            ("I1", 1.0, "smallest moment"),
+            ("I2", 2.0, "middle moment"),
+            ("I3", 3.0, "largest moment"),
+            ("omega0", 1.0, "spin rate"),
+            ("eps", 0.02, "initial wobble"),
+            ("t", 40.0, "duration"),
+        ],
+        build: rigid_body,
+    },
+];
+
+fn short(x: f64) -> String {
+    crate::answer::feedback::short(x)
+}
+
+/// Integrates with tight tolerances and a step cap, for smooth curves.
+fn solve<const N: usize>(
+    f: impl Fn(f64, &[f64; N]) -> [f64; N],
+    y0: [f64; N],
+    t: f64,
+    max_step: f64,
+) -> Result<crate::physics::ode::Trajectory<N>, String> {
+    let tol = Tolerances { rtol: 1e-10, atol: 1e-12, max_step, max_steps: 2_000_000 };
+    ode::dopri5(f, 0.0, y0, t, tol).map_err(|e| e.to_string())
+}
+
+fn oscillator(p: &Params) -> Result<Plot, String> {
+    let w = positive(p, "omega")?;
+    let period = 2.0 * PI / w;
+    let amps = [0.4, 0.8, 1.2];
+    let mut left = Panel::new("(q, p)", (-1.5, 1.5), (-1.5 * w, 1.5 * w), "q", "p");
+    let mut right = Panel::new("scaled (ω q, p)", (-1.5 * w, 1.5 * w), (-1.5 * w, 1.5 * w), "ω q", "p");
+    right.equal_aspect = true;
+    for a in amps {
+        let n = 400;
+        let traj = ode::yoshida4(|q: &[f64; 1]| [-w * w * q[0]], [a], [0.0], period / n as f64, n);
+        left =
+            left.with(Layer::Curve { points: traj.iter().map(|(q, pp)| (q[0], pp[0])).collect(), style: Style::Line });
+        right = right
+            .with(Layer::Curve { points: traj.iter().map(|(q, pp)| (w * q[0], pp[0])).collect(), style: Style::Line });
+    }
+    let marks = Layer::Marks { points: vec![(0.0, 0.0, 'o')] };
+    left = left.with(marks);
+    right = right.with(Layer::Marks { points: vec![(0.0, 0.0, 'o')] });
+    Ok(Plot {
+        title: format!("Harmonic oscillator, ω = {}: one period per orbit (Yoshida-4)", short(w)),
+        rows: vec![vec![left, right]],
+        legend: vec![("o".into(), "equilibrium".into()), ("z = ω q + i p rotates at rate ω".into(), String::new())],
+    })
+}
+
+fn damped(p: &Params) -> Result<Plot, String> {
+    let w = positive(p, "omega")?;
+    let (q0, t) = (get(p, "q0"), positive(p, "t")?.min(1000.0));
+    let cases = [
+        (0.4 * w, '1', "under-damped γ = 0.4ω"),
+        (2.0 * w, '2', "critical γ = 2ω"),
+        (4.0 * w, '3', "over-damped γ = 4ω"),
+    ];
+    let span = q0.abs().max(1e-9) * 1.2;
+    let mut panel = Panel::new("", (-span, span), (-span * w, span * w), "q", "q̇");
+    let mut legend = Vec::new();
+    for (gamma, glyph, what) in cases {
+        let sol = solve(crate::physics::systems::damped_oscillator(w * w, gamma), [q0, 0.0], t, t / 800.0)?;
+        panel = panel
+            .with(Layer::Curve { points: sol.y.iter().map(|y| (y[0], y[1])).collect(), style: Style::Glyph(glyph) });
+        legend.push((glyph.to_string(), what.to_string()));
+    }
+    panel = panel.with(Layer::Marks { points: vec![(q0, 0.0, '@'), (0.0, 0.0, 'o')] });
+    legend.push(("@".into(), "start".into()));
+    legend.push(("o".into(), "rest".into()));
+    Ok(Plot {
+        title: format!("Damped oscillator, ω = {}: λ = −γ/2 ± √(γ²/4 − ω²)", short(w)),
+        rows: vec![vec![panel]],
+        legend,
+    })
+}
+
+/// Runs the driven pendulum and says whether it stayed near the top (|φ| < 1 rad).
+pub fn kapitza_run(g: f64, l: f64, a: f64, omega: f64, phi0: f64, t: f64) -> Result<(Vec<(f64, f64)>, bool), String> {
+    let drive_period = 2.0 * PI / omega;
+    let sol = solve(crate::physics::systems::kapitza(g, l, a, omega), [phi0, 0.0], t, drive_period / 20.0)?;
+    let points: Vec<(f64, f64)> = sol.t.iter().zip(&sol.y).map(|(t, y)| (*t, y[0])).collect();
+    let stable = points.iter().all(|(_, phi)| phi.abs() < 1.0);
+    Ok((points, stable))
+}
+
+fn kapitza(p: &Params) -> Result<Plot, String> {
+    let (g, l, a, w) = (positive(p, "g")?, positive(p, "l")?, positive(p, "a")?, positive(p, "omega")?);
+    let (phi0, t) = (get(p, "phi0"), positive(p, "t")?.min(100.0));
+    let (points, stable) = kapitza_run(g, l, a, w, phi0, t)?;
+    let (lhs, rhs) = (a * a * w * w, 2.0 * g * l);
+    let verdict = if stable { "stays up" } else { "falls" };
+    let ymax = points.iter().map(|(_, y)| y.abs()).fold(phi0.abs(), f64::max).clamp(0.2, PI) * 1.1;
+    let panel = Panel::new("", (0.0, t), (-ymax, ymax), "t (s)", "φ (rad) from the top")
+        .with(Layer::Curve { points, style: Style::Line });
+    Ok(Plot {
+        title: format!(
+            "Kapitza pendulum: {verdict}; a²ω² = {} {} 2gl = {}",
+            short(lhs),
+            if lhs > rhs { ">" } else { "<" },
+            short(rhs)
+        ),
+        rows: vec![vec![panel]],
+        legend: vec![(
+            "criterion".into(),
+            "(a/l)² > 2 (ω_g/ω)², ω_g² = g/l, predicts a stable inverted position".into(),
+        )],
+    })
+}
+
+fn kepler(p: &Params) -> Result<Plot, String> {
+    let (k, mu, e, j) = (positive(p, "k")?, positive(p, "mu")?, get(p, "E"), positive(p, "J")?);
+    if e.is_nan() || e >= 0.0 {
+        return Err(format!("E = {e} must be negative for a bound orbit"));
+    }
+    let ueff = |r: f64| j * j / (2.0 * mu * r * r) - k / r;
+    // Turning points: E r² + k r − J²/2μ = 0.
+    let disc = k * k + 2.0 * e * j * j / mu;
+    if disc < 0.0 {
+        return Err(format!(
+            "E = {e} is below the minimum of the effective potential, {}",
+            short(-mu * k * k / (2.0 * j * j))
+        ));
+    }
+    let (r_minus, r_plus) = ((-k + disc.sqrt()) / (2.0 * e), (-k - disc.sqrt()) / (2.0 * e));
+    let rmax = r_plus * 1.4;
+    let rs: Vec<f64> = (1..=400).map(|i| rmax * i as f64 / 400.0).collect();
+    let umin = -mu * k * k / (2.0 * j * j);
+    let curve: Vec<(f64, f64)> = rs.iter().map(|r| (*r, ueff(*r))).collect();
+    let left = Panel::new("effective potential", (0.0, rmax), (umin * 1.3, -umin * 1.5), "r", "U_eff")
+        .with(Layer::Curve { points: curve, style: Style::Line })
+        .with(Layer::Curve { points: vec![(0.0, e), (rmax, e)], style: Style::Glyph('=') })
+        .with(Layer::Marks { points: vec![(r_minus, e, '<'), (r_plus, e, '>')] });
+    // The orbit, from perihelion, integrated over one period T = 2π √(μ a³/k).
+    let a = -k / (2.0 * e);
+    let period = 2.0 * PI * (mu * a * a * a / k).sqrt();
+    let v = j / (mu * r_minus);
+    let sol = solve(crate::physics::systems::kepler(k, mu), [r_minus, 0.0, 0.0, v], period, period / 400.0)?;
+    let orbit: Vec<(f64, f64)> = sol.y.iter().map(|s| (s[0], s[1])).collect();
+    let ecc = (1.0 + 2.0 * e * j * j / (mu * k * k)).max(0.0).sqrt();
+    let mut right = Panel::new(
+        &format!("orbit, e = {}", short(ecc)),
+        (-r_plus * 1.2, r_minus * 1.5),
+        (-a * 1.1, a * 1.1),
+        "x",
+        "y",
+    )
+    .with(Layer::Curve { points: orbit, style: Style::Line })
+    .with(Layer::Marks { points: vec![(0.0, 0.0, '*'), (r_minus, 0.0, 'p'), (-r_plus, 0.0, 'a')] });
+    right.equal_aspect = true;
+    Ok(Plot {
+        title: format!("Kepler orbit: E = {}, J = {}, a = {}, T = {}", short(e), short(j), short(a), short(period)),
+        rows: vec![vec![left, right]],
+        legend: vec![
+            ("=".into(), "energy E".into()),
+            ("< >".into(), "turning points".into()),
+            ("*".into(), "centre of force".into()),
+            ("p a".into(), "perihelion, aphelion".into()),
+        ],
+    })
+}
+
+fn double_pendulum(p: &Params) -> Result<Plot, String> {
+    let (g, l, th0, t) = (positive(p, "g")?, positive(p, "l")?, get(p, "theta0"), positive(p, "t")?.min(200.0));
+    let modes = crate::physics::oscillations::double_pendulum(1.0, 1.0, l, l, g).map_err(|e| e.to_string())?;
+    let mut sketch = Panel::new("normal modes", (-2.6 * l, 2.6 * l), (-2.2 * l, 0.3 * l), "", "");
+    sketch.equal_aspect = true;
+    let mut marks = Vec::new();
+    for (i, (shape, x0)) in modes.shapes.iter().zip([-1.3 * l, 1.3 * l]).enumerate() {
+        let scale = 0.45 / shape.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        let (t1, t2) = (shape[0] * scale, shape[1] * scale);
+        let b1 = (x0 + l * t1.sin(), -l * t1.cos());
+        let b2 = (b1.0 + l * t2.sin(), b1.1 - l * t2.cos());
+        let glyph = if i == 0 { '1' } else { '2' };
+        sketch = sketch.with(Layer::Curve { points: vec![(x0, 0.0), b1, b2], style: Style::Glyph(glyph) });
+        marks.extend([(x0, 0.0, '+'), (b1.0, b1.1, 'O'), (b2.0, b2.1, 'O')]);
+    }
+    sketch = sketch.with(Layer::Marks { points: marks });
+    let f = crate::physics::systems::double_pendulum(1.0, 1.0, l, l, g);
+    let sol = solve(f, [th0, th0, 0.0, 0.0], t, 0.01)?;
+    let wrap = |x: f64| (x + PI).rem_euclid(2.0 * PI) - PI;
+    let section: Vec<(f64, f64)> = sol.y.iter().map(|s| (wrap(s[0]), wrap(s[1]))).collect();
+    let chaos = Panel::new(&format!("θ1, θ2 from {} rad", short(th0)), (-PI, PI), (-PI, PI), "θ1", "θ2")
+        .with(Layer::Scatter { points: section, glyph: '.' });
+    let w: Vec<String> = modes.omega_squared.iter().map(|x| short(x.sqrt())).collect();
+    Ok(Plot {
+        title: format!("Double pendulum (equal masses, l = {}): ω = {} and {} 1/s", short(l), w[0], w[1]),
+        rows: vec![vec![sketch, chaos]],
+        legend: vec![
+            ("1".into(), "slow mode (1, √2)".into()),
+            ("2".into(), "fast mode (1, −√2)".into()),
+            (".".into(), "high-energy trajectory (dopri5)".into()),
+        ],
+    })
+}
+
+fn chain(p: &Params) -> Result<Plot, String> {
+    let n = get(p, "n").round();
+    if !(2.0..=200.0).contains(&n) {
+        return Err(format!("n = {n} must be between 2 and 200"));
+    }
+    let n = n as usize;
+    let (k, m) = (positive(p, "k")?, positive(p, "m")?);
+    let (mm, kk) = crate::physics::oscillations::ring_matrices(n, m, k).map_err(|e| e.to_string())?;
+    let modes = crate::physics::oscillations::normal_modes(&mm, &kk).map_err(|e| e.to_string())?;
+    let top = 2.0 * (k / m).sqrt();
+    let curve: Vec<(f64, f64)> =
+        (0..=400).map(|i| -PI + 2.0 * PI * i as f64 / 400.0).map(|q| (q, top * (q / 2.0).sin().abs())).collect();
+    // Wave numbers 2πj/n in (−π, π], sorted by |q|, paired with the core's sorted frequencies.
+    let mut qs: Vec<f64> = (0..n).map(|j| (2.0 * PI * j as f64 / n as f64 + PI).rem_euclid(2.0 * PI) - PI).collect();
+    qs.sort_by(|a, b| a.abs().total_cmp(&b.abs()).then(a.total_cmp(b)));
+    let marks: Vec<(f64, f64, char)> = qs
+        .iter()
+        .zip(&modes.omega_squared)
+        .map(|(q, w2)| (if *q == -PI { PI } else { *q }, w2.max(0.0).sqrt(), 'o'))
+        .collect();
+    let panel = Panel::new("", (-PI, PI), (0.0, top * 1.15), "wave number q", "ω")
+        .with(Layer::Curve { points: curve, style: Style::Line })
+        .with(Layer::Marks { points: marks });
+    Ok(Plot {
+        title: format!("Ring of {n} masses: ω(q) = 2√(k/m) |sin(q/2)|"),
+        rows: vec![vec![panel]],
+        legend: vec![("o".into(), "normal modes from K a = ω² M a (one zero mode)".into())],
+    })
+}
+
+fn legendre(p: &Params) -> Result<Plot, String> {
+    use crate::physics::legendre as lg;
+    let (beta, slope) = (get(p, "beta"), get(p, "p"));
+    if !(beta > 1.0 && beta <= 10.0) {
+        return Err(format!("beta = {beta} must be in (1, 10]"));
+    }
+    let f = |v: f64| v.abs().powf(beta) / beta;
+    let lf = lg::power_over_exponent(beta, slope).map_err(|e| e.to_string())?;
+    let vs: Vec<f64> = (0..=800).map(|i| -2.5 + 5.0 * i as f64 / 800.0).collect();
+    let fs: Vec<f64> = vs.iter().map(|v| f(*v)).collect();
+    // The tangent touches where p v − f(v) is largest.
+    let touch = vs.iter().copied().max_by(|a, b| (slope * a - f(*a)).total_cmp(&(slope * b - f(*b)))).unwrap_or(0.0);
+    let ymax = f(2.5);
+    let left =
+        Panel::new(&format!("f(v) = |v|^{}/{}", short(beta), short(beta)), (-2.5, 2.5), (-ymax * 0.5, ymax), "v", "f")
+            .with(Layer::Curve { points: vs.iter().zip(&fs).map(|(v, y)| (*v, *y)).collect(), style: Style::Line })
+            .with(Layer::Curve {
+                points: vec![(-2.5, -2.5 * slope - lf), (2.5, 2.5 * slope - lf)],
+                style: Style::Glyph('~'),
+            })
+            .with(Layer::Marks { points: vec![(touch, f(touch), 'o'), (0.0, -lf, 'i')] });
+    // The transform by the linear-time discrete algorithm on the same samples.
+    let pmax = 2.5f64.powf(beta - 1.0) * 0.95;
+    let ps: Vec<f64> = (0..=400).map(|i| -pmax + 2.0 * pmax * i as f64 / 400.0).collect();
+    let dc = lg::discrete_conjugate(&vs, &fs, &ps).map_err(|e| e.to_string())?;
+    let lmax = dc.values.iter().copied().fold(0.0, f64::max);
+    let right = Panel::new("Lf(p) = sup (p v − f)", (-pmax, pmax), (-lmax * 0.1, lmax * 1.1), "p", "Lf")
+        .with(Layer::Curve { points: ps.iter().zip(&dc.values).map(|(a, b)| (*a, *b)).collect(), style: Style::Line })
+        .with(Layer::Marks { points: vec![(slope, lf, '@')] });
+    Ok(Plot {
+        title: format!("Legendre transform, β = {}, p = {}: Lf(p) = {}", short(beta), short(slope), short(lf)),
+        rows: vec![vec![left, right]],
+        legend: vec![
+            ("~".into(), format!("tangent of slope {}", short(slope))),
+            ("o".into(), "touching point".into()),
+            ("i".into(), "intercept −Lf(p)".into()),
+            ("@".into(), "(p, Lf(p))".into()),
+        ],
+    })
+}
+
+/// ω(t) for a spin near principal axis `axis` (0-based), by implicit midpoint.
+pub fn rigid_body_run(i: [f64; 3], axis: usize, w0: f64, eps: f64, t: f64) -> Result<Vec<[f64; 3]>, String> {
+    use crate::physics::rigid_body::{Moments, euler_rhs};
+    let m = Moments::distinct(i, 1e-9).map_err(|e| e.to_string())?;
+    let mut start = [eps * w0; 3];
+    start[axis] = w0;
+    let h = 0.01 / w0.abs().max(1e-9);
+    let n = ((t / h) as usize).clamp(1, 2_000_000);
+    ode::implicit_midpoint(|w: &[f64; 3]| euler_rhs(m, *w), start, h, n).map_err(|e| e.to_string())
+}
+
+fn rigid_body(p: &Params) -> Result<Plot, String> {
+    let i = [positive(p, "I1")?, positive(p, "I2")?, positive(p, "I3")?];
+    if !(i[0] < i[1] && i[1] < i[2]) {
+        return Err("give the moments in increasing order, I1 < I2 < I3".into());
+    }
+    let (w0, eps, t) = (positive(p, "omega0")?, get(p, "eps"), positive(p, "t")?.min(1000.0));
+    let mut panels = Vec::new();
+    for axis in 0..3 {
+        let traj = rigid_body_run(i, axis, w0, eps, t)?;
+        let h = t / (traj.len() - 1) as f64;
+        let every = (traj.len() / 600).max(1);
+        let mut panel = Panel::new(&format!("spin near axis {}", axis + 1), (0.0, t), (-1.2 * w0, 1.2 * w0), "t", "ω");
+        for (c, glyph) in ['1', '2', '3'].iter().enumerate() {
+            let pts: Vec<(f64, f64)> =
+                traj.iter().enumerate().step_by(every).map(|(k, w)| (k as f64 * h, w[c])).collect();
+            panel = panel.with(Layer::Curve { points: pts, style: Style::Glyph(*glyph) });
+        }
+        panels.push(panel);
+    }
+    // Polhodes: on the energy ellipsoid of a spin w0 about axis 2, contours of |J|² in the
+    // (ω1, ω3) projection; the separatrix |J|² = 2 E I2 passes through the middle axis.
+    let e2 = i[1] * w0 * w0; // 2E
+    let (a1, a3) = ((e2 / i[0]).sqrt(), (e2 / i[2]).sqrt());
+    let j2 = move |w1: f64, w3: f64| {
+        let w2sq = (e2 - i[0] * w1 * w1 - i[2] * w3 * w3) / i[1];
+        if w2sq < 0.0 { f64::NAN } else { i[0] * i[0] * w1 * w1 + i[1] * i[1] * w2sq + i[2] * i[2] * w3 * w3 }
+    };
+    let sep = e2 * i[1];
+    let levels: Vec<f64> = [0.15, 0.45, 0.7, 1.3, 1.6, 1.85]
+        .iter()
+        .map(|s| e2 * (i[0] + s / 2.0 * (i[2] - i[0])))
+        .filter(|l| (l - sep).abs() > 1e-9 * sep)
+        .collect();
+    let mut polhodes = Panel::new("polhodes (|J|² on E)", (-a1 * 1.1, a1 * 1.1), (-a3 * 1.1, a3 * 1.1), "ω1", "ω3")
+        .with(Layer::Contour { f: Box::new(j2), levels, emphasized: vec![sep] })
+        .with(Layer::Marks {
+            points: vec![(a1, 0.0, 'o'), (-a1, 0.0, 'o'), (0.0, a3, 'o'), (0.0, -a3, 'o'), (0.0, 0.0, 'x')],
+        });
+    polhodes.equal_aspect = false;
+    let bottom = vec![panels.pop().unwrap_or_else(|| Panel::new("", (0.0, 1.0), (0.0, 1.0), "", "")), polhodes];
+    Ok(Plot {
+        title: format!(
+            "Free rigid body, I = ({}, {}, {}): only the middle axis flips",
+            short(i[0]),
+            short(i[1]),
+            short(i[2])
+        ),
+        rows: vec![panels, bottom],
+        legend: vec![
+            ("1 2 3".into(), "ω1 ω2 ω3".into()),
+            ("#".into(), "separatrix |J|² = 2E I2".into()),
+            ("o".into(), "stable axes 1, 3".into()),
+            ("x".into(), "middle axis (seen end-on)".into()),
+        ],
+    })
+}
+
+/// H = θ̇²/2 − ω² cos θ (energy per m l²); the separatrix is H = ω², through the saddles.
+fn pendulum(p: &Params) -> Result<Plot, String> {
+    let (g, l) = (positive(p, "g")?, positive(p, "l")?);
+    let w2 = g / l;
+    let pmax = 2.0 * w2.sqrt() * 1.4;
+    let levels: Vec<f64> = [-0.7, -0.2, 0.4, 1.6, 2.4].iter().map(|e| e * w2).collect();
+    let h = move |th: f64, pp: f64| 0.5 * pp * pp - w2 * th.cos();
+    // A trajectory by the symplectic Yoshida-4 method, wrapped onto the cylinder.
+    let (th0, p0, t) = (get(p, "theta0"), get(p, "p0"), get(p, "t").clamp(0.0, 1000.0));
+    let steps = ((t / 0.002).ceil() as usize).clamp(1, 500_000);
+    let dt = t / steps as f64;
+    let traj = ode::yoshida4(|q: &[f64; 1]| [-w2 * q[0].sin()], [th0], [p0], dt, steps);
+    let mut segments: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    let wrap = |x: f64| (x + PI).rem_euclid(2.0 * PI) - PI;
+    let mut last = f64::NAN;
+    for (q, pp) in &traj {
+        let th = wrap(q[0]);
+        if (th - last).abs() > PI {
+            segments.push(Vec::new()); // crossing the seam of the cylinder
+        }
+        last = th;
+        if let Some(s) = segments.last_mut() {
+            s.push((th, pp[0]));
+        }
+    }
+    let end = traj.last().map(|(q, pp)| (wrap(q[0]), pp[0])).unwrap_or((th0, p0));
+    let mut panel = Panel::new("", (-PI, PI), (-pmax, pmax), "θ (rad)", "p = θ̇ (1/s)").with(Layer::Contour {
+        f: Box::new(h),
+        levels,
+        emphasized: vec![w2],
+    });
+    for s in segments.into_iter().filter(|s| !s.is_empty()) {
+        panel = panel.with(Layer::Curve { points: s, style: Style::Glyph('.') });
+    }
+    panel = panel
+        .with(Layer::Marks { points: vec![(0.0, 0.0, 'o'), (-PI, 0.0, 'x'), (PI, 0.0, 'x'), (end.0, end.1, '@')] });
+    Ok(Plot {
+        title: format!("Pendulum phase portrait, g/l = {}", crate::answer::feedback::short(w2)),
+        rows: vec![vec![panel]],
+        legend: vec![
+            (
+                "#".into(),
+                format!("separatrix E = m g l (p = ±{} at θ = 0)", crate::answer::feedback::short(2.0 * w2.sqrt())),
+            ),
+            ("o".into(), "centre".into()),
+            ("x".into(), "saddle".into()),
+            (".".into(), "trajectory".into()),
+            ("@".into(), "state".into()),
+        ],
+    })
+}

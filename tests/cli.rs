@@ -121,6 +121,20 @@ fn grade_reports_per_exercise_and_total() {
 }
 
 #[test]
+fn plot_command() {
+    let dir = tempfile::tempdir().unwrap();
+    snapshot_settings().bind(|| {
+        assert_cmd_snapshot!("cli_plot_list", lagrange(&dir).arg("plot"));
+        assert_cmd_snapshot!(
+            "cli_plot_pendulum_60x20",
+            lagrange(&dir).args(["plot", "pendulum", "--width", "60", "--height", "20"])
+        );
+        assert_cmd_snapshot!("cli_plot_bad_size", lagrange(&dir).args(["plot", "pendulum", "--width", "20"]));
+        assert_cmd_snapshot!("cli_plot_bad_param", lagrange(&dir).args(["plot", "kepler", "--param", "E=1"]));
+    });
+}
+
+#[test]
 fn help_teaches_by_example() {
     snapshot_settings().bind(|| {
         let dir = tempfile::tempdir().unwrap();

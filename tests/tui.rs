@@ -226,3 +226,29 @@ fn broken_exercise_files_are_announced_not_fatal() {
     assert!(screen_text(&empty).contains("No exercises could be loaded"));
     press(&mut empty, &[K::Code(KeyCode::Enter), K::Code(KeyCode::Down)]);
 }
+
+#[test]
+fn the_plot_pane_opens_with_p_on_exercises_that_have_one() {
+    snapshot_settings().bind(|| {
+        let mut a = app(80, 24);
+        open(&mut a, "13.2-growth-rate");
+        press(&mut a, &[K::Code(KeyCode::Tab), K::Text("p")]);
+        assert!(a.study.as_ref().unwrap().plot_open);
+        insta::assert_snapshot!("tui_plot_pane_rigid_body", render(&a));
+        press(&mut a, &[K::Text("p")]);
+        assert!(!a.study.as_ref().unwrap().plot_open);
+        // From the answer field, F4; the student's own parameters reach the plot.
+        let mut a = app(120, 40);
+        open(&mut a, "9.2-legendre-power");
+        a.study.as_mut().unwrap().params = vec![4.0];
+        press(&mut a, &[K::Code(KeyCode::F(4))]);
+        let text = screen_text(&a);
+        assert!(text.contains("β = 4"), "{text}");
+        insta::assert_snapshot!("tui_plot_pane_legendre_120x40", render(&a));
+        // An exercise without a plot says so.
+        let mut a = app(80, 24);
+        open(&mut a, "2.10-eps-delta");
+        press(&mut a, &[K::Code(KeyCode::F(4))]);
+        assert_eq!(a.status.as_deref(), Some("This exercise has no plot."));
+    });
+}

@@ -179,11 +179,20 @@ pub fn contour_segments(xs: &[f64], ys: &[f64], z: &[Vec<f64>], level: f64) -> V
             if c.iter().any(|p| !p.2.is_finite()) {
                 continue;
             }
-            let above: Vec<bool> = c.iter().map(|p| p.2 > level).collect();
+            let above = [c[0].2 > level, c[1].2 > level, c[2].2 > level, c[3].2 > level];
+            if above.iter().all(|a| *a) || above.iter().all(|a| !*a) {
+                continue;
+            }
             // Crossing points on each edge that changes side.
-            let edges: Vec<(f64, f64)> =
-                (0..4).filter(|&e| above[e] != above[(e + 1) % 4]).map(|e| interp(c[e], c[(e + 1) % 4])).collect();
-            match edges.len() {
+            let mut edges = [(0.0, 0.0); 4];
+            let mut n = 0;
+            for e in 0..4 {
+                if above[e] != above[(e + 1) % 4] {
+                    edges[n] = interp(c[e], c[(e + 1) % 4]);
+                    n += 1;
+                }
+            }
+            match n {
                 2 => out.push((edges[0], edges[1])),
                 4 => {
                     let centre = c.iter().map(|p| p.2).sum::<f64>() / 4.0;

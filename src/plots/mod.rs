@@ -2,7 +2,7 @@
 //! named parameters by running the numeric core (integrations, eigenproblems, transforms);
 //! the plot engine only draws.
 
-mod mechanics;
+pub mod mechanics;
 
 use crate::plot::Plot;
 use std::collections::BTreeMap;

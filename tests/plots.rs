@@ -1,0 +1,157 @@
+//! Plots: snapshots of every plot, and checks that the drawing is right, not just stable.
+
+mod common;
+use common::snapshot_settings;
+use lagrange::plot::{Mode, render};
+use lagrange::plots::{PLOTS, find};
+use unicode_width::UnicodeWidthStr;
+
+fn at(lines: &[String], row: usize, col: usize) -> Option<char> {
+    lines.get(row).and_then(|l| l.chars().nth(col))
+}
+
+#[test]
+fn every_plot_in_both_modes_and_two_sizes() {
+    snapshot_settings().bind(|| {
+        for spec in PLOTS {
+            let plot = spec.build_with(&[]).unwrap_or_else(|e| panic!("{}: {e}", spec.name));
+            for (w, h, mode, tag) in [
+                (80, 24, Mode::Ascii, "ascii_80x24"),
+                (120, 40, Mode::Ascii, "ascii_120x40"),
+                (80, 24, Mode::Unicode, "unicode_80x24"),
+            ] {
+                let r = render(&plot, w, h, mode);
+                assert_eq!(r.lines.len(), h, "{} {tag}: height", spec.name);
+                assert!(r.lines.iter().all(|l| l.width() <= w), "{} {tag}: a line is too wide", spec.name);
+                insta::assert_snapshot!(format!("plot_{}_{tag}", spec.name), r.lines.join("\n"));
+            }
+        }
+    });
+}
+
+#[test]
+fn ascii_mode_draws_only_ascii_inside_the_plot_areas() {
+    for spec in PLOTS {
+        let plot = spec.build_with(&[]).unwrap();
+        let r = render(&plot, 80, 24, Mode::Ascii);
+        for f in &r.frames {
+            for row in f.top..f.top + f.height {
+                for c in r.lines[row].chars().skip(f.left).take(f.width) {
+                    assert!(c.is_ascii(), "{}: non-ASCII '{c}' in the plot area", spec.name);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn any_size_from_40x12_renders_within_bounds_and_deterministically() {
+    for spec in PLOTS {
+        let plot = spec.build_with(&[]).unwrap();
+        for (w, h) in [(40, 12), (41, 13), (57, 19), (200, 60)] {
+            for mode in [Mode::Ascii, Mode::Unicode] {
+                let r = render(&plot, w, h, mode);
+                assert_eq!(r.lines.len(), h);
+                assert!(r.lines.iter().all(|l| l.width() <= w), "{} {w}x{h}", spec.name);
+            }
+        }
+        let again = spec.build_with(&[]).unwrap();
+        assert_eq!(render(&plot, 80, 24, Mode::Ascii).lines, render(&again, 80, 24, Mode::Ascii).lines);
+    }
+}
+
+#[test]
+fn the_separatrix_crosses_theta_zero_at_two_root_g_over_l() {
+    for (g, l) in [(9.81f64, 1.0f64), (9.81, 0.5), (4.0, 2.0)] {
+        let plot = find("pendulum").unwrap().build_with(&[format!("g={g}"), format!("l={l}"), "t=0".into()]).unwrap();
+        for (w, h) in [(80, 24), (200, 60)] {
+            let r = render(&plot, w, h, Mode::Ascii);
+            let f = r.frames[0];
+            let col = f.col_of(0.0);
+            let p_sep = 2.0 * (g / l).sqrt();
+            for sign in [1.0, -1.0] {
+                let row = f.row_of(sign * p_sep);
+                // '#' on the expected row at θ = 0, give or take the row a contour segment
+                // may straddle; and no '#' far from it in that column.
+                let near = (row - 1..=row + 1).any(|k| at(&r.lines, k, col) == Some('#'));
+                assert!(near, "g={g} l={l} {w}x{h}: no separatrix near row {row}:\n{}", r.lines.join("\n"));
+            }
+            let hashes: Vec<usize> = (f.top..f.top + f.height).filter(|&k| at(&r.lines, k, col) == Some('#')).collect();
+            for r0 in &hashes {
+                let ok = [1.0, -1.0].iter().any(|s: &f64| (*r0 as i64 - f.row_of(s * p_sep) as i64).abs() <= 1);
+                assert!(ok, "stray separatrix cell at row {r0}");
+            }
+            assert_eq!(at(&r.lines, f.row_of(0.0), col), Some('o'), "centre");
+            assert_eq!(at(&r.lines, f.row_of(0.0), f.left), Some('x'), "saddle at -π");
+            assert_eq!(at(&r.lines, f.row_of(0.0), f.left + f.width - 1), Some('x'), "saddle at +π");
+        }
+    }
+}
+
+#[test]
+fn the_oscillator_orbit_closes() {
+    use lagrange::physics::ode::yoshida4;
+    for w in [0.5, 2.0, 7.0] {
+        let period = 2.0 * std::f64::consts::PI / w;
+        let n = 400;
+        let traj = yoshida4(|q: &[f64; 1]| [-w * w * q[0]], [1.0], [0.0], period / n as f64, n);
+        let (q, p) = traj[n];
+        // Yoshida-4 with 400 steps per period: the orbit closes to ~1e-8 relative.
+        assert!((q[0] - 1.0).abs() < 1e-7 && p[0].abs() < 1e-7 * w, "ω={w}: ({}, {})", q[0], p[0]);
+    }
+}
+
+#[test]
+fn only_the_middle_axis_flips() {
+    use lagrange::plots::mechanics::rigid_body_run;
+    for i in [[1.0, 2.0, 3.0], [0.5, 0.9, 1.3], [2.0, 3.0, 4.5]] {
+        for axis in 0..3 {
+            let traj = rigid_body_run(i, axis, 1.0, 0.02, 60.0).unwrap();
+            let flips = traj.windows(2).filter(|w| w[0][axis].signum() != w[1][axis].signum()).count();
+            if axis == 1 {
+                assert!(flips >= 2, "{i:?}: the middle axis should flip, flipped {flips} times");
+            } else {
+                assert_eq!(flips, 0, "{i:?}: axis {} should not flip", axis + 1);
+                assert!(traj.iter().all(|w| w[axis] > 0.9), "{i:?}: spin about axis {} stays put", axis + 1);
+            }
+        }
+    }
+}
+
+#[test]
+fn the_kapitza_criterion_separates_stable_from_unstable_runs() {
+    use lagrange::plots::mechanics::kapitza_run;
+    let (g, l, a) = (9.81f64, 0.2f64, 0.02f64);
+    // Threshold a²ω² = 2 g l: ω* = √(2gl)/a ≈ 99 1/s. Runs well on either side.
+    let w_star = (2.0 * g * l).sqrt() / a;
+    for factor in [1.5, 2.0, 3.0] {
+        let (_, stable) = kapitza_run(g, l, a, w_star * factor, 0.1, 3.0).unwrap();
+        assert!(stable, "ω = {factor}ω*: predicted stable");
+    }
+    for factor in [0.3, 0.6, 0.8] {
+        let (_, stable) = kapitza_run(g, l, a, w_star * factor, 0.1, 3.0).unwrap();
+        assert!(!stable, "ω = {factor}ω*: predicted unstable");
+    }
+    // And the plot says so in its title.
+    let spec = find("kapitza").unwrap();
+    assert!(spec.build_with(&[]).unwrap().title.contains("stays up"));
+    assert!(spec.build_with(&["omega=50".into()]).unwrap().title.contains("falls"));
+}
+
+#[test]
+fn bad_parameters_are_explained() {
+    let cases = [
+        ("pendulum", "l=-1", "must be positive"),
+        ("kepler", "E=0.5", "negative"),
+        ("kepler", "E=-5", "below the minimum"),
+        ("chain", "n=1", "between 2 and 200"),
+        ("legendre", "beta=1", "(1, 10]"),
+        ("rigid-body", "I1=5", "increasing order"),
+        ("pendulum", "nope=1", "no parameter 'nope'"),
+        ("pendulum", "g=abc", "not a number"),
+    ];
+    for (name, param, want) in cases {
+        let e = find(name).unwrap().build_with(&[param.to_string()]).unwrap_err();
+        assert!(e.contains(want), "{name} {param}: '{e}'");
+    }
+}

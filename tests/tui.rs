@@ -243,7 +243,7 @@ fn the_plot_pane_opens_with_p_on_exercises_that_have_one() {
         a.study.as_mut().unwrap().params = vec![4.0];
         press(&mut a, &[K::Code(KeyCode::F(4))]);
         let text = screen_text(&a);
-        assert!(text.contains("β = 4"), "{text}");
+        assert!(text.contains("|v|^4/4"), "{text}");
         insta::assert_snapshot!("tui_plot_pane_legendre_120x40", render(&a));
         // An exercise without a plot says so.
         let mut a = app(80, 24);

@@ -24,6 +24,7 @@ pub enum Style {
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum Priority {
+    Arrow,
     Line,
     Glyph,
     Emphasis,
@@ -131,6 +132,13 @@ impl Canvas {
         }
     }
 
+    /// A direction arrow, drawn only where nothing else is.
+    pub fn arrow(&mut self, (x, y): (f64, f64), c: char) {
+        if x >= 0.0 && y >= 0.0 {
+            self.put(x as usize, y as usize, c, Priority::Arrow);
+        }
+    }
+
     /// A single character at a point, above everything else.
     pub fn mark(&mut self, (x, y): (f64, f64), c: char) {
         if x >= 0.0 && y >= 0.0 {
@@ -146,6 +154,9 @@ impl Canvas {
                     .map(|c| {
                         let i = r * self.width + c;
                         match self.cells[i] {
+                            Some((_, Priority::Arrow)) if self.dots[i] != 0 => {
+                                char::from_u32(0x2800 + u32::from(self.dots[i])).unwrap_or(' ')
+                            }
                             Some((ch, _)) => ch,
                             None if self.dots[i] != 0 => {
                                 char::from_u32(0x2800 + u32::from(self.dots[i])).unwrap_or(' ')

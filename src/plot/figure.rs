@@ -325,11 +325,7 @@ fn draw_layers(canvas: &mut Canvas, frame: &Frame, panel: &Panel, mode: Mode) {
                             Mode::Ascii => ['>', '/', '^', '\\', '<', '/', 'v', '\\'][octant % 8],
                             Mode::Unicode => ['→', '↗', '↑', '↖', '←', '↙', '↓', '↘'][octant % 8],
                         };
-                        canvas.segment(
-                            (col as f64 + 0.5, row as f64 + 0.5),
-                            (col as f64 + 0.5, row as f64 + 0.5),
-                            Style::Glyph(c),
-                        );
+                        canvas.arrow((col as f64 + 0.5, row as f64 + 0.5), c);
                     }
                 }
             }

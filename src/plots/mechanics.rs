@@ -73,8 +73,12 @@ pub static PLOTS: &[PlotSpec] = &[
     },
     PlotSpec {
         name: "legendre",
-        about: "f(v) = |v|^β/β with the tangent of slope p and its intercept, and Lf beside it",
-        params: &[("beta", 3.0, "exponent β > 1"), ("p", 1.5, "slope")],
+        about: "f(v) (|v|^β/β, |v| or e^v) with the tangent of slope p and its intercept, and Lf beside it",
+        params: &[
+            ("beta", 3.0, "exponent β > 1 (kind 0)"),
+            ("p", 1.5, "slope"),
+            ("kind", 0.0, "0: |v|^β/β, 1: |v|, 2: e^v"),
+        ],
         build: legendre,
     },
     PlotSpec {
@@ -122,8 +126,9 @@ fn oscillator(p: &Params) -> Result<Plot, String> {
         right = right
             .with(Layer::Curve { points: traj.iter().map(|(q, pp)| (w * q[0], pp[0])).collect(), style: Style::Line });
     }
-    let marks = Layer::Marks { points: vec![(0.0, 0.0, 'o')] };
-    left = left.with(marks);
+    // The Hamiltonian flow (q̇, ṗ) = (p, −ω² q), as arrows between the orbits.
+    left = left.with(Layer::Arrows { f: Box::new(move |q, pp| (pp, -w * w * q)), spacing: 8 });
+    left = left.with(Layer::Marks { points: vec![(0.0, 0.0, 'o')] });
     right = right.with(Layer::Marks { points: vec![(0.0, 0.0, 'o')] });
     Ok(Plot {
         title: format!("Harmonic oscillator, ω = {}: one period per orbit (Yoshida-4)", short(w)),
@@ -310,42 +315,78 @@ fn chain(p: &Params) -> Result<Plot, String> {
 
 fn legendre(p: &Params) -> Result<Plot, String> {
     use crate::physics::legendre as lg;
-    let (beta, slope) = (get(p, "beta"), get(p, "p"));
-    if !(beta > 1.0 && beta <= 10.0) {
-        return Err(format!("beta = {beta} must be in (1, 10]"));
-    }
-    let f = |v: f64| v.abs().powf(beta) / beta;
-    let lf = lg::power_over_exponent(beta, slope).map_err(|e| e.to_string())?;
-    let vs: Vec<f64> = (0..=800).map(|i| -2.5 + 5.0 * i as f64 / 800.0).collect();
+    let (beta, slope, kind) = (get(p, "beta"), get(p, "p"), get(p, "kind"));
+    // The function, its name, the sampled v range and the exact transform at the slope.
+    let (f, name, (v0, v1), lf): (Box<dyn Fn(f64) -> f64>, String, (f64, f64), f64) = match kind as i64 {
+        0 => {
+            if !(beta > 1.0 && beta <= 10.0) {
+                return Err(format!("beta = {beta} must be in (1, 10]"));
+            }
+            let lf = lg::power_over_exponent(beta, slope).map_err(|e| e.to_string())?;
+            (
+                Box::new(move |v: f64| v.abs().powf(beta) / beta),
+                format!("f(v) = |v|^{b}/{b}", b = short(beta)),
+                (-2.5, 2.5),
+                lf,
+            )
+        }
+        1 => (
+            Box::new(|v: f64| v.abs()),
+            "f(v) = |v|".into(),
+            (-2.5, 2.5),
+            lg::absolute_value(slope).map_err(|e| e.to_string())?,
+        ),
+        2 => (
+            Box::new(|v: f64| v.exp()),
+            "f(v) = e^v".into(),
+            (-3.0, 2.0),
+            lg::exponential(slope).map_err(|e| e.to_string())?,
+        ),
+        _ => return Err(format!("kind = {kind}: use 0 for |v|^β/β, 1 for |v|, 2 for e^v")),
+    };
+    let vs: Vec<f64> = (0..=800).map(|i| v0 + (v1 - v0) * i as f64 / 800.0).collect();
     let fs: Vec<f64> = vs.iter().map(|v| f(*v)).collect();
-    // The tangent touches where p v − f(v) is largest.
-    let touch = vs.iter().copied().max_by(|a, b| (slope * a - f(*a)).total_cmp(&(slope * b - f(*b)))).unwrap_or(0.0);
-    let ymax = f(2.5);
-    let left =
-        Panel::new(&format!("f(v) = |v|^{}/{}", short(beta), short(beta)), (-2.5, 2.5), (-ymax * 0.5, ymax), "v", "f")
-            .with(Layer::Curve { points: vs.iter().zip(&fs).map(|(v, y)| (*v, *y)).collect(), style: Style::Line })
-            .with(Layer::Curve {
-                points: vec![(-2.5, -2.5 * slope - lf), (2.5, 2.5 * slope - lf)],
-                style: Style::Glyph('~'),
-            })
+    let ymax = fs.iter().copied().fold(0.0, f64::max);
+    let mut left = Panel::new(&name, (v0, v1), (-ymax * 0.5, ymax), "v", "f")
+        .with(Layer::Curve { points: vs.iter().zip(&fs).map(|(v, y)| (*v, *y)).collect(), style: Style::Line });
+    let mut legend = Vec::new();
+    if lf.is_finite() {
+        // The tangent of slope p touches where p v − f(v) is largest; its intercept is −Lf(p).
+        let touch =
+            vs.iter().copied().max_by(|a, b| (slope * a - f(*a)).total_cmp(&(slope * b - f(*b)))).unwrap_or(0.0);
+        left = left
+            .with(Layer::Curve { points: vec![(v0, v0 * slope - lf), (v1, v1 * slope - lf)], style: Style::Glyph('~') })
             .with(Layer::Marks { points: vec![(touch, f(touch), 'o'), (0.0, -lf, 'i')] });
-    // The transform by the linear-time discrete algorithm on the same samples.
-    let pmax = 2.5f64.powf(beta - 1.0) * 0.95;
-    let ps: Vec<f64> = (0..=400).map(|i| -pmax + 2.0 * pmax * i as f64 / 400.0).collect();
+        legend.push(("~".into(), format!("tangent of slope {}", short(slope))));
+        legend.push(("o".into(), "touching point".into()));
+        legend.push(("i".into(), "intercept −Lf(p)".into()));
+    }
+    // The transform by the linear-time discrete algorithm, only over the slopes the samples
+    // can speak for; outside them the transform is not known from these samples.
+    let probe = lg::discrete_conjugate(&vs, &fs, &[0.0]).map_err(|e| e.to_string())?;
+    let (s0, s1) = probe.trusted_slopes;
+    let (p0, p1) = (s0 + 0.02 * (s1 - s0), s1 - 0.02 * (s1 - s0));
+    let ps: Vec<f64> = (0..=400).map(|i| p0 + (p1 - p0) * i as f64 / 400.0).collect();
     let dc = lg::discrete_conjugate(&vs, &fs, &ps).map_err(|e| e.to_string())?;
-    let lmax = dc.values.iter().copied().fold(0.0, f64::max);
-    let right = Panel::new("Lf(p) = sup (p v − f)", (-pmax, pmax), (-lmax * 0.1, lmax * 1.1), "p", "Lf")
-        .with(Layer::Curve { points: ps.iter().zip(&dc.values).map(|(a, b)| (*a, *b)).collect(), style: Style::Line })
-        .with(Layer::Marks { points: vec![(slope, lf, '@')] });
+    let lmax = dc.values.iter().copied().fold(0.0, f64::max).max(0.5);
+    let lmin = dc.values.iter().copied().fold(0.0, f64::min);
+    let mut right = Panel::new("Lf(p) = sup (p v − f)", (p0, p1), (lmin - 0.1 * lmax, lmax * 1.1), "p", "Lf")
+        .with(Layer::Curve { points: ps.iter().zip(&dc.values).map(|(a, b)| (*a, *b)).collect(), style: Style::Line });
+    if lf.is_finite() {
+        right = right.with(Layer::Marks { points: vec![(slope, lf, '@')] });
+        legend.push(("@".into(), "(p, Lf(p))".into()));
+    } else {
+        legend.push(("".into(), format!("at p = {} the supremum is +∞: no tangent of that slope", short(slope))));
+    }
     Ok(Plot {
-        title: format!("Legendre transform, β = {}, p = {}: Lf(p) = {}", short(beta), short(slope), short(lf)),
+        title: format!(
+            "Legendre transform of {}: at p = {}, Lf(p) = {}",
+            name.trim_start_matches("f(v) = "),
+            short(slope),
+            short(lf)
+        ),
         rows: vec![vec![left, right]],
-        legend: vec![
-            ("~".into(), format!("tangent of slope {}", short(slope))),
-            ("o".into(), "touching point".into()),
-            ("i".into(), "intercept −Lf(p)".into()),
-            ("@".into(), "(p, Lf(p))".into()),
-        ],
+        legend,
     })
 }
 

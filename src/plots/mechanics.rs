@@ -317,7 +317,8 @@ fn legendre(p: &Params) -> Result<Plot, String> {
     use crate::physics::legendre as lg;
     let (beta, slope, kind) = (get(p, "beta"), get(p, "p"), get(p, "kind"));
     // The function, its name, the sampled v range and the exact transform at the slope.
-    let (f, name, (v0, v1), lf): (Box<dyn Fn(f64) -> f64>, String, (f64, f64), f64) = match kind as i64 {
+    type Choice = (Box<dyn Fn(f64) -> f64>, String, (f64, f64), f64);
+    let (f, name, (v0, v1), lf): Choice = match kind as i64 {
         0 => {
             if !(beta > 1.0 && beta <= 10.0) {
                 return Err(format!("beta = {beta} must be in (1, 10]"));

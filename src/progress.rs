@@ -35,13 +35,16 @@ pub struct ExerciseProgress {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Progress {
     pub version: u32,
+    /// The student whose variants the TUI shows (set with --student).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub student: Option<String>,
     #[serde(default)]
     pub exercises: BTreeMap<String, ExerciseProgress>,
 }
 
 impl Default for Progress {
     fn default() -> Self {
-        Self { version: VERSION, exercises: BTreeMap::new() }
+        Self { version: VERSION, student: None, exercises: BTreeMap::new() }
     }
 }
 

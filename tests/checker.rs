@@ -209,7 +209,7 @@ fn euler_angle_family() {
 #[test]
 fn principal_axis_family() {
     let c = common::bundled();
-    // I1 = 2, I2 = 5, I3 = 3: the middle moment is I3.
+    // I1 = 2, I2 = 4.5, I3 = 3: the middle moment is I3.
     accepts(&c, "13.2-unstable-axis", &["3", "axis 3", "I3", " e3 "]);
     rejects(&c, "13.2-unstable-axis", &[("2", "Not axis 2"), ("1", "Not axis 1")]);
     invalid(&c, "13.2-unstable-axis", &[("4", "not an option"), ("", "empty")]);

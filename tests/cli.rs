@@ -81,46 +81,6 @@ fn the_tui_refuses_a_non_terminal() {
 }
 
 #[test]
-fn grade_reports_per_exercise_and_total() {
-    let dir = tempfile::tempdir().unwrap();
-    let sub = dir.path().join("ada.json");
-    std::fs::write(
-        &sub,
-        r#"{"student": "ada", "answers": {
-            "2.10-eps-contract-all": "6",
-            "9.2-legendre-power": "abs(p)^(3/2)/3",
-            "8.4-double-pendulum-frequencies": "(g/l)(2-sqrt(2)), 2 g/l",
-            "13.2-unstable-axis": 3,
-            "12.7-euler-omega": ["not", "a", "string"],
-            "1.1-no-such": "x",
-            "2.10-eps-delta": "delta(j,"
-        }}"#,
-    )
-    .unwrap();
-    snapshot_settings().bind(|| {
-        let mut c = lagrange(&dir);
-        c.args(["grade", "ada.json"]);
-        assert_cmd_snapshot!("cli_grade_text", c);
-        let mut c = lagrange(&dir);
-        c.args(["grade", "ada.json", "--json"]);
-        let out = c.output().unwrap();
-        assert_eq!(out.status.code(), Some(1), "ungradable entries give exit 1");
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        assert_eq!(v["student"], "ada");
-        assert_eq!(v["score"], 2.5);
-        assert_eq!(v["entries"].as_array().unwrap().len(), 7);
-    });
-    for bad in [&b"{ nope"[..], b"[1, 2]", b"{\"answers\": {}}", b"\xff\xfe"] {
-        std::fs::write(&sub, bad).unwrap();
-        let out = lagrange(&dir).args(["grade"]).arg(&sub).output().unwrap();
-        assert_eq!(out.status.code(), Some(1), "{:?}", String::from_utf8_lossy(bad));
-        assert!(String::from_utf8_lossy(&out.stdout).contains("problem:"));
-    }
-    let out = lagrange(&dir).args(["grade", "/nonexistent/file.json"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-}
-
-#[test]
 fn plot_command() {
     let dir = tempfile::tempdir().unwrap();
     snapshot_settings().bind(|| {

@@ -124,11 +124,11 @@ proptest! {
     fn file_parsers_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..400), text in any::<String>()) {
         let course = lagrange::course::bundled().course;
         let _ = lagrange::course::load::load_sources(&[("f.json".into(), text.clone())]);
-        let _ = lagrange::cli::grade_bytes(&course, "s.json", &bytes);
-        let _ = lagrange::cli::grade_bytes(&course, "s.json", text.as_bytes());
+        let _ = lagrange::grade::grade_bytes(&course, "s.json", &bytes);
+        let _ = lagrange::grade::grade_bytes(&course, "s.json", text.as_bytes());
         let quoted = serde_json::to_string(&text).unwrap();
         let wrapped = format!(r#"{{"student": "x", "answers": {{"2.10-eps-delta": {quoted}, "9.2-legendre-power": {quoted}}}}}"#);
-        let r = lagrange::cli::grade_bytes(&course, "s.json", wrapped.as_bytes());
+        let r = lagrange::grade::grade_bytes(&course, "s.json", wrapped.as_bytes());
         prop_assert!(r.problems.is_empty());
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("progress.json");

@@ -29,6 +29,30 @@ pub struct Global {
     /// Where study progress is kept [default: $XDG_DATA_HOME/lagrange/progress.json].
     #[arg(long, global = true, value_name = "PATH", env = "LAGRANGE_PROGRESS", hide_env_values = true)]
     pub progress: Option<PathBuf>,
+    /// Study your own variant of every exercise (remembered in the progress file).
+    #[arg(long, global = true, value_name = "NAME")]
+    pub student: Option<String>,
+}
+
+#[derive(Debug, Args)]
+pub struct GradeArgs {
+    /// A submission file, or a folder of them (every *.json inside).
+    pub path: PathBuf,
+    /// Report format.
+    #[arg(long, value_enum, default_value = "table")]
+    pub format: crate::grade::report::Format,
+    /// Shorthand for --format json.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the report here instead of standard output.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Exit 1 when any student scores below this percentage (for CI gates).
+    #[arg(long, value_name = "PCT")]
+    pub fail_under: Option<f64>,
+    /// Threads to grade with [default: the number of cores]; the report is the same for any.
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -73,14 +97,25 @@ pub enum Command {
         #[arg(long = "param", value_name = "NAME=VALUE")]
         params: Vec<String>,
     },
-    /// Grade a submission file: {"student": "...", "answers": {"<id>": "<answer>", ...}}.
+    /// Grade a submission file or a folder of them, each against the student's own variant.
     #[command(
-        after_help = "Example submission:\n  {\"student\": \"ada\", \"answers\": {\"2.10-eps-contract-all\": \"6\", \"9.2-legendre-power\": \"2/3 abs(p)^(3/2)\"}}\n\nExit status: 0 graded (whatever the score), 1 some entries could not be graded, 2 the file could not be read."
+        after_help = "A submission: {\"student\": \"ada\", \"course_version\": \"1\", \"answers\": {\"2.10-eps-contract-all\": \"6\", ...}}\n(schema: schemas/submission.schema.json)\n\nExamples:\n  lagrange grade ada.json\n  lagrange grade submissions/ --format junit --output grades.xml\n  lagrange grade submissions/ --format csv > gradebook.csv\n  lagrange grade submissions/ --fail-under 50\n\nExit status: 0 graded (whatever the scores), 1 some entries could not be graded or a student is below --fail-under, 2 usage errors."
     )]
-    Grade {
-        /// The submission file.
-        file: PathBuf,
-        /// Print a JSON report.
+    Grade(GradeArgs),
+    /// Print one student's variant of an exercise (their own parameter values).
+    #[command(
+        after_help = "Examples:\n  lagrange variant 9.2-legendre-power --student ada\n  lagrange variant 13.2-unstable-axis --student 's1234567' --json\n\nThe variant depends only on the course version, the student and the exercise id."
+    )]
+    Variant {
+        /// Exercise id.
+        id: String,
+        /// Student name or id, as it appears in their submission.
+        #[arg(long)]
+        student: String,
+        /// Course version the variant belongs to.
+        #[arg(long, default_value = crate::course::variant::COURSE_VERSION)]
+        course_version: String,
+        /// Print JSON.
         #[arg(long)]
         json: bool,
     },

@@ -1,6 +1,6 @@
 //! One function per subcommand. Each writes to the given writers and returns an exit code.
 
-use super::args::{Cli, Command};
+use super::args::{Cli, Command, GradeArgs};
 use crate::answer::{Outcome, Verdict, check};
 use crate::course::{self, Course, Exercise, Loaded, references};
 use crate::progress::{self, Progress, Status};
@@ -50,11 +50,14 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
     }
     let progress_path = cli.global.progress.clone().or_else(progress::default_path);
     match cli.command.unwrap_or(Command::Study) {
-        Command::Study => study(loaded, progress_path, err),
+        Command::Study => study(loaded, progress_path, cli.global.student.clone(), err),
         Command::List { json } => list(&loaded.course, progress_path.as_deref(), json, out),
         Command::Show { id, json } => show(&loaded.course, &id, json, out, err),
         Command::Check { id, answer, json, params } => check_one(&loaded.course, &id, &answer, &params, json, out, err),
-        Command::Grade { file, json } => grade(&loaded.course, &file, json, out, err),
+        Command::Grade(g) => grade(&loaded.course, &g, out, err),
+        Command::Variant { id, student, course_version, json } => {
+            variant(&loaded.course, &id, &student, &course_version, json, out, err)
+        }
         Command::Validate { .. } | Command::Plot { .. } => unreachable!("handled above"),
     }
 }
@@ -66,7 +69,7 @@ fn load_course(dir: Option<&Path>) -> Result<Loaded, String> {
     }
 }
 
-fn study(loaded: Loaded, progress_path: Option<PathBuf>, err: Out) -> i32 {
+fn study(loaded: Loaded, progress_path: Option<PathBuf>, student: Option<String>, err: Out) -> i32 {
     use std::io::IsTerminal;
     if !std::io::stdin().is_terminal() || !std::io::stdout().is_terminal() {
         let _ = writeln!(
@@ -75,7 +78,7 @@ fn study(loaded: Loaded, progress_path: Option<PathBuf>, err: Out) -> i32 {
         );
         return USAGE;
     }
-    match crate::tui::run(loaded, progress_path) {
+    match crate::tui::run(loaded, progress_path, student) {
         Ok(()) => OK,
         Err(e) => {
             let _ = writeln!(err, "lagrange: {e}");
@@ -188,9 +191,14 @@ fn show(course: &Course, id: &str, json: bool, out: Out, err: Out) -> i32 {
     OK
 }
 
-/// The plain-text form of an exercise (also used by tests).
+/// The plain-text form of an exercise with its default parameters.
 pub fn show_text(course: &Course, ex: &Exercise) -> String {
-    let params = ex.default_params();
+    show_text_with(course, ex, &ex.default_params())
+}
+
+/// The plain-text form of an exercise with the given parameter values.
+pub fn show_text_with(course: &Course, ex: &Exercise, params: &[f64]) -> String {
+    let params = params.to_vec();
     let chapter_title = course.chapters.iter().find(|c| c.number == ex.chapter).map(|c| c.title.as_str()).unwrap_or("");
     let mut s = format!("{} · {}\nChapter {} · {}\n\n", ex.id(), ex.spec.title, ex.chapter, chapter_title);
     for line in wrap(&ex.prompt_text(&params), 78) {
@@ -293,158 +301,99 @@ fn check_one(course: &Course, id: &str, answer: &str, overrides: &[String], json
     }
 }
 
-/// One graded (or ungradable) entry of a submission.
-#[derive(Serialize)]
-pub struct Entry {
-    pub id: String,
-    #[serde(flatten)]
-    pub verdict: Option<Verdict>,
-    /// Why the entry could not be graded.
-    pub problem: Option<String>,
-}
-
-/// The result of grading one submission file.
-#[derive(Serialize)]
-pub struct GradeReport {
-    pub file: String,
-    pub student: Option<String>,
-    pub entries: Vec<Entry>,
-    /// Exercises of the course the submission did not answer.
-    pub unanswered: Vec<String>,
-    pub score: f64,
-    pub max_score: f64,
-    /// Problems with the file as a whole (not JSON, no student, no answers).
-    pub problems: Vec<String>,
-}
-
-fn grade(course: &Course, file: &Path, json: bool, out: Out, err: Out) -> i32 {
-    let bytes = match std::fs::read(file) {
-        Ok(b) => b,
+fn grade(course: &Course, g: &GradeArgs, out: Out, err: Out) -> i32 {
+    let files = match crate::grade::submission_files(&g.path) {
+        Ok(f) => f,
         Err(e) => {
-            let _ = writeln!(err, "lagrange: cannot read submission {}: {e}", file.display());
+            let _ = writeln!(err, "lagrange: {e}");
             return USAGE;
         }
     };
-    let report = grade_bytes(course, &file.display().to_string(), &bytes);
+    if files.is_empty() {
+        let _ = writeln!(err, "lagrange: no submission files (*.json) in {}", g.path.display());
+        return USAGE;
+    }
+    let jobs = g.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let report = crate::grade::grade_files(course, &files, jobs);
+    let format = if g.json { crate::grade::report::Format::Json } else { g.format };
+    let text = crate::grade::report::render(&report, format);
+    match &g.output {
+        Some(path) => {
+            if let Err(e) = std::fs::write(path, &text) {
+                let _ = writeln!(err, "lagrange: cannot write {}: {e}", path.display());
+                return USAGE;
+            }
+        }
+        None => {
+            let _ = write!(out, "{text}");
+        }
+    }
+    let ungraded = report.students.iter().filter(|s| s.has_ungraded()).count();
+    if ungraded > 0 {
+        let _ =
+            writeln!(err, "lagrange: {ungraded} submission(s) had entries that could not be graded (see the report)");
+        return FAILED;
+    }
+    if let Some(min) = g.fail_under {
+        let below: Vec<String> = report
+            .students
+            .iter()
+            .filter(|s| s.percent < min)
+            .map(|s| format!("{} ({:.1}%)", s.student.as_deref().unwrap_or(&s.file), s.percent))
+            .collect();
+        if !below.is_empty() {
+            let _ = writeln!(err, "lagrange: below {min}%: {}", below.join(", "));
+            return FAILED;
+        }
+    }
+    OK
+}
+
+fn variant(course: &Course, id: &str, student: &str, version: &str, json: bool, out: Out, err: Out) -> i32 {
+    let Some(ex) = course.find(id) else { return unknown_id(course, id, err) };
+    if student.trim().is_empty() {
+        let _ = writeln!(err, "lagrange: --student must not be empty");
+        return USAGE;
+    }
+    let params = crate::course::variant::params_for(ex, version, student);
+    let seed = format!("{:016x}", crate::course::variant::seed(version, student, ex.id()));
     if json {
-        let _ = writeln!(out, "{}", serde_json::to_string_pretty(&report).unwrap_or_default());
+        #[derive(Serialize)]
+        struct V<'a> {
+            id: &'a str,
+            student: &'a str,
+            course_version: &'a str,
+            seed: String,
+            params: crate::answer::compare::Named,
+            prompt: String,
+        }
+        let v = V {
+            id: ex.id(),
+            student: student.trim(),
+            course_version: version,
+            seed,
+            params: crate::answer::compare::Named { names: ex.param_names(), values: params.clone() },
+            prompt: ex.prompt_text(&params),
+        };
+        let _ = writeln!(out, "{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        return OK;
+    }
+    let _ = writeln!(out, "student: {} · course version {version} · seed {seed}", student.trim());
+    if !ex.spec.params.is_empty() {
+        let p: Vec<String> = ex
+            .spec
+            .params
+            .iter()
+            .zip(&params)
+            .map(|(s, v)| format!("{} = {}", s.name, crate::answer::expr::format_number(*v)))
+            .collect();
+        let _ = writeln!(out, "parameters: {}", p.join(", "));
     } else {
-        let _ = write!(out, "{}", grade_text(&report));
+        let _ = writeln!(out, "parameters: none (every student gets the same exercise)");
     }
-    if report.problems.is_empty() && report.entries.iter().all(|e| e.problem.is_none()) { OK } else { FAILED }
-}
-
-/// Grades the bytes of one submission file; never fails, problems go into the report.
-pub fn grade_bytes(course: &Course, file: &str, bytes: &[u8]) -> GradeReport {
-    let mut report = GradeReport {
-        file: file.to_string(),
-        student: None,
-        entries: Vec::new(),
-        unanswered: Vec::new(),
-        score: 0.0,
-        max_score: course.exercises().count() as f64,
-        problems: Vec::new(),
-    };
-    let text = match std::str::from_utf8(bytes) {
-        Ok(t) => t,
-        Err(e) => {
-            report.problems.push(format!("not UTF-8 text (invalid byte at offset {})", e.valid_up_to()));
-            return report;
-        }
-    };
-    let doc: serde_json::Value = match serde_json::from_str(text) {
-        Ok(d) => d,
-        Err(e) => {
-            report.problems.push(format!("not valid JSON: {e}"));
-            return report;
-        }
-    };
-    let Some(obj) = doc.as_object() else {
-        report.problems.push("the submission must be a JSON object with \"student\" and \"answers\"".into());
-        return report;
-    };
-    match obj.get("student") {
-        Some(serde_json::Value::String(s)) if !s.trim().is_empty() => report.student = Some(s.clone()),
-        Some(_) => report.problems.push("\"student\" must be a non-empty string".into()),
-        None => report.problems.push("missing \"student\"".into()),
-    }
-    let Some(answers) = obj.get("answers").and_then(|a| a.as_object()) else {
-        report.problems.push("missing \"answers\" object (keys are exercise ids, values the answers)".into());
-        return report;
-    };
-    for (id, value) in answers {
-        let answer = match value {
-            serde_json::Value::String(s) => s.clone(),
-            serde_json::Value::Number(n) => n.to_string(),
-            other => {
-                let kind = match other {
-                    serde_json::Value::Null => "null",
-                    serde_json::Value::Bool(_) => "a boolean",
-                    serde_json::Value::Array(_) => "an array",
-                    _ => "an object",
-                };
-                report.entries.push(Entry {
-                    id: id.clone(),
-                    verdict: None,
-                    problem: Some(format!("the answer is {kind}; write it as a string")),
-                });
-                continue;
-            }
-        };
-        let Some(ex) = course.find(id) else {
-            let similar = course.similar_ids(id);
-            let hint =
-                if similar.is_empty() { String::new() } else { format!(" (did you mean {}?)", similar.join(", ")) };
-            report.entries.push(Entry {
-                id: id.clone(),
-                verdict: None,
-                problem: Some(format!("no exercise with this id{hint}")),
-            });
-            continue;
-        };
-        let v = check(ex, &ex.default_params(), &answer);
-        report.score += v.score;
-        report.entries.push(Entry { id: id.clone(), verdict: Some(v), problem: None });
-    }
-    // Course order, unknown ids last, so reports read like the course.
-    let position = |id: &str| course.exercises().position(|e| e.id() == id).unwrap_or(usize::MAX);
-    report.entries.sort_by_key(|e| (position(&e.id), e.id.clone()));
-    report.unanswered = course.exercises().map(|e| e.id().to_string()).filter(|id| !answers.contains_key(id)).collect();
-    report
-}
-
-fn grade_text(r: &GradeReport) -> String {
-    let mut s = format!("submission: {}\nstudent: {}\n", r.file, r.student.as_deref().unwrap_or("(unknown)"));
-    for p in &r.problems {
-        s.push_str(&format!("  problem: {p}\n"));
-    }
-    for e in &r.entries {
-        match (&e.verdict, &e.problem) {
-            (Some(v), _) => {
-                let word = match v.verdict {
-                    Outcome::Correct => "correct",
-                    Outcome::Incorrect => "incorrect",
-                    Outcome::Invalid => "invalid",
-                };
-                let note = if v.verdict == Outcome::Correct { String::new() } else { v.feedback.clone() };
-                s.push_str(&format!(
-                    "  {} {} {:>4.2}  {}\n",
-                    fit(&e.id, 32),
-                    fit(word, 9),
-                    v.score,
-                    fit(&note, 30).trim_end()
-                ));
-            }
-            (None, Some(p)) => s.push_str(&format!("  {} {}  {p}\n", fit(&e.id, 32), fit("ungraded", 9))),
-            (None, None) => {}
-        }
-    }
-    if !r.unanswered.is_empty() {
-        s.push_str(&format!("  unanswered: {}\n", r.unanswered.len()));
-    }
-    let pct = if r.max_score > 0.0 { 100.0 * r.score / r.max_score } else { 0.0 };
-    s.push_str(&format!("total: {:.2} / {} ({pct:.1}%)\n", r.score, r.max_score));
-    s
+    let _ = writeln!(out);
+    let _ = write!(out, "{}", show_text_with(course, ex, &params));
+    OK
 }
 
 fn validate(dir: Option<&Path>, json: bool, out: Out, err: Out) -> i32 {

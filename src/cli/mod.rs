@@ -7,4 +7,4 @@ mod args;
 mod commands;
 
 pub use args::{Cli, Command};
-pub use commands::{GradeReport, grade_bytes, run};
+pub use commands::run;

@@ -42,8 +42,12 @@ pub struct Exercise {
     pub(super) cache: CacheSlot,
 }
 
-/// Parameter values (as bits) and what was computed for them.
-pub(super) type CacheSlot = Arc<Mutex<Option<(Vec<u64>, Cached)>>>;
+/// Recently used parameter values (as bits) with what was computed for them, most recent
+/// first; a few entries so that parallel graders working on different students share it.
+pub(super) type CacheSlot = Arc<Mutex<Vec<(Vec<u64>, Cached)>>>;
+
+/// Entries kept per exercise.
+pub(super) const CACHE_ENTRIES: usize = 8;
 
 /// What the cache holds: samples for formula-like kinds, assignments for index kinds.
 #[derive(Debug, Clone)]
@@ -72,7 +76,7 @@ impl Exercise {
     /// Forgets the cached sample points (benchmarks measure the cold path with it).
     pub fn clear_cache(&self) {
         if let Ok(mut c) = self.cache.lock() {
-            *c = None;
+            c.clear();
         }
     }
 
@@ -94,6 +98,24 @@ impl Exercise {
             };
         }
         (self.model.compute)(&args[..self.inputs.len()])
+    }
+
+    /// Whether the `require_positive` formulas that use only parameters hold for `params`
+    /// (the rules a variant must satisfy before any variable is sampled).
+    pub fn param_rules_hold(&self, params: &[f64]) -> bool {
+        let np = self.spec.params.len();
+        let mut scratch = Vec::new();
+        let mut all = vec![f64::NAN; np + self.spec.variables.len()];
+        all[..np].copy_from_slice(&params[..np.min(params.len())]);
+        self.constraints
+            .iter()
+            .filter(|c| c.used_vars().iter().all(|&v| v < np))
+            .all(|c| c.eval_with(&all, &mut scratch) > 0.0)
+    }
+
+    /// Points for a fully correct answer.
+    pub fn points(&self) -> f64 {
+        self.spec.points.unwrap_or(1.0)
     }
 
     /// Whether every `require_positive` formula is positive at this point.

@@ -84,6 +84,12 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
         } else if !(lo..=hi).contains(&p.default) {
             errs.push(format!("parameter {}: default {} is outside its range [{lo}, {hi}]", p.name, p.default));
         }
+        if p.step.is_some_and(|s| !(s > 0.0 && s.is_finite())) {
+            errs.push(format!("parameter {}: step must be positive", p.name));
+        }
+        if p.values.as_ref().is_some_and(|v| v.is_empty() || v.iter().any(|x| !x.is_finite())) {
+            errs.push(format!("parameter {}: values must be a non-empty list of numbers", p.name));
+        }
     }
     for v in &spec.variables {
         if !valid_name(&v.name) || !seen.insert(v.name.clone()) {
@@ -265,6 +271,18 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
     };
     if let Err(e) = check {
         return Err(vec![e.0]);
+    }
+    if ex.spec.points.is_some_and(|p| !(p >= 0.0 && p.is_finite())) {
+        return Err(vec!["points must be a non-negative number".into()]);
+    }
+    // Variants must be drawable: a few sample students must each get usable parameters
+    // (not the fallback to the defaults).
+    if !ex.spec.params.is_empty() {
+        for student in ["validate-a", "validate-b", "validate-c"] {
+            if super::variant::try_params(&ex, super::variant::COURSE_VERSION, student).is_none() {
+                return Err(vec![format!("no usable variant could be drawn for a sample student ({student})")]);
+            }
+        }
     }
     Ok(ex)
 }

@@ -8,6 +8,7 @@ pub mod load;
 pub mod references;
 pub mod sampling;
 pub mod schema;
+pub mod variant;
 
 pub use exercise::Exercise;
 pub use load::{Loaded, Problem};

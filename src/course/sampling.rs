@@ -120,7 +120,7 @@ fn key(params: &[f64]) -> Vec<u64> {
     params.iter().map(|p| p.to_bits()).collect()
 }
 
-/// Looks `params` up in the exercise's one-entry cache, computing and storing on a miss.
+/// Looks `params` up in the exercise's small cache, computing and storing on a miss.
 fn cached<T>(
     ex: &Exercise,
     params: &[f64],
@@ -130,15 +130,14 @@ fn cached<T>(
 ) -> Result<Arc<T>, SampleError> {
     let k = key(params);
     if let Ok(guard) = ex.cache.lock()
-        && let Some((ck, c)) = guard.as_ref()
-        && *ck == k
-        && let Some(hit) = get(c)
+        && let Some(hit) = guard.iter().find(|(ck, _)| *ck == k).and_then(|(_, c)| get(c))
     {
         return Ok(hit.clone());
     }
     let value = Arc::new(compute()?);
     if let Ok(mut guard) = ex.cache.lock() {
-        *guard = Some((k, wrap(value.clone())));
+        guard.insert(0, (k, wrap(value.clone())));
+        guard.truncate(super::exercise::CACHE_ENTRIES);
     }
     Ok(value)
 }

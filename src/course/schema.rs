@@ -45,6 +45,12 @@ pub struct ExerciseSpec {
     pub format: Option<String>,
     pub hints: Vec<String>,
     pub solution: String,
+    /// Points for a fully correct answer (default 1).
+    #[serde(default)]
+    pub points: Option<f64>,
+    /// Whether a partly right list or set earns the right fraction of the points.
+    #[serde(default)]
+    pub partial_credit: bool,
     /// The plot that explains the exercise, shown with `p` in the TUI.
     #[serde(default)]
     pub plot: Option<PlotLink>,
@@ -75,6 +81,13 @@ pub struct ParamSpec {
     /// How the prompt shows the name, e.g. `β`.
     #[serde(default)]
     pub label: Option<String>,
+    /// Variants are rounded to a multiple of this (default: about 1/100 of the range, a
+    /// round number), so a student sees short numbers and is graded on exactly those.
+    #[serde(default)]
+    pub step: Option<f64>,
+    /// Variants pick from these values instead of the range.
+    #[serde(default)]
+    pub values: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]

@@ -174,7 +174,12 @@ impl App {
         self.study = Some(Study {
             chapter,
             exercise,
-            params: ex.default_params(),
+            params: match &self.progress.student {
+                Some(student) => {
+                    crate::course::variant::params_for(ex, crate::course::variant::COURSE_VERSION, student)
+                }
+                None => ex.default_params(),
+            },
             input: LineEditor::default(),
             focus: Focus::Answer,
             scroll: 0,

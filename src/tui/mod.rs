@@ -15,6 +15,11 @@ use std::path::PathBuf;
 
 /// Builds the app from a loaded course and the progress at `progress_path`.
 pub fn build_app(loaded: Loaded, progress_path: Option<&std::path::Path>) -> App {
+    build_app_for(loaded, progress_path, None)
+}
+
+/// As [`build_app`], for a student's own variants (remembered in the progress file).
+pub fn build_app_for(loaded: Loaded, progress_path: Option<&std::path::Path>, student: Option<String>) -> App {
     let (progress, warning) = match progress_path {
         Some(p) => {
             let l = progress::load(p);
@@ -26,6 +31,9 @@ pub fn build_app(loaded: Loaded, progress_path: Option<&std::path::Path>) -> App
         ),
     };
     let mut app = App::new(loaded.course, loaded.problems, progress);
+    if let Some(s) = student.map(|s| s.trim().to_string()).filter(|s| !s.is_empty()) {
+        app.progress.student = Some(s);
+    }
     if let Some(w) = warning {
         app.status = Some(w);
     }
@@ -34,8 +42,8 @@ pub fn build_app(loaded: Loaded, progress_path: Option<&std::path::Path>) -> App
 
 /// Runs the TUI until the user quits. The terminal is restored on every exit path: normal
 /// return, error, and panic (ratatui's hook restores it before the panic message).
-pub fn run(loaded: Loaded, progress_path: Option<PathBuf>) -> std::io::Result<()> {
-    let mut app = build_app(loaded, progress_path.as_deref());
+pub fn run(loaded: Loaded, progress_path: Option<PathBuf>, student: Option<String>) -> std::io::Result<()> {
+    let mut app = build_app_for(loaded, progress_path.as_deref(), student);
     let mut terminal = ratatui::init();
     let result = event_loop(&mut terminal, &mut app, progress_path.as_deref());
     ratatui::restore();

@@ -34,7 +34,8 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
         .collect();
     let solved: usize = (0..app.course.chapters.len()).map(|i| app.chapter_progress(i).0).sum();
     let total: usize = app.course.exercises().count();
-    let block = Block::bordered().title(format!(" lagrange · chapters · {solved}/{total} solved "));
+    let who = app.progress.student.as_deref().map(|s| format!(" · {s}")).unwrap_or_default();
+    let block = Block::bordered().title(format!(" lagrange{who} · chapters · {solved}/{total} solved "));
     if items.is_empty() {
         let msg = Paragraph::new("No exercises could be loaded. Run `lagrange validate` to see why.")
             .block(block)

@@ -81,19 +81,19 @@ fn csv_field(x: &str) -> String {
     if x.contains([',', '"', '\n', '\r']) { format!("\"{}\"", x.replace('"', "\"\"")) } else { x.to_string() }
 }
 
+/// The graded exercise ids of a class, in first-seen (course) order.
+fn exercise_ids(r: &ClassReport) -> Vec<String> {
+    let mut ids: Vec<String> = Vec::new();
+    for e in r.students.iter().flat_map(|s| s.entries.iter()).filter(|e| e.status != Status::Ungraded) {
+        if !ids.contains(&e.id) {
+            ids.push(e.id.clone());
+        }
+    }
+    ids
+}
+
 fn csv(r: &ClassReport) -> String {
-    let ids: Vec<String> = r
-        .students
-        .iter()
-        .flat_map(|s| s.entries.iter())
-        .filter(|e| e.status != Status::Ungraded)
-        .map(|e| e.id.clone())
-        .fold(Vec::new(), |mut v, id| {
-            if !v.contains(&id) {
-                v.push(id);
-            }
-            v
-        });
+    let ids = exercise_ids(r);
     let mut s = String::from("student,file,score,max_score,percent,problems");
     for id in &ids {
         s.push(',');
@@ -222,25 +222,14 @@ fn markdown(r: &ClassReport) -> String {
         ));
     }
     // Per exercise: how many students got it right.
-    let ids: Vec<&str> = r
-        .students
-        .iter()
-        .flat_map(|s| s.entries.iter())
-        .filter(|e| e.status != Status::Ungraded)
-        .map(|e| e.id.as_str())
-        .fold(Vec::new(), |mut v, id| {
-            if !v.contains(&id) {
-                v.push(id);
-            }
-            v
-        });
+    let ids = exercise_ids(r);
     if !ids.is_empty() {
         s.push_str(
             "\n| exercise | correct | incorrect | invalid | unanswered |\n| --- | ---: | ---: | ---: | ---: |\n",
         );
-        for id in ids {
+        for id in &ids {
             let c = |st: Status| {
-                r.students.iter().filter(|s| s.entries.iter().any(|e| e.id == id && e.status == st)).count()
+                r.students.iter().filter(|s| s.entries.iter().any(|e| e.id == *id && e.status == st)).count()
             };
             s.push_str(&format!(
                 "| {} | {} | {} | {} | {} |\n",

@@ -144,6 +144,27 @@ pub fn leapfrog_step<const N: usize>(
     *p = axpy(p, 0.5 * h, &a);
 }
 
+/// A splitting step for `q̈ = a(q)`: updates (q, p) in place by one step of size h.
+type SplitStep<const N: usize, A> = fn(&A, &mut State<N>, &mut State<N>, f64);
+
+/// Runs `n` fixed steps of a splitting method; returns every state (n + 1 of them).
+fn run_fixed<const N: usize, A: Fn(&State<N>) -> State<N>>(
+    step: SplitStep<N, A>,
+    accel: A,
+    (q0, p0): (State<N>, State<N>),
+    h: f64,
+    n: usize,
+) -> Vec<(State<N>, State<N>)> {
+    let (mut q, mut p) = (q0, p0);
+    let mut out = Vec::with_capacity(n + 1);
+    out.push((q, p));
+    for _ in 0..n {
+        step(&accel, &mut q, &mut p, h);
+        out.push((q, p));
+    }
+    out
+}
+
 /// Fixed-step velocity Verlet: `n` steps of size `h`; returns every state (n + 1 of them).
 pub fn leapfrog<const N: usize>(
     accel: impl Fn(&State<N>) -> State<N>,
@@ -152,14 +173,7 @@ pub fn leapfrog<const N: usize>(
     h: f64,
     n: usize,
 ) -> Vec<(State<N>, State<N>)> {
-    let (mut q, mut p) = (q0, p0);
-    let mut out = Vec::with_capacity(n + 1);
-    out.push((q, p));
-    for _ in 0..n {
-        leapfrog_step(&accel, &mut q, &mut p, h);
-        out.push((q, p));
-    }
-    out
+    run_fixed(leapfrog_step, accel, (q0, p0), h, n)
 }
 
 /// Yoshida's 4th-order composition of three leapfrog steps (w1, w0, w1).
@@ -185,14 +199,7 @@ pub fn yoshida4<const N: usize>(
     h: f64,
     n: usize,
 ) -> Vec<(State<N>, State<N>)> {
-    let (mut q, mut p) = (q0, p0);
-    let mut out = Vec::with_capacity(n + 1);
-    out.push((q, p));
-    for _ in 0..n {
-        yoshida4_step(&accel, &mut q, &mut p, h);
-        out.push((q, p));
-    }
-    out
+    run_fixed(yoshida4_step, accel, (q0, p0), h, n)
 }
 
 /// One implicit-midpoint step `y₁ = y₀ + h f((y₀ + y₁)/2)`, solved by fixed-point iteration

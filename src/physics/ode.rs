@@ -351,6 +351,7 @@ mod tests {
             max_dj = max_dj.max((j - j0).abs() / j0);
         }
         assert!(flips >= 10, "{flips} flips");
+        println!("{flips} flips, max relative ΔE {max_de:e}, ΔJ² {max_dj:e} over 10⁵ steps");
         assert!(max_de < 1e-12 && max_dj < 1e-12, "ΔE {max_de:e}, ΔJ² {max_dj:e}");
     }
 }

@@ -30,7 +30,7 @@ pub struct Global {
     #[arg(long, global = true, value_name = "PATH", env = "LAGRANGE_PROGRESS", hide_env_values = true)]
     pub progress: Option<PathBuf>,
     /// Study your own variant of every exercise (remembered in the progress file).
-    #[arg(long, global = true, value_name = "NAME")]
+    #[arg(long, value_name = "NAME")]
     pub student: Option<String>,
 }
 
@@ -59,9 +59,13 @@ pub struct GradeArgs {
 pub enum Command {
     /// Open the study TUI (the default).
     #[command(
-        after_help = "Keys: arrows or j/k move, Enter opens or submits, Esc goes back, Tab switches between the answer field and the text, h hint, s solution, ? help, q quit."
+        after_help = "Keys: arrows or j/k move, Enter opens or submits, Esc goes back, Tab switches between the answer field and the text, h hint, s solution, p plot, ? help, q quit.\n\nExample:\n  lagrange study --student ada     your own numbers in every exercise"
     )]
-    Study,
+    Study {
+        /// Study your own variant of every exercise (remembered in the progress file).
+        #[arg(long, value_name = "NAME")]
+        student: Option<String>,
+    },
     /// List chapters and exercises with id, title, answer kind and status.
     #[command(
         after_help = "Examples:\n  lagrange list\n  lagrange list --json | jq '.[] | select(.status != \"solved\") | .id'"

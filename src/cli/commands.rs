@@ -41,7 +41,7 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
             return USAGE;
         }
     };
-    if !loaded.problems.is_empty() && !matches!(cli.command, None | Some(Command::Study)) {
+    if !loaded.problems.is_empty() && !matches!(cli.command, None | Some(Command::Study { .. })) {
         let _ = writeln!(
             err,
             "warning: {} problem(s) in the exercise files; the affected exercises are left out (run `lagrange validate` for details)",
@@ -49,8 +49,8 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
         );
     }
     let progress_path = cli.global.progress.clone().or_else(progress::default_path);
-    match cli.command.unwrap_or(Command::Study) {
-        Command::Study => study(loaded, progress_path, cli.global.student.clone(), err),
+    match cli.command.unwrap_or(Command::Study { student: None }) {
+        Command::Study { student } => study(loaded, progress_path, student.or(cli.global.student.clone()), err),
         Command::List { json } => list(&loaded.course, progress_path.as_deref(), json, out),
         Command::Show { id, json } => show(&loaded.course, &id, json, out, err),
         Command::Check { id, answer, json, params } => check_one(&loaded.course, &id, &answer, &params, json, out, err),

@@ -144,12 +144,10 @@ pub fn leapfrog_step<const N: usize>(
     *p = axpy(p, 0.5 * h, &a);
 }
 
-/// A splitting step for `q̈ = a(q)`: updates (q, p) in place by one step of size h.
-type SplitStep<const N: usize, A> = fn(&A, &mut State<N>, &mut State<N>, f64);
-
-/// Runs `n` fixed steps of a splitting method; returns every state (n + 1 of them).
+/// Runs `n` fixed steps of a splitting method `step(accel, q, p, h)`; returns every state
+/// (n + 1 of them). Generic over the step so it inlines.
 fn run_fixed<const N: usize, A: Fn(&State<N>) -> State<N>>(
-    step: SplitStep<N, A>,
+    step: impl Fn(&A, &mut State<N>, &mut State<N>, f64),
     accel: A,
     (q0, p0): (State<N>, State<N>),
     h: f64,

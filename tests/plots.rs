@@ -155,3 +155,28 @@ fn bad_parameters_are_explained() {
         assert!(e.contains(want), "{name} {param}: '{e}'");
     }
 }
+
+#[test]
+fn the_levi_civita_grid_shows_the_delta_identity() {
+    use lagrange::physics::tensor::{delta, for_each_assignment};
+    let plot = find("levi-civita").unwrap().build_with(&[]).unwrap();
+    for (w, h) in [(80, 24), (120, 40)] {
+        let r = render(&plot, w, h, Mode::Ascii);
+        let f = r.frames[0];
+        for_each_assignment(4, |x| {
+            let (j, k, l, m) = (x[0], x[1], x[2], x[3]);
+            let want = delta(j, l) * delta(k, m) - delta(j, m) * delta(k, l);
+            let (col, row) = ((3 * (l - 1) + m) as f64, 10.0 - (3 * (j - 1) + k) as f64);
+            let (cx, cy) = f.to_cell(col, row);
+            let c = at(&r.lines, f.top + cy as usize, f.left + cx as usize);
+            let expect = if want > 0.5 {
+                '+'
+            } else if want < -0.5 {
+                '-'
+            } else {
+                '.'
+            };
+            assert_eq!(c, Some(expect), "j={j} k={k} l={l} m={m} at {w}x{h}");
+        });
+    }
+}

@@ -246,7 +246,11 @@ fn the_plot_pane_opens_with_p_on_exercises_that_have_one() {
         assert!(text.contains("|v|^4/4"), "{text}");
         insta::assert_snapshot!("tui_plot_pane_legendre_120x40", render(&a));
         // An exercise without a plot says so.
-        let mut a = app(80, 24);
+        let plain = lagrange::course::BUNDLED[0].1.replace("\"plot\": { \"name\": \"levi-civita\" },", "");
+        let loaded = lagrange::course::load::load_sources(&[("plain.json".into(), plain)]);
+        assert!(loaded.problems.is_empty());
+        let mut a = lagrange::tui::app::App::new(loaded.course, vec![], Default::default());
+        a.viewport = (80, 24);
         open(&mut a, "2.10-eps-delta");
         press(&mut a, &[K::Code(KeyCode::F(4))]);
         assert_eq!(a.status.as_deref(), Some("This exercise has no plot."));

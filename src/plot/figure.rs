@@ -31,6 +31,8 @@ pub struct Panel {
     pub layers: Vec<Layer>,
     /// Widen one range so a unit in x looks as long as a unit in y (cells are ~2:1).
     pub equal_aspect: bool,
+    /// Draw tick marks and labels (off for grids whose coordinates are only positions).
+    pub ticks: bool,
 }
 
 impl Panel {
@@ -43,6 +45,7 @@ impl Panel {
             y_name: y_name.into(),
             layers: Vec::new(),
             equal_aspect: false,
+            ticks: true,
         }
     }
 
@@ -201,7 +204,7 @@ fn render_panel(panel: &Panel, w: usize, h: usize, mode: Mode) -> (Vec<String>, 
     let plot_h = h.saturating_sub(3).max(1);
     let (mut xr, mut yr) = (panel.x_range, panel.y_range);
     // Y labels: ticks first, then the label column's width from them.
-    let yt = ticks(yr.0, yr.1, (plot_h / 3).clamp(2, 8));
+    let yt = if panel.ticks { ticks(yr.0, yr.1, (plot_h / 3).clamp(2, 8)) } else { Vec::new() };
     let label_w = yt.iter().map(|t| label(*t).len()).max().unwrap_or(1);
     let plot_w = w.saturating_sub(label_w + 1).max(1);
     if panel.equal_aspect {
@@ -229,7 +232,7 @@ fn render_panel(panel: &Panel, w: usize, h: usize, mode: Mode) -> (Vec<String>, 
         out.push(format!("{lab:>label_w$}{axis}{row}"));
     }
     // X axis with tick marks, then labels that do not overlap.
-    let xt = ticks(xr.0, xr.1, (plot_w / 10).clamp(2, 10));
+    let xt = if panel.ticks { ticks(xr.0, xr.1, (plot_w / 10).clamp(2, 10)) } else { Vec::new() };
     let mut axis: Vec<char> = vec![horiz; plot_w];
     let mut labels: Vec<char> = vec![' '; plot_w + label_w + 1];
     let mut next_free = 0;

@@ -7,6 +7,12 @@ use std::f64::consts::PI;
 
 pub static PLOTS: &[PlotSpec] = &[
     PlotSpec {
+        name: "levi-civita",
+        about: "the values of ε_ijk ε_ilm (9×9, rows (j,k), columns (l,m)) and of ε_ijk ε_ijm (3×3)",
+        params: &[],
+        build: levi_civita,
+    },
+    PlotSpec {
         name: "pendulum",
         about: "phase portrait on the cylinder: librations, rotations, the separatrix, centre and saddles",
         params: &[
@@ -95,6 +101,44 @@ pub static PLOTS: &[PlotSpec] = &[
         build: rigid_body,
     },
 ];
+
+/// The contractions as grids of signs: where they are +1, −1 (or 2) and 0. Index pairs are
+/// numbered n = 3(a − 1) + b, so 1 = (1,1), 2 = (1,2), …, 9 = (3,3).
+fn levi_civita(_: &Params) -> Result<Plot, String> {
+    use crate::physics::tensor::{eps_eps_one, eps_eps_two, for_each_assignment};
+    let glyph = |v: f64| {
+        if v > 0.5 {
+            '+'
+        } else if v < -0.5 {
+            '-'
+        } else {
+            '.'
+        }
+    };
+    let mut one = Vec::new();
+    for_each_assignment(4, |x| {
+        let row = (3 * (x[0] - 1) + x[1]) as f64;
+        let col = (3 * (x[2] - 1) + x[3]) as f64;
+        one.push((col, 10.0 - row, glyph(eps_eps_one(x[0], x[1], x[2], x[3]))));
+    });
+    let mut two = Vec::new();
+    for_each_assignment(2, |x| two.push((x[1] as f64, 4.0 - x[0] as f64, glyph(eps_eps_two(x[0], x[1])))));
+    let mut left = Panel::new("ε_ijk ε_ilm: rows (j,k), columns (l,m)", (0.5, 9.5), (0.5, 9.5), "11 12 13 21 … 33", "")
+        .with(Layer::Marks { points: one });
+    let mut right = Panel::new("ε_ijk ε_ijm: rows k, columns m", (0.5, 3.5), (0.5, 3.5), "1 2 3", "")
+        .with(Layer::Marks { points: two });
+    left.ticks = false;
+    right.ticks = false;
+    Ok(Plot {
+        title: "Levi-Civita contractions: + is +1 (or 2), - is −1, . is 0".into(),
+        rows: vec![vec![left, right]],
+        legend: vec![
+            ("+".into(), "(l,m) = (j,k), j ≠ k: δ_jl δ_km".into()),
+            ("-".into(), "(l,m) = (k,j), j ≠ k: −δ_jm δ_kl".into()),
+            ("".into(), "pairs in reading order 11, 12, 13, 21, …, 33; the 3×3 panel is 2 δ_km, trace 6".into()),
+        ],
+    })
+}
 
 fn short(x: f64) -> String {
     crate::answer::feedback::short(x)

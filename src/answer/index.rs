@@ -235,11 +235,6 @@ impl IndexForm {
     }
 }
 
-/// Number of assignments of `n` free indices.
-pub fn assignment_count(n: usize) -> usize {
-    DIM.pow(n as u32)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -341,16 +341,20 @@ pub fn load_sources(sources: &[(String, String)]) -> Loaded {
     Loaded { course: Course { chapters }, problems }
 }
 
-/// Loads every `*.json` file of a directory, in name order.
-pub fn load_dir(dir: &Path) -> Result<Loaded, String> {
-    let entries =
-        std::fs::read_dir(dir).map_err(|e| format!("cannot read the exercise folder {}: {e}", dir.display()))?;
-    let mut files: Vec<_> = entries
+/// The `*.json` files of a folder, sorted by name.
+pub fn json_files(dir: &Path) -> std::io::Result<Vec<std::path::PathBuf>> {
+    let mut files: Vec<_> = std::fs::read_dir(dir)?
         .filter_map(Result::ok)
         .map(|e| e.path())
         .filter(|p| p.extension().is_some_and(|x| x == "json"))
         .collect();
     files.sort();
+    Ok(files)
+}
+
+/// Loads every `*.json` file of a directory, in name order.
+pub fn load_dir(dir: &Path) -> Result<Loaded, String> {
+    let files = json_files(dir).map_err(|e| format!("cannot read the exercise folder {}: {e}", dir.display()))?;
     let mut sources = Vec::new();
     let mut problems = Vec::new();
     for path in files {

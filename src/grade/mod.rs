@@ -190,14 +190,14 @@ pub fn grade_bytes(course: &Course, file: &str, bytes: &[u8]) -> StudentReport {
     };
     let top = match serde_json::from_str::<Top>(text) {
         Ok(t) => t,
-        Err(e) => {
+        Err(_) => {
+            // Say what the document is, if it is JSON at all.
             let what = match serde_json::from_str::<serde_json::Value>(text) {
                 Ok(v) => {
                     format!("the submission is {}; it must be an object with \"student\" and \"answers\"", kind_of(&v))
                 }
                 Err(e) => format!("not valid JSON: {e}"),
             };
-            let _ = e;
             r.problems.push(what);
             return finish(course, r, None);
         }
@@ -337,14 +337,7 @@ fn finish(course: &Course, mut r: StudentReport, answers: Option<Vec<(String, se
 /// The submission files at `path`: the file itself, or every `*.json` in the folder, sorted.
 pub fn submission_files(path: &Path) -> Result<Vec<PathBuf>, String> {
     if path.is_dir() {
-        let rd = std::fs::read_dir(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let mut files: Vec<PathBuf> = rd
-            .filter_map(Result::ok)
-            .map(|e| e.path())
-            .filter(|p| p.extension().is_some_and(|x| x == "json"))
-            .collect();
-        files.sort();
-        Ok(files)
+        crate::course::load::json_files(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
     } else if path.exists() {
         Ok(vec![path.to_path_buf()])
     } else {

@@ -239,7 +239,9 @@ impl App {
     }
 
     fn update_exercise(&mut self, action: Action) -> Vec<Effect> {
-        let history = self.history();
+        // Only the history keys need the saved attempts; don't copy them on every keystroke.
+        let history =
+            if matches!(action, Action::HistoryPrev | Action::HistoryNext) { self.history() } else { Vec::new() };
         let Some(s) = self.study.as_mut() else {
             self.screen = Screen::Exercises;
             return Vec::new();

@@ -7,7 +7,7 @@
 //! over its dummies.
 
 use super::expr::{Expr, Index, Node};
-use crate::physics::tensor::{self, DIM};
+use crate::physics::tensor;
 use std::collections::BTreeMap;
 
 /// Expansion limits: answers to these exercises have a handful of terms.

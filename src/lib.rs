@@ -2,6 +2,7 @@
 pub mod answer;
 pub mod cli;
 pub mod course;
+pub mod files;
 pub mod grade;
 pub mod physics;
 pub mod plot;

@@ -2,8 +2,9 @@
 //! between runs.
 //!
 //! The file is versioned JSON, written atomically (temp file in the same folder, fsync,
-//! rename), so a crash never leaves half a file. A file that cannot be read is moved aside
-//! with a warning rather than overwritten.
+//! rename), so a crash never leaves half a file. A corrupt file is moved aside with a
+//! warning rather than overwritten; a path that cannot be read at all (a device, a named
+//! pipe, a file without read permission) is never written either.
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -89,12 +90,23 @@ impl Progress {
     }
 }
 
+/// Most bytes read from a progress file (50 attempts of 4 KiB at 70+ exercises fit).
+pub const MAX_BYTES: u64 = 32 << 20;
+/// Temp files of a save start with this, so stale ones (a kill mid-save) can be found.
+const TEMP_PREFIX: &str = ".lagrange-progress-";
+const TEMP_SUFFIX: &str = ".tmp";
+/// A temp file older than this is left over from an interrupted save.
+const STALE_AFTER: std::time::Duration = std::time::Duration::from_secs(60);
+
 /// The outcome of reading a progress file.
 #[derive(Debug)]
 pub struct Loaded {
     pub progress: Progress,
     /// Said to the user when the file was unreadable and moved aside.
     pub warning: Option<String>,
+    /// False when the file exists but could not be read: saving over it would destroy it,
+    /// so nothing is saved there this session.
+    pub can_save: bool,
 }
 
 /// Where progress lives: the flag, else the environment variable, else the XDG data dir.
@@ -106,42 +118,77 @@ pub fn default_path() -> Option<PathBuf> {
     etcetera::choose_base_strategy().ok().map(|s| s.data_dir().join("lagrange").join("progress.json"))
 }
 
-/// Reads progress from `path`. A missing file is a fresh start; an unreadable one is moved
-/// to `<path>.corrupt-<n>` and reported.
-pub fn load(path: &Path) -> Loaded {
-    let bytes = match std::fs::read(path) {
-        Ok(b) => b,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            return Loaded { progress: Progress::default(), warning: None };
+/// The file a progress path finally names: symlinks are followed (even to a target that
+/// does not exist yet), so a save replaces the target and keeps the link.
+pub fn resolve(path: &Path) -> PathBuf {
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => match std::fs::read_link(&p) {
+                Ok(target) => p = p.parent().map_or(target.clone(), |dir| dir.join(&target)),
+                Err(_) => break,
+            },
+            _ => break,
         }
+    }
+    p
+}
+
+/// Reads progress without changing anything on disk (for `lagrange list`): an unreadable
+/// or corrupt file reads as no progress.
+pub fn peek(path: &Path) -> Progress {
+    crate::files::read_regular(path, MAX_BYTES)
+        .ok()
+        .and_then(|b| serde_json::from_slice::<Progress>(&b).ok())
+        .filter(|p| p.version == VERSION)
+        .unwrap_or_default()
+}
+
+/// Reads progress from `path`. A missing file is a fresh start; a corrupt one is moved to
+/// `<path>.corrupt-<n>` and reported; one that cannot be read at all (not a regular file,
+/// too large, no permission) is left alone, reported, and never saved over.
+pub fn load(path: &Path) -> Loaded {
+    let target = resolve(path);
+    if let Some(dir) = target.parent() {
+        remove_stale_temps(dir);
+    }
+    let fresh = |warning: Option<String>, can_save: bool| Loaded { progress: Progress::default(), warning, can_save };
+    let bytes = match crate::files::read_regular(&target, MAX_BYTES) {
+        Ok(b) => b,
+        Err(crate::files::ReadError::NotFound) => return fresh(None, true),
         Err(e) => {
-            return Loaded {
-                progress: Progress::default(),
-                warning: Some(format!(
-                    "could not read progress file {}: {e}; progress will not be saved over it",
+            return fresh(
+                Some(format!(
+                    "could not read progress file {}: {e}; progress will not be saved over it (use --progress PATH for another file)",
                     path.display()
                 )),
-            };
+                false,
+            );
         }
     };
     let problem = match serde_json::from_slice::<Progress>(&bytes) {
-        Ok(p) if p.version == VERSION => return Loaded { progress: p, warning: None },
+        Ok(p) if p.version == VERSION => return Loaded { progress: p, warning: None, can_save: true },
         Ok(p) => format!("it has version {}, this lagrange reads version {VERSION}", p.version),
         Err(e) => format!("it is not valid progress JSON ({e})"),
     };
-    let aside = aside_path(path);
-    let moved = std::fs::rename(path, &aside);
-    let warning = match moved {
-        Ok(()) => format!(
-            "progress file {} could not be used: {problem}. It was moved to {} and a fresh record started.",
-            path.display(),
-            aside.display()
+    let aside = aside_path(&target);
+    match std::fs::rename(&target, &aside) {
+        Ok(()) => fresh(
+            Some(format!(
+                "progress file {} could not be used: {problem}. It was moved to {} and a fresh record started.",
+                path.display(),
+                aside.display()
+            )),
+            true,
         ),
-        Err(e) => {
-            format!("progress file {} could not be used: {problem}, and moving it aside failed: {e}", path.display())
-        }
-    };
-    Loaded { progress: Progress::default(), warning: Some(warning) }
+        Err(e) => fresh(
+            Some(format!(
+                "progress file {} could not be used: {problem}, and moving it aside failed: {e}; progress will not be saved over it",
+                path.display()
+            )),
+            false,
+        ),
+    }
 }
 
 fn aside_path(path: &Path) -> PathBuf {
@@ -149,23 +196,60 @@ fn aside_path(path: &Path) -> PathBuf {
         let mut name = path.as_os_str().to_owned();
         name.push(format!(".corrupt-{n}"));
         let candidate = PathBuf::from(name);
-        if !candidate.exists() {
+        if std::fs::symlink_metadata(&candidate).is_err() {
             return candidate;
         }
     }
     unreachable!("some numbered name is free")
 }
 
-/// Writes progress atomically: a temp file in the same folder, synced, renamed over `path`.
+/// Removes temp files that an interrupted save left in `dir` (only ours, by name, and only
+/// old ones, so a save running in another window right now is not disturbed).
+fn remove_stale_temps(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(name) = name.to_str() else { continue };
+        if !(name.starts_with(TEMP_PREFIX) && name.ends_with(TEMP_SUFFIX)) {
+            continue;
+        }
+        let old = e
+            .metadata()
+            .ok()
+            .filter(std::fs::Metadata::is_file)
+            .and_then(|m| m.modified().ok())
+            .and_then(|t| t.elapsed().ok())
+            .is_some_and(|age| age > STALE_AFTER);
+        if old {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
+/// Writes progress atomically: a temp file in the target's folder, synced, renamed over the
+/// target. A symlinked path is written through (the link stays a link); anything at the
+/// target that is not a regular file is refused, never replaced.
 pub fn save(path: &Path, progress: &Progress) -> std::io::Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let target = resolve(path);
+    if let Ok(m) = std::fs::metadata(&target)
+        && !m.is_file()
+    {
+        return Err(std::io::Error::other(format!(
+            "{} is {}, not a regular file",
+            target.display(),
+            crate::files::kind_name(m.file_type())
+        )));
+    }
+    let dir = target.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir)?;
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
+    let stem = target.file_name().and_then(|n| n.to_str()).unwrap_or("progress");
+    let mut tmp =
+        tempfile::Builder::new().prefix(&format!("{TEMP_PREFIX}{stem}.")).suffix(TEMP_SUFFIX).tempfile_in(dir)?;
     let json = serde_json::to_vec_pretty(progress).map_err(std::io::Error::other)?;
     tmp.write_all(&json)?;
     tmp.write_all(b"\n")?;
     tmp.as_file().sync_all()?;
-    tmp.persist(path).map_err(|e| e.error)?;
+    tmp.persist(&target).map_err(|e| e.error)?;
     // Make the rename itself durable.
     if let Ok(d) = std::fs::File::open(dir) {
         let _ = d.sync_all();

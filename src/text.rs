@@ -1,6 +1,45 @@
-//! Small text helpers shared by the CLI and the TUI.
+//! Small text helpers shared by the CLI and the TUI: wrapping and fitting by display
+//! width, and making untrusted text safe to show in a terminal.
 
+use std::borrow::Cow;
 use unicode_width::UnicodeWidthStr;
+
+/// Characters that must never reach a terminal or a report as they are: C0 controls
+/// (escape sequences start with ESC), DEL, C1 controls (U+009B is a one-byte CSI), and the
+/// bidirectional formatting characters that reorder what a reader sees.
+pub fn is_unsafe(c: char) -> bool {
+    c.is_control()
+        || matches!(c, '\u{061C}' | '\u{200E}' | '\u{200F}' | '\u{202A}'..='\u{202E}' | '\u{2066}'..='\u{2069}')
+}
+
+/// `s` with every unsafe character (see [`is_unsafe`]) written out visibly: `\n`, `\r`, `\t`,
+/// or `\u{1b}`. The result is one line and has no control characters; safe text is
+/// returned as it is, without copying.
+pub fn clean(s: &str) -> Cow<'_, str> {
+    if !s.chars().any(is_unsafe) {
+        return Cow::Borrowed(s);
+    }
+    let mut out = String::with_capacity(s.len() + 8);
+    for c in s.chars() {
+        match c {
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push_str("\\t"),
+            c if is_unsafe(c) => out.push_str(&format!("\\u{{{:x}}}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    Cow::Owned(out)
+}
+
+/// How a character is named in a message: itself, or its code point when it is invisible.
+pub fn describe_char(c: char) -> String {
+    if is_unsafe(c) || c.is_whitespace() || unicode_width::UnicodeWidthChar::width(c).unwrap_or(0) == 0 {
+        format!("U+{:04X} (an invisible character)", c as u32)
+    } else {
+        format!("'{c}'")
+    }
+}
 
 /// Wraps `text` to `width` display columns at spaces; paragraphs (newlines) are kept.
 /// Words longer than the width are broken.
@@ -91,5 +130,15 @@ mod tests {
         assert_eq!(fit("θ̇ ω", 4), "θ̇ ω ");
         assert_eq!(window("abcdefgh", 2, 3), "cde");
         assert_eq!(window("ab", 5, 3), "");
+    }
+
+    #[test]
+    fn unsafe_characters_are_written_out() {
+        assert!(matches!(clean("ω = 2 g/l"), Cow::Borrowed(_)));
+        assert_eq!(clean("\u{1b}]0;PWNED\u{7}\u{1b}[2J"), "\\u{1b}]0;PWNED\\u{7}\\u{1b}[2J");
+        assert_eq!(clean("a\u{9b}b\u{202e}c\nd\re\tf\u{7f}"), "a\\u{9b}b\\u{202e}c\\nd\\re\\tf\\u{7f}");
+        assert!(clean("x\u{2066}y").chars().all(|c| !is_unsafe(c)));
+        assert_eq!(describe_char('\u{1b}'), "U+001B (an invisible character)");
+        assert_eq!(describe_char('$'), "'$'");
     }
 }

@@ -239,7 +239,7 @@ fn variant_command_and_student_tui() {
         assert_cmd_snapshot!("cli_variant", c);
     });
     let path = dir.path().join("p.json");
-    let mut app = lagrange::tui::build_app_for(lagrange::course::bundled(), Some(&path), Some("ada".into()));
+    let (mut app, _) = lagrange::tui::build_app_for(lagrange::course::bundled(), Some(&path), Some("ada".into()));
     app.viewport = (80, 24);
     common::open(&mut app, "9.2-legendre-power");
     assert!(common::screen_text(&app).contains("β = 2.88"));

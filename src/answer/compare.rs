@@ -282,7 +282,7 @@ fn diagnosis_with_dependency(cx: &Ctx, d: &Diagnosis, e: &Expr, c: usize, got: &
 fn check_numeric(ex: &Exercise, params: &[f64], input: &str, v: Verdict) -> Verdict {
     let spec = ex.answer();
     let exprs: Vec<Expr> = match spec {
-        AnswerSpec::Number | AnswerSpec::Formula => match parse_formula(input, &ex.scope) {
+        AnswerSpec::Number {} | AnswerSpec::Formula {} => match parse_formula(input, &ex.scope) {
             Ok(e) => vec![e],
             Err(e) => return v.parse_failed(input, &e),
         },
@@ -293,7 +293,7 @@ fn check_numeric(ex: &Exercise, params: &[f64], input: &str, v: Verdict) -> Verd
     };
     let want_len = spec.reference_len().unwrap_or(1);
     let mut v = v;
-    v.parsed = Some(if exprs.len() == 1 && matches!(spec, AnswerSpec::Number | AnswerSpec::Formula) {
+    v.parsed = Some(if exprs.len() == 1 && matches!(spec, AnswerSpec::Number {} | AnswerSpec::Formula {}) {
         exprs[0].to_string()
     } else {
         format!("({})", exprs.iter().map(|e| e.to_string()).collect::<Vec<_>>().join(", "))
@@ -331,7 +331,7 @@ fn check_numeric(ex: &Exercise, params: &[f64], input: &str, v: Verdict) -> Verd
         .collect();
     let tol = ex.tolerance;
     match spec {
-        AnswerSpec::Number | AnswerSpec::Formula => {
+        AnswerSpec::Number {} | AnswerSpec::Formula {} => {
             let d = diagnose(&got[0], &want[0], tol);
             if d == Diagnosis::Correct {
                 return v.judged(1.0, "Correct.".into());
@@ -441,7 +441,27 @@ fn judge_set(
     v.judged(right as f64 / n as f64, capitalize(&parts.join("; ")))
 }
 
-/// Directions: parallel (either sense) to the reference at every point.
+/// `x` scaled so that its largest component is ±1, or None for the zero vector. Scaling
+/// first keeps norms and dot products finite and exact for any magnitude from the smallest
+/// subnormal to the largest double (1e-170 or 1e160 squared would underflow or overflow).
+fn scaled(x: &[f64]) -> Option<Vec<f64>> {
+    let m = x.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    (m > 0.0 && m.is_finite()).then(|| x.iter().map(|a| a / m).collect())
+}
+
+/// Sine and cosine of the angle between two non-zero vectors given scaled (see [`scaled`]).
+/// The sine comes from the part of `g` orthogonal to `w`, accurate for nearly parallel
+/// vectors where `1 − cos²` would lose half the digits. NaN in, NaN out.
+fn sin_cos(g: &[f64], w: &[f64]) -> (f64, f64) {
+    let norm = |x: &[f64]| x.iter().map(|a| a * a).sum::<f64>().sqrt();
+    let (ng, nw) = (norm(g), norm(w));
+    let proj = g.iter().zip(w).map(|(a, b)| a * b).sum::<f64>() / nw;
+    let perp = g.iter().zip(w).map(|(a, b)| a - proj * b / nw).map(|x| x * x).sum::<f64>().sqrt();
+    (perp / ng, proj / ng)
+}
+
+/// Directions: parallel (either sense) to the reference at every point. Every comparison
+/// is written so that NaN fails it.
 fn judge_direction(ex: &Exercise, s: &Samples, got: &[Vec<f64>], want: &[Vec<f64>], v: Verdict) -> Verdict {
     let n = want.len();
     let tol = ex.tolerance.rel.max(1e-12);
@@ -451,39 +471,41 @@ fn judge_direction(ex: &Exercise, s: &Samples, got: &[Vec<f64>], want: &[Vec<f64
         if g.iter().any(|x| !x.is_finite()) {
             return v.judged(0.0, format!("A component of your vector is undefined{}.", at_point(ex, &s.points[i])));
         }
-        let norm = |x: &[f64]| x.iter().map(|a| a * a).sum::<f64>().sqrt();
-        let (ng, nw) = (norm(&g), norm(&w));
-        if ng == 0.0 {
+        let Some(g) = scaled(&g) else {
             return v.judged(0.0, "The zero vector has no direction: give a non-zero vector.".into());
+        };
+        let Some(w) = scaled(&w).filter(|w| w.iter().all(|x| x.is_finite())) else {
+            return v.invalid("this exercise cannot be checked: its reference direction is zero or undefined");
+        };
+        let (sin, cos) = sin_cos(&g, &w);
+        if sin <= tol {
+            continue;
         }
-        let cos = g.iter().zip(&w).map(|(a, b)| a * b).sum::<f64>() / (ng * nw);
-        let sin = (1.0 - cos * cos).max(0.0).sqrt();
-        if sin > tol {
-            let angle = cos.abs().min(1.0).acos().to_degrees();
-            let mut msg = if sin < 1e-2 {
-                format!(
-                    "Very nearly parallel (the angle is {}°) but outside the tolerance: use exact values such as sqrt(2) instead of decimals",
-                    short(angle)
-                )
-            } else {
-                format!("Not parallel to the correct direction: the angle between them is {}°", short(angle))
-            };
-            // A single flipped sign is a common slip: say which component.
-            for c in 0..n {
-                let mut flipped = g.clone();
-                flipped[c] = -flipped[c];
-                let cf = flipped.iter().zip(&w).map(|(a, b)| a * b).sum::<f64>() / (ng * nw);
-                if (1.0 - cf * cf).max(0.0).sqrt() <= tol && g[c] != 0.0 {
-                    msg = if n == 2 {
-                        "The two components have the wrong relative sign: the sizes are right".to_string()
-                    } else {
-                        format!("Component {} has the wrong sign relative to the others", c + 1)
-                    };
-                    break;
-                }
+        let angle = sin.atan2(cos.abs()).to_degrees();
+        let mut msg = if sin < 1e-2 {
+            format!(
+                "Very nearly parallel (the angle is {}°) but outside the tolerance: use exact values such as sqrt(2) instead of decimals",
+                short(angle)
+            )
+        } else if angle.is_finite() {
+            format!("Not parallel to the correct direction: the angle between them is {}°", short(angle))
+        } else {
+            "Not parallel to the correct direction".to_string()
+        };
+        // A single flipped sign is a common slip: say which component.
+        for c in 0..n {
+            let mut flipped = g.clone();
+            flipped[c] = -flipped[c];
+            if g[c] != 0.0 && sin_cos(&flipped, &w).0 <= tol {
+                msg = if n == 2 {
+                    "The two components have the wrong relative sign: the sizes are right".to_string()
+                } else {
+                    format!("Component {} has the wrong sign relative to the others", c + 1)
+                };
+                break;
             }
-            return v.judged(0.0, format!("{msg}{}.", at_point(ex, &s.points[i])));
         }
+        return v.judged(0.0, format!("{msg}{}.", at_point(ex, &s.points[i])));
     }
     v.judged(1.0, "Correct (any non-zero multiple is accepted).".into())
 }
@@ -580,7 +602,8 @@ fn check_choice(ex: &Exercise, params: &[f64], input: &str, mut v: Verdict) -> V
         if typed.is_empty() {
             return v.invalid(format!("the answer is empty: choose one of {}", keys.join(", ")));
         }
-        return v.invalid(format!("'{}' is not an option: choose one of {}", input.trim(), keys.join(", ")));
+        let typed = crate::text::clean(input.trim());
+        return v.invalid(format!("'{typed}' is not an option: choose one of {}", keys.join(", ")));
     };
     v.parsed = Some(format!("{} ({})", chosen.key, chosen.label));
     let reference = match ex.reference(params, &[], &[]) {

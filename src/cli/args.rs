@@ -47,12 +47,22 @@ pub struct GradeArgs {
     /// Write the report here instead of standard output.
     #[arg(long, short, value_name = "FILE")]
     pub output: Option<PathBuf>,
-    /// Exit 1 when any student scores below this percentage (for CI gates).
-    #[arg(long, value_name = "PCT")]
+    /// Exit 1 when any student scores below this percentage, 0 to 100 (for CI gates).
+    #[arg(long, value_name = "PCT", value_parser = parse_percent, allow_negative_numbers = true)]
     pub fail_under: Option<f64>,
     /// Threads to grade with [default: the number of cores]; the report is the same for any.
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
+}
+
+/// A percentage for --fail-under: a finite number from 0 to 100 (NaN would disable the gate).
+fn parse_percent(s: &str) -> Result<f64, String> {
+    let v: f64 = s.trim().parse().map_err(|_| format!("'{}' is not a number", crate::text::clean(s)))?;
+    if v.is_finite() && (0.0..=100.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{v} is not a percentage from 0 to 100"))
+    }
 }
 
 #[derive(Debug, Subcommand)]

@@ -4,7 +4,7 @@ use super::args::{Cli, Command, GradeArgs};
 use crate::answer::{Outcome, Verdict, check};
 use crate::course::{self, Course, Exercise, Loaded, references};
 use crate::progress::{self, Progress, Status};
-use crate::text::{fit, wrap};
+use crate::text::{clean, fit, wrap};
 use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -37,7 +37,7 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
     let loaded = match load_course(cli.global.exercises.as_deref()) {
         Ok(l) => l,
         Err(e) => {
-            let _ = writeln!(err, "lagrange: {e}");
+            let _ = writeln!(err, "lagrange: {}", clean(&e.to_string()));
             return USAGE;
         }
     };
@@ -81,7 +81,7 @@ fn study(loaded: Loaded, progress_path: Option<PathBuf>, student: Option<String>
     match crate::tui::run(loaded, progress_path, student) {
         Ok(()) => OK,
         Err(e) => {
-            let _ = writeln!(err, "lagrange: {e}");
+            let _ = writeln!(err, "lagrange: {}", clean(&e.to_string()));
             FAILED
         }
     }
@@ -94,7 +94,7 @@ fn unknown_id(course: &Course, id: &str, err: Out) -> i32 {
     } else {
         format!("did you mean {}?", similar.join(", "))
     };
-    let _ = writeln!(err, "lagrange: no exercise with id '{id}'; {hint}");
+    let _ = writeln!(err, "lagrange: no exercise with id '{}'; {hint}", clean(id));
     USAGE
 }
 
@@ -117,10 +117,7 @@ struct ListRow<'a> {
 
 fn read_progress(path: Option<&Path>) -> Progress {
     // Listing only reads: an unreadable file is not moved aside here (the TUI does that).
-    path.and_then(|p| std::fs::read(p).ok())
-        .and_then(|b| serde_json::from_slice::<Progress>(&b).ok())
-        .filter(|p| p.version == progress::VERSION)
-        .unwrap_or_default()
+    path.map(progress::peek).unwrap_or_default()
 }
 
 fn list(course: &Course, progress_path: Option<&Path>, json: bool, out: Out) -> i32 {
@@ -235,15 +232,16 @@ fn apply_params(ex: &Exercise, overrides: &[String]) -> Result<Vec<f64>, String>
     let mut params = ex.default_params();
     for o in overrides {
         let Some((name, value)) = o.split_once('=') else {
-            return Err(format!("--param takes NAME=VALUE, got '{o}'"));
+            return Err(format!("--param takes NAME=VALUE, got '{}'", clean(o)));
         };
         let names: Vec<&str> = ex.spec.params.iter().map(|p| p.name.as_str()).collect();
         let Some(i) = names.iter().position(|n| *n == name.trim()) else {
             let known =
                 if names.is_empty() { "it has none".to_string() } else { format!("it has {}", names.join(", ")) };
-            return Err(format!("exercise {} has no parameter '{}'; {known}", ex.id(), name.trim()));
+            return Err(format!("exercise {} has no parameter '{}'; {known}", ex.id(), clean(name.trim())));
         };
-        let v: f64 = value.trim().parse().map_err(|_| format!("--param {name}: '{value}' is not a number"))?;
+        let v: f64 =
+            value.trim().parse().map_err(|_| format!("--param {}: '{}' is not a number", clean(name), clean(value)))?;
         let [lo, hi] = ex.spec.params[i].range;
         if !(lo..=hi).contains(&v) {
             return Err(format!("--param {name}={v} is outside the allowed range [{lo}, {hi}]"));
@@ -260,17 +258,18 @@ pub fn verdict_text(v: &Verdict) -> String {
         Outcome::Incorrect => "incorrect",
         Outcome::Invalid => "invalid",
     };
+    // Everything printed is cleaned: a verdict echoes parts of the answer.
     let mut s = format!("{word}: {}\n", v.id);
     if let Some(p) = &v.parsed {
-        s.push_str(&format!("  read as: {p}\n"));
+        s.push_str(&format!("  read as: {}\n", clean(p)));
     }
     if let Some(e) = &v.error {
         for line in e.display.lines() {
-            s.push_str(&format!("  {line}\n"));
+            s.push_str(&format!("  {}\n", clean(line)));
         }
     } else {
         for line in wrap(&v.feedback, 76) {
-            s.push_str(&format!("  {line}\n"));
+            s.push_str(&format!("  {}\n", clean(&line)));
         }
     }
     if v.verdict == Outcome::Incorrect && v.score > 0.0 {
@@ -284,7 +283,7 @@ fn check_one(course: &Course, id: &str, answer: &str, overrides: &[String], json
     let params = match apply_params(ex, overrides) {
         Ok(p) => p,
         Err(e) => {
-            let _ = writeln!(err, "lagrange: {e}");
+            let _ = writeln!(err, "lagrange: {}", clean(&e.to_string()));
             return USAGE;
         }
     };
@@ -305,12 +304,18 @@ fn grade(course: &Course, g: &GradeArgs, out: Out, err: Out) -> i32 {
     let files = match crate::grade::submission_files(&g.path) {
         Ok(f) => f,
         Err(e) => {
-            let _ = writeln!(err, "lagrange: {e}");
+            let _ = writeln!(err, "lagrange: {}", clean(&e.to_string()));
             return USAGE;
         }
     };
     if files.is_empty() {
-        let _ = writeln!(err, "lagrange: no submission files (*.json) in {}", g.path.display());
+        let _ = writeln!(err, "lagrange: no submission files (*.json) in {}", clean(&g.path.display().to_string()));
+        return USAGE;
+    }
+    if let Some(out_path) = &g.output
+        && let Some(why) = overwrites_graded(&g.path, out_path, &files)
+    {
+        let _ = writeln!(err, "lagrange: refusing to write the report to {}: {why}", out_path.display());
         return USAGE;
     }
     let jobs = g.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -339,7 +344,7 @@ fn grade(course: &Course, g: &GradeArgs, out: Out, err: Out) -> i32 {
             .students
             .iter()
             .filter(|s| s.percent < min)
-            .map(|s| format!("{} ({:.1}%)", s.student.as_deref().unwrap_or(&s.file), s.percent))
+            .map(|s| format!("{} ({:.1}%)", clean(s.student.as_deref().unwrap_or(&s.file)), s.percent))
             .collect();
         if !below.is_empty() {
             let _ = writeln!(err, "lagrange: below {min}%: {}", below.join(", "));
@@ -347,6 +352,25 @@ fn grade(course: &Course, g: &GradeArgs, out: Out, err: Out) -> i32 {
         }
     }
     OK
+}
+
+/// Why writing the report to `output` would clobber what is being graded, if it would: a
+/// submission itself, or any file inside the graded folder (the next run would read it).
+fn overwrites_graded(graded: &Path, output: &Path, files: &[PathBuf]) -> Option<String> {
+    // The output may not exist yet: resolve its folder, then add the name.
+    let resolved = std::fs::canonicalize(output).ok().or_else(|| {
+        let parent = output.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        Some(std::fs::canonicalize(parent).ok()?.join(output.file_name()?))
+    })?;
+    let graded = std::fs::canonicalize(graded).ok()?;
+    if graded.is_dir() && resolved.starts_with(&graded) {
+        return Some(format!("it is inside the folder being graded ({}); write it elsewhere", graded.display()));
+    }
+    files
+        .iter()
+        .filter_map(|f| std::fs::canonicalize(f).ok())
+        .any(|f| f == resolved)
+        .then(|| "it is a submission being graded".to_string())
 }
 
 fn variant(course: &Course, id: &str, student: &str, version: &str, json: bool, out: Out, err: Out) -> i32 {
@@ -378,7 +402,7 @@ fn variant(course: &Course, id: &str, student: &str, version: &str, json: bool, 
         let _ = writeln!(out, "{}", serde_json::to_string_pretty(&v).unwrap_or_default());
         return OK;
     }
-    let _ = writeln!(out, "student: {} · course version {version} · seed {seed}", student.trim());
+    let _ = writeln!(out, "student: {} · course version {} · seed {seed}", clean(student.trim()), clean(version));
     if !ex.spec.params.is_empty() {
         let p: Vec<String> = ex
             .spec
@@ -400,7 +424,7 @@ fn validate(dir: Option<&Path>, json: bool, out: Out, err: Out) -> i32 {
     let loaded = match load_course(dir) {
         Ok(l) => l,
         Err(e) => {
-            let _ = writeln!(err, "lagrange: {e}");
+            let _ = writeln!(err, "lagrange: {}", clean(&e.to_string()));
             return USAGE;
         }
     };
@@ -417,7 +441,7 @@ fn validate(dir: Option<&Path>, json: bool, out: Out, err: Out) -> i32 {
         let _ = writeln!(out, "{}", serde_json::to_string_pretty(&v).unwrap_or_default());
     } else {
         for p in &loaded.problems {
-            let _ = writeln!(out, "{p}");
+            let _ = writeln!(out, "{}", clean(&p.to_string()));
         }
         let where_ = dir.map(|d| d.display().to_string()).unwrap_or_else(|| "bundled exercises".into());
         if loaded.problems.is_empty() {
@@ -442,7 +466,7 @@ fn plot(name: Option<&str>, params: &[String], width: usize, height: usize, unic
     };
     let Some(spec) = crate::plots::find(name) else {
         let names: Vec<&str> = crate::plots::PLOTS.iter().map(|p| p.name).collect();
-        let _ = writeln!(err, "lagrange: no plot '{name}'; the plots are {}", names.join(", "));
+        let _ = writeln!(err, "lagrange: no plot '{}'; the plots are {}", clean(name), names.join(", "));
         return USAGE;
     };
     if width < 40 || height < 12 || width > 1000 || height > 500 {
@@ -458,7 +482,7 @@ fn plot(name: Option<&str>, params: &[String], width: usize, height: usize, unic
             OK
         }
         Err(e) => {
-            let _ = writeln!(err, "lagrange: plot {name}: {e}");
+            let _ = writeln!(err, "lagrange: plot {name}: {}", clean(&e));
             USAGE
         }
     }

@@ -97,7 +97,18 @@ impl Exercise {
                 Slot::Index(i) => indices.get(i).map(|&v| v as f64).unwrap_or(f64::NAN),
             };
         }
-        (self.model.compute)(&args[..self.inputs.len()])
+        let args = &args[..self.inputs.len()];
+        // Every model is guarded the same way: no core routine sees a non-finite number,
+        // and declared positive inputs are checked under the exercise's own names.
+        for (name, &v) in self.model.inputs.iter().zip(args) {
+            if !v.is_finite() {
+                return Err(CoreError::Domain(format!("{name} = {} is not a finite number", format_number(v))));
+            }
+            if v <= 0.0 && self.model.positive.contains(name) {
+                return Err(CoreError::Domain(format!("{name} = {} must be positive", format_number(v))));
+            }
+        }
+        (self.model.compute)(args)
     }
 
     /// Whether the `require_positive` formulas that use only parameters hold for `params`

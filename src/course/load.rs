@@ -8,7 +8,7 @@ use super::references::{self, Shape, Value};
 use super::sampling;
 use super::schema::{AnswerSpec, ChapterFile, ExerciseSpec, Scale};
 use super::{Chapter, Course};
-use crate::answer::expr::{Scope, parse_formula};
+use crate::answer::expr::{Scope, format_number, parse_formula};
 use std::collections::{BTreeSet, HashMap};
 use std::path::Path;
 
@@ -53,6 +53,70 @@ fn valid_name(name: &str) -> bool {
     chars.next().is_some_and(|c| c.is_ascii_alphabetic()) && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
+/// Most points one exercise may be worth (so that a class total stays a sane number).
+const MAX_POINTS: f64 = 1000.0;
+
+/// Why a symbol may not be spelled `s`, if it may not: the formula language already gives
+/// the spelling a meaning (a function, a constant, δ or ε), so a variable of that name
+/// would change how answers read (`sin(p)` read as `p·p`).
+fn reserved(s: &str) -> Option<&'static str> {
+    let folded = crate::answer::expr::names::fold(s);
+    if folded.trim().is_empty() {
+        Some("is empty")
+    } else if crate::answer::expr::Func::lookup(&folded).is_some() {
+        Some("is the name of a function")
+    } else if crate::answer::expr::Constant::lookup(&folded).is_some() {
+        Some("is the name of a constant")
+    } else if ["delta", "eps", "epsilon", "kronecker", "levi"].contains(&folded.as_str()) {
+        Some("is reserved for index answers")
+    } else {
+        None
+    }
+}
+
+/// Texts shown to students may not hold control or bidi characters (line breaks only in
+/// the long texts), so nothing in a course file can drive the terminal.
+fn check_texts(spec: &ExerciseSpec, errs: &mut Vec<String>) {
+    let mut check = |what: &str, text: &str, multiline: bool| {
+        if let Some(c) = text.chars().find(|&c| crate::text::is_unsafe(c) && !(multiline && c == '\n')) {
+            errs.push(format!("{what} contains the control character U+{:04X}", c as u32));
+        }
+    };
+    check("the title", &spec.title, false);
+    check("the prompt", &spec.prompt, true);
+    check("the solution", &spec.solution, true);
+    for h in &spec.hints {
+        check("a hint", h, true);
+    }
+    check("the format", spec.format.as_deref().unwrap_or(""), false);
+    for p in &spec.params {
+        check("a parameter label", p.label.as_deref().unwrap_or(""), false);
+    }
+    for v in &spec.variables {
+        check("a variable's meaning", v.meaning.as_deref().unwrap_or(""), false);
+        for a in &v.aliases {
+            check("an alias", a, false);
+        }
+    }
+    if let AnswerSpec::Choice { options } = &spec.answer {
+        for o in options {
+            check("an option", &format!("{} {} {}", o.key, o.label, o.aliases.join(" ")), false);
+        }
+    }
+}
+
+/// The same message repeated (a placeholder used a thousand times) is reported once.
+fn dedup(errs: Vec<String>) -> Vec<String> {
+    let mut out: Vec<(String, usize)> = Vec::new();
+    for e in errs {
+        match out.iter_mut().find(|(m, _)| *m == e) {
+            Some((_, n)) => *n += 1,
+            None => out.push((e, 1)),
+        }
+    }
+    out.into_iter().map(|(m, n)| if n > 1 { format!("{m} ({n} times)") } else { m }).collect()
+}
+
 /// Validates one exercise and binds it to its model. Returns the problems found instead.
 fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec<String>> {
     let mut errs = Vec::new();
@@ -79,10 +143,17 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
             errs.push(format!("parameter name '{}' is invalid or repeated", p.name));
         }
         let [lo, hi] = p.range;
-        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-            errs.push(format!("parameter {}: bad range [{lo}, {hi}]", p.name));
+        if !(lo.is_finite() && hi.is_finite() && lo <= hi && (hi - lo).is_finite()) {
+            errs.push(format!(
+                "parameter {}: bad range [{}, {}] (need finite low ≤ high, a finite width)",
+                p.name,
+                format_number(lo),
+                format_number(hi)
+            ));
         } else if !(lo..=hi).contains(&p.default) {
             errs.push(format!("parameter {}: default {} is outside its range [{lo}, {hi}]", p.name, p.default));
+        } else if let Some(bad) = p.values.iter().flatten().find(|x| !(lo..=hi).contains(*x)) {
+            errs.push(format!("parameter {}: value {bad} in values is outside its range [{lo}, {hi}]", p.name));
         }
         if p.step.is_some_and(|s| !(s > 0.0 && s.is_finite())) {
             errs.push(format!("parameter {}: step must be positive", p.name));
@@ -90,14 +161,27 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
         if p.values.as_ref().is_some_and(|v| v.is_empty() || v.iter().any(|x| !x.is_finite())) {
             errs.push(format!("parameter {}: values must be a non-empty list of numbers", p.name));
         }
+        if let Some(why) = reserved(&p.name) {
+            errs.push(format!("parameter name '{}' {why}", p.name));
+        }
     }
     for v in &spec.variables {
         if !valid_name(&v.name) || !seen.insert(v.name.clone()) {
             errs.push(format!("variable name '{}' is invalid or repeated", v.name));
         }
         let [lo, hi] = v.range;
-        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-            errs.push(format!("variable {}: bad range [{lo}, {hi}] (need low < high)", v.name));
+        if !(lo.is_finite() && hi.is_finite() && lo < hi && (hi - lo).is_finite()) {
+            errs.push(format!(
+                "variable {}: bad range [{}, {}] (need finite low < high, a finite width)",
+                v.name,
+                format_number(lo),
+                format_number(hi)
+            ));
+        }
+        for s in std::iter::once(&v.name).chain(&v.aliases) {
+            if let Some(why) = reserved(s) {
+                errs.push(format!("variable {}: the spelling '{s}' {why}", v.name));
+            }
         }
         if v.scale == Scale::Log && lo <= 0.0 {
             errs.push(format!("variable {}: a log scale needs a positive range", v.name));
@@ -201,6 +285,10 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
             }
         }
     }
+    if spec.points.is_some_and(|p| !(0.0..=MAX_POINTS).contains(&p)) {
+        errs.push(format!("points must be a number from 0 to {MAX_POINTS}"));
+    }
+    check_texts(spec, &mut errs);
     let samples = spec.samples.unwrap_or(12);
     if samples == 0 || samples > MAX_SAMPLES {
         errs.push(format!("samples must be between 1 and {MAX_SAMPLES}"));
@@ -272,9 +360,6 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
     if let Err(e) = check {
         return Err(vec![e.0]);
     }
-    if ex.spec.points.is_some_and(|p| !(p >= 0.0 && p.is_finite())) {
-        return Err(vec!["points must be a non-negative number".into()]);
-    }
     // Variants must be drawable: a few sample students must each get usable parameters
     // (not the fallback to the defaults).
     if !ex.spec.params.is_empty() {
@@ -287,6 +372,38 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
     Ok(ex)
 }
 
+/// How a malformed exercise is named: its id if that much can be read, else its place.
+fn exercise_label(raw: &str, n: usize) -> String {
+    #[derive(serde::Deserialize)]
+    struct IdOnly {
+        id: String,
+    }
+    serde_json::from_str::<IdOnly>(raw).map(|x| x.id).unwrap_or_else(|_| format!("#{} in the file", n + 1))
+}
+
+/// serde's message without its own position (which counts from the exercise, not the file).
+fn error_text(e: &serde_json::Error) -> String {
+    let s = e.to_string();
+    match s.rfind(" at line ") {
+        Some(i) => s[..i].to_string(),
+        None => s,
+    }
+}
+
+/// "line L, column C" of an error inside the exercise text `raw`, a slice of `file`.
+fn position(file: &str, raw: &str, e: &serde_json::Error) -> String {
+    let offset = (raw.as_ptr() as usize).saturating_sub(file.as_ptr() as usize).min(file.len());
+    let before = &file[..offset];
+    let start_line = before.matches('\n').count() + 1;
+    let start_col = before.rsplit('\n').next().map_or(0, |l| l.chars().count());
+    if e.line() == 0 {
+        return format!("in the exercise starting at line {start_line}");
+    }
+    let line = start_line + e.line() - 1;
+    let col = if e.line() == 1 { start_col + e.column() } else { e.column() };
+    format!("line {line}, column {col}")
+}
+
 fn chapter_order(number: &str) -> (u32, String) {
     (number.parse().unwrap_or(u32::MAX), number.to_string())
 }
@@ -297,6 +414,8 @@ pub fn load_sources(sources: &[(String, String)]) -> Loaded {
     let mut chapters: Vec<Chapter> = Vec::new();
     let mut ids: HashMap<String, String> = HashMap::new();
     for (file, text) in sources {
+        // The file's outline first, each exercise on its own after: a type error in one
+        // exercise is reported against that exercise, and the others still load.
         let parsed: ChapterFile = match serde_json::from_str(text) {
             Ok(c) => c,
             Err(e) => {
@@ -308,6 +427,14 @@ pub fn load_sources(sources: &[(String, String)]) -> Loaded {
                 continue;
             }
         };
+        if let Some(c) = format!("{}{}", parsed.chapter, parsed.title).chars().find(|&c| crate::text::is_unsafe(c)) {
+            problems.push(Problem {
+                file: file.clone(),
+                exercise: None,
+                message: format!("the chapter number or title contains the control character U+{:04X}", c as u32),
+            });
+            continue;
+        }
         if chapters.iter().any(|c| c.number == parsed.chapter) {
             problems.push(Problem {
                 file: file.clone(),
@@ -317,7 +444,18 @@ pub fn load_sources(sources: &[(String, String)]) -> Loaded {
             continue;
         }
         let mut exercises = Vec::new();
-        for spec in &parsed.exercises {
+        for (n, raw) in parsed.exercises.iter().enumerate() {
+            let spec: ExerciseSpec = match serde_json::from_str(raw.get()) {
+                Ok(spec) => spec,
+                Err(e) => {
+                    problems.push(Problem {
+                        file: file.clone(),
+                        exercise: Some(exercise_label(raw.get(), n)),
+                        message: format!("{} ({})", error_text(&e), position(text, raw.get(), &e)),
+                    });
+                    continue;
+                }
+            };
             if let Some(other) = ids.insert(spec.id.clone(), file.clone()) {
                 problems.push(Problem {
                     file: file.clone(),
@@ -326,9 +464,9 @@ pub fn load_sources(sources: &[(String, String)]) -> Loaded {
                 });
                 continue;
             }
-            match build(spec, &parsed.chapter, file) {
+            match build(&spec, &parsed.chapter, file) {
                 Ok(ex) => exercises.push(ex),
-                Err(errs) => problems.extend(errs.into_iter().map(|message| Problem {
+                Err(errs) => problems.extend(dedup(errs).into_iter().map(|message| Problem {
                     file: file.clone(),
                     exercise: Some(spec.id.clone()),
                     message,

@@ -37,12 +37,21 @@ impl Course {
         self.chapters.iter().flat_map(|c| c.exercises.iter())
     }
 
-    /// Ids close to `id`, for "did you mean" messages.
+    /// Ids close to `id`, for "did you mean" messages. Bounded work whatever `id` is: a
+    /// long id (a hostile submission's key) gets no suggestions.
     pub fn similar_ids(&self, id: &str) -> Vec<&str> {
+        use crate::answer::expr::names::{MAX_SUGGESTED_LEN, edit_distance_within};
+        if id.is_empty() || id.len() > MAX_SUGGESTED_LEN {
+            return Vec::new();
+        }
         let mut scored: Vec<(usize, &str)> = self
             .exercises()
-            .map(|e| (crate::answer::expr::names::edit_distance(id, e.id()), e.id()))
-            .filter(|(d, other)| *d <= 4 || other.contains(id) || id.contains(*other))
+            .filter_map(|e| {
+                let other = e.id();
+                edit_distance_within(id, other, 4)
+                    .or_else(|| (other.contains(id) || id.contains(other)).then_some(5))
+                    .map(|d| (d, other))
+            })
             .collect();
         scored.sort();
         scored.into_iter().take(3).map(|(_, s)| s).collect()

@@ -24,6 +24,9 @@ pub enum Shape {
 pub struct Model {
     pub name: &'static str,
     pub inputs: &'static [&'static str],
+    /// Inputs that must be positive. Checked before the core is called, so that a message
+    /// names the exercise's own symbol (`l`), not an argument of the core routine (`l1`).
+    pub positive: &'static [&'static str],
     pub output: Shape,
     pub doc: &'static str,
     /// Inputs in the order of [`Model::inputs`].
@@ -67,6 +70,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "kronecker.trace",
         inputs: &[],
+        positive: &[],
         output: Shape::Numbers(1),
         doc: "δ_ii, summed: the dimension of space",
         compute: |_| one((1..=tensor::DIM).map(|i| tensor::delta(i, i)).sum()),
@@ -74,6 +78,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "levi_civita.contract_one",
         inputs: &["j", "k", "l", "m"],
+        positive: &[],
         output: Shape::Numbers(1),
         doc: "Σ_i ε_ijk ε_ilm at the given free indices",
         compute: |x| one(tensor::eps_eps_one(index(x[0])?, index(x[1])?, index(x[2])?, index(x[3])?)),
@@ -81,6 +86,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "levi_civita.contract_two",
         inputs: &["k", "m"],
+        positive: &[],
         output: Shape::Numbers(1),
         doc: "Σ_ij ε_ijk ε_ijm at the given free indices",
         compute: |x| one(tensor::eps_eps_two(index(x[0])?, index(x[1])?)),
@@ -88,6 +94,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "levi_civita.contract_all",
         inputs: &[],
+        positive: &[],
         output: Shape::Numbers(1),
         doc: "ε_ijk ε_ijk, all indices summed",
         compute: |_| one(tensor::eps_eps_all()),
@@ -95,6 +102,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "legendre.quadratic_2d",
         inputs: &["M11", "M12", "M22", "p1", "p2"],
+        positive: &[],
         output: Shape::Numbers(1),
         doc: "sup_v (p·v − ½ vᵀMv) for symmetric positive-definite M, by Newton's method",
         compute: |x| one(legendre::quadratic_form_2d([[x[0], x[1]], [x[1], x[2]]], [x[3], x[4]])?),
@@ -102,6 +110,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "legendre.power",
         inputs: &["beta", "p"],
+        positive: &[],
         output: Shape::Numbers(1),
         doc: "sup_v (p v − |v|^β/β), β > 1",
         compute: |x| one(legendre::power_over_exponent(x[0], x[1])?),
@@ -109,6 +118,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "legendre.abs",
         inputs: &["p"],
+        positive: &[],
         output: Shape::Numbers(1),
         doc: "sup_v (p v − |v|): 0 or +∞",
         compute: |x| one(legendre::absolute_value(x[0])?),
@@ -116,6 +126,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "legendre.exp",
         inputs: &["p"],
+        positive: &["p"],
         output: Shape::Numbers(1),
         doc: "sup_v (p v − e^v), p > 0",
         compute: |x| one(legendre::exponential(positive("p", x[0])?)?),
@@ -123,6 +134,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "modes.double_pendulum_omega2",
         inputs: &["m", "l", "g"],
+        positive: &["m", "l", "g"],
         output: Shape::Numbers(2),
         doc: "ω² of both modes of the equal double pendulum, ascending (generalized eigenproblem)",
         compute: |x| Ok(Value::Numbers(oscillations::double_pendulum(x[0], x[0], x[1], x[1], x[2])?.omega_squared)),
@@ -130,6 +142,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "modes.double_pendulum_slow_shape",
         inputs: &["m", "l", "g"],
+        positive: &["m", "l", "g"],
         output: Shape::Numbers(2),
         doc: "(θ1, θ2) amplitudes of the slower mode of the equal double pendulum",
         compute: |x| {
@@ -140,6 +153,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "modes.double_pendulum_general_omega2",
         inputs: &["m1", "m2", "l1", "l2", "g"],
+        positive: &["m1", "m2", "l1", "l2", "g"],
         output: Shape::Numbers(2),
         doc: "ω² of both modes of a double pendulum with any masses and lengths, ascending",
         compute: |x| Ok(Value::Numbers(oscillations::double_pendulum(x[0], x[1], x[2], x[3], x[4])?.omega_squared)),
@@ -147,6 +161,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "modes.double_pendulum_equal_rods_omega2",
         inputs: &["m1", "m2", "l", "g"],
+        positive: &["m1", "m2", "l", "g"],
         output: Shape::Numbers(2),
         doc: "ω² of both modes of a double pendulum with masses m1 (upper), m2 and two rods of length l, ascending",
         compute: |x| Ok(Value::Numbers(oscillations::double_pendulum(x[0], x[1], x[2], x[2], x[3])?.omega_squared)),
@@ -154,6 +169,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "modes.ring_of_three_omega2",
         inputs: &["k", "m"],
+        positive: &["k", "m"],
         output: Shape::Numbers(3),
         doc: "ω² of three equal masses on a ring of three equal springs, ascending",
         compute: |x| {
@@ -171,6 +187,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "rotation.body_omega",
         inputs: &["phi", "theta", "psi", "dphi", "dtheta", "dpsi"],
+        positive: &[],
         output: Shape::Numbers(3),
         doc: "body components of ω: the axial vector of Rᵀ Ṙ for R = Rz(φ)Rx(θ)Rz(ψ), Ṙ by exact differentiation",
         compute: |x| {
@@ -180,6 +197,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "rigid_body.unstable_axis",
         inputs: &["I1", "I2", "I3"],
+        positive: &["I1", "I2", "I3"],
         output: Shape::Choice,
         doc: "the principal axis (\"1\", \"2\" or \"3\") whose steady rotation is linearly unstable",
         compute: |x| {
@@ -190,6 +208,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "rigid_body.unstable_growth_rate",
         inputs: &["I1", "I2", "I3", "omega0"],
+        positive: &["I1", "I2", "I3"],
         output: Shape::Numbers(1),
         doc: "largest real part of the eigenvalues of Euler's equations linearized about spin ω0 about the unstable axis",
         compute: |x| {
@@ -205,6 +224,7 @@ pub static MODELS: &[Model] = &[
     Model {
         name: "rigid_body.largest_axis_wobble",
         inputs: &["I1", "I2", "I3", "omega0"],
+        positive: &["I1", "I2", "I3"],
         output: Shape::Numbers(1),
         doc: "angular frequency of small wobbles about steady spin ω0 about the axis of largest moment",
         compute: |x| {
@@ -213,7 +233,7 @@ pub static MODELS: &[Model] = &[
             let axis = (0..3).max_by(|&a, &b| i[a].total_cmp(&i[b])).unwrap_or(2);
             let mut w = [0.0; 3];
             w[axis] = x[3];
-            let eig = rigid_body::jacobian(m, w).complex_eigenvalues();
+            let eig = rigid_body::eigenvalues(rigid_body::jacobian(m, w))?;
             one(eig.iter().map(|z| z.im.abs()).fold(0.0, f64::max))
         },
     },

@@ -5,13 +5,16 @@
 
 use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ChapterFile {
+pub struct ChapterFile<'a> {
     /// The chapter's number in the notes ("2", "13", "A").
     pub chapter: String,
     pub title: String,
-    pub exercises: Vec<ExerciseSpec>,
+    /// Each exercise as its text, parsed into an [`ExerciseSpec`] one by one, so that one
+    /// malformed exercise does not take the chapter with it.
+    #[serde(borrow)]
+    pub exercises: Vec<&'a serde_json::value::RawValue>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -140,10 +143,11 @@ pub struct ChoiceOption {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum AnswerSpec {
-    /// One number (a constant expression; `inf` allowed).
-    Number,
+    /// One number (a constant expression; `inf` allowed). Written with braces so that
+    /// serde rejects unknown keys here too (it ignores them for unit variants).
+    Number {},
     /// One formula in the variables.
-    Formula,
+    Formula {},
     /// Ordered formulas, compared component by component.
     List { length: usize },
     /// Ordered numbers, compared component by component.
@@ -161,8 +165,8 @@ pub enum AnswerSpec {
 impl AnswerSpec {
     pub fn kind_name(&self) -> &'static str {
         match self {
-            AnswerSpec::Number => "number",
-            AnswerSpec::Formula => "formula",
+            AnswerSpec::Number {} => "number",
+            AnswerSpec::Formula {} => "formula",
             AnswerSpec::List { .. } => "list",
             AnswerSpec::Vector { .. } => "vector",
             AnswerSpec::Direction { .. } => "direction",
@@ -175,7 +179,7 @@ impl AnswerSpec {
     /// How many numbers the reference model must return.
     pub fn reference_len(&self) -> Option<usize> {
         match self {
-            AnswerSpec::Number | AnswerSpec::Formula | AnswerSpec::Index { .. } => Some(1),
+            AnswerSpec::Number {} | AnswerSpec::Formula {} | AnswerSpec::Index { .. } => Some(1),
             AnswerSpec::List { length }
             | AnswerSpec::Vector { length }
             | AnswerSpec::Direction { length }
@@ -197,8 +201,8 @@ impl AnswerSpec {
     /// How to type this kind of answer, when the exercise does not say.
     pub fn default_format(&self) -> String {
         match self {
-            AnswerSpec::Number => "a number or constant expression, e.g. 6, 2*pi, sqrt(2)/2, inf".into(),
-            AnswerSpec::Formula => "a formula in the variables, e.g. sqrt(g/l) or 2 m l^2".into(),
+            AnswerSpec::Number {} => "a number or constant expression, e.g. 6, 2*pi, sqrt(2)/2, inf".into(),
+            AnswerSpec::Formula {} => "a formula in the variables, e.g. sqrt(g/l) or 2 m l^2".into(),
             AnswerSpec::List { length } => format!("{length} formulas separated by commas, in order"),
             AnswerSpec::Vector { length } => format!("{length} numbers separated by commas, in order"),
             AnswerSpec::Direction { length } => {

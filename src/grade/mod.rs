@@ -13,12 +13,18 @@ use crate::answer::{Outcome, check};
 use crate::course::Course;
 use crate::course::variant;
 use serde::Serialize;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 /// Report format version; bumped only with incompatible changes.
 pub const REPORT_SCHEMA_VERSION: u32 = 1;
-/// Longest answer echoed back in reports.
+/// Longest answer (or unknown id) echoed back in reports.
 const ECHO_CHARS: usize = 200;
+/// Most bytes read from one submission file; a larger file is reported, not read.
+pub const MAX_SUBMISSION_BYTES: u64 = 1 << 20;
+/// Unknown ids per file that get "did you mean" suggestions; the rest are only reported,
+/// so a file of 200,000 made-up keys costs no more than one of 50.
+const MAX_SUGGESTIONS: usize = 50;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -182,7 +188,8 @@ pub fn grade_bytes(course: &Course, file: &str, bytes: &[u8]) -> StudentReport {
         percent: 0.0,
     };
     let text = match std::str::from_utf8(bytes) {
-        Ok(t) => t,
+        // Editors on some systems start UTF-8 files with a byte-order mark: not an error.
+        Ok(t) => t.strip_prefix('\u{FEFF}').unwrap_or(t),
         Err(e) => {
             r.problems.push(format!("not UTF-8 text (invalid byte at offset {})", e.valid_up_to()));
             return finish(course, r, None);
@@ -202,6 +209,28 @@ pub fn grade_bytes(course: &Course, file: &str, bytes: &[u8]) -> StudentReport {
             return finish(course, r, None);
         }
     };
+    // A key given twice is ambiguous (which student? which answers?): say so and grade
+    // nothing rather than silently keep one of them.
+    let mut duplicated = Vec::new();
+    for key in ["student", "course_version", "answers"] {
+        let n = top.0.iter().filter(|(k, _)| k == key).count();
+        if n > 1 {
+            duplicated.push(key);
+            let values: Vec<String> = top
+                .0
+                .iter()
+                .filter(|(k, _)| k == key)
+                .filter_map(|(_, f)| match f {
+                    Field::Value(serde_json::Value::String(s)) => Some(format!("\"{}\"", cut(s))),
+                    _ => None,
+                })
+                .collect();
+            let shown = if values.is_empty() { String::new() } else { format!(" ({})", values.join(", ")) };
+            r.problems.push(format!(
+                "\"{key}\" is given {n} times{shown}; a submission has it once, so nothing in this file was graded"
+            ));
+        }
+    }
     let mut answers = None;
     let mut seen_student = false;
     for (key, field) in top.0 {
@@ -236,6 +265,9 @@ pub fn grade_bytes(course: &Course, file: &str, bytes: &[u8]) -> StudentReport {
     if answers.is_none() && !r.problems.iter().any(|p| p.contains("\"answers\"")) {
         r.problems.push("missing \"answers\" (an object keyed by exercise id)".into());
     }
+    if !duplicated.is_empty() {
+        r.student = None;
+    }
     // Without a student there is no variant to grade against.
     let answers = if r.student.is_some() { answers } else { None };
     finish(course, r, answers)
@@ -258,28 +290,29 @@ fn ungraded(id: &str, message: String) -> Entry {
 /// Grades the answers (if any) and fills in unanswered exercises and totals.
 fn finish(course: &Course, mut r: StudentReport, answers: Option<Vec<(String, serde_json::Value)>>) -> StudentReport {
     let student = r.student.clone().unwrap_or_default();
-    let mut seen: Vec<&str> = Vec::new();
     let answers = answers.unwrap_or_default();
+    // The first answer for each id; later ones are reported. Linear in the number of keys.
+    let mut first: HashMap<&str, &serde_json::Value> = HashMap::with_capacity(answers.len());
     let mut extra = Vec::new();
-    for (id, _) in &answers {
-        if seen.contains(&id.as_str()) {
+    for (id, value) in &answers {
+        if first.contains_key(id.as_str()) {
             extra.push(ungraded(
-                id,
+                &cut(id),
                 "duplicate key: this exercise is answered more than once; only the first is graded".into(),
             ));
             continue;
         }
-        seen.push(id);
+        first.insert(id, value);
         if course.find(id).is_none() {
-            let similar = course.similar_ids(id);
+            let similar = if extra.len() < MAX_SUGGESTIONS { course.similar_ids(id) } else { Vec::new() };
             let hint =
                 if similar.is_empty() { String::new() } else { format!(" (did you mean {}?)", similar.join(", ")) };
-            extra.push(ungraded(id, format!("no exercise with this id{hint}")));
+            extra.push(ungraded(&cut(id), format!("no exercise with this id{hint}")));
         }
     }
     for ex in course.exercises() {
         let max = ex.points();
-        let Some((_, value)) = answers.iter().find(|(id, _)| id == ex.id()) else {
+        let Some(value) = first.get(ex.id()) else {
             if r.problems.is_empty() {
                 r.entries.push(Entry {
                     status: Status::Unanswered,
@@ -350,11 +383,11 @@ pub fn grade_files(course: &Course, files: &[PathBuf], jobs: usize) -> ClassRepo
     let jobs = jobs.clamp(1, 64).min(files.len().max(1));
     let grade_one = |path: &PathBuf| {
         let name = path.display().to_string();
-        match std::fs::read(path) {
+        match crate::files::read_regular(path, MAX_SUBMISSION_BYTES) {
             Ok(bytes) => grade_bytes(course, &name, &bytes),
             Err(e) => {
                 let mut r = grade_bytes(course, &name, b"");
-                r.problems = vec![format!("cannot read: {e}")];
+                r.problems = vec![format!("not graded: {e}")];
                 r
             }
         }

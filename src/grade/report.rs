@@ -1,9 +1,15 @@
 //! Grade reports in the formats instructors' tools read: a terminal table, JSON (schema in
 //! `schemas/report.schema.json`), CSV (one row per student), JUnit XML (one testsuite per
 //! student, one testcase per exercise) and Markdown. All are deterministic text.
+//!
+//! Names, file names, ids and messages come from students, so every human-readable format
+//! passes them through [`clean`] (control and bidi characters written out as `\u{1b}`), and
+//! each format escapes what is special to it: CSV cells that a spreadsheet would run as a
+//! formula get a leading `'` (OWASP's advice), JUnit drops characters XML 1.0 forbids, and
+//! Markdown escapes `|`, `\` and `<`. JSON keeps the text exactly (its own escaping is safe).
 
 use super::{ClassReport, Status, StudentReport};
-use crate::text::fit;
+use crate::text::{clean, fit};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Format {
@@ -34,8 +40,8 @@ fn status_word(s: Status) -> &'static str {
     }
 }
 
-fn name(s: &StudentReport) -> &str {
-    s.student.as_deref().unwrap_or("(unknown)")
+fn name(s: &StudentReport) -> std::borrow::Cow<'_, str> {
+    clean(s.student.as_deref().unwrap_or("(unknown)"))
 }
 
 /// Two decimals, without trailing zeros.
@@ -50,19 +56,19 @@ fn table(r: &ClassReport) -> String {
         s.push_str(&format!(
             "{} · {}: {} / {} ({}%)\n",
             name(st),
-            st.file,
+            clean(&st.file),
             num(st.score),
             num(st.max_score),
             num(st.percent)
         ));
         for p in &st.problems {
-            s.push_str(&format!("  problem: {p}\n"));
+            s.push_str(&format!("  problem: {}\n", clean(p)));
         }
         for e in &st.entries {
-            let note = if e.status == Status::Correct { String::new() } else { e.message.clone() };
+            let note = if e.status == Status::Correct { Default::default() } else { clean(&e.message) };
             let line = format!(
                 "  {} {} {:>5}/{:<3} {note}",
-                fit(&e.id, 32),
+                fit(&clean(&e.id), 32),
                 fit(status_word(e.status), 10),
                 num(e.score),
                 num(e.max_score)
@@ -77,8 +83,13 @@ fn table(r: &ClassReport) -> String {
     s
 }
 
+/// One CSV cell: cleaned, neutralized when a spreadsheet would read it as a formula (a
+/// leading `=`, `+`, `-`, `@`, tab or CR gets a `'` in front), quoted when needed.
 fn csv_field(x: &str) -> String {
-    if x.contains([',', '"', '\n', '\r']) { format!("\"{}\"", x.replace('"', "\"\"")) } else { x.to_string() }
+    let x = clean(x);
+    let formula = x.starts_with(['=', '+', '-', '@', '\t', '\r']);
+    let x = if formula { format!("'{x}") } else { x.into_owned() };
+    if formula || x.contains([',', '"', '\n', '\r']) { format!("\"{}\"", x.replace('"', "\"\"")) } else { x }
 }
 
 /// The graded exercise ids of a class, in first-seen (course) order.
@@ -103,7 +114,7 @@ fn csv(r: &ClassReport) -> String {
     for st in &r.students {
         let problems = st.problems.len() + st.entries.iter().filter(|e| e.status == Status::Ungraded).count();
         let mut row = vec![
-            csv_field(name(st)),
+            csv_field(&name(st)),
             csv_field(&st.file),
             num(st.score),
             num(st.max_score),
@@ -126,6 +137,7 @@ fn csv(r: &ClassReport) -> String {
 }
 
 fn xml(x: &str) -> String {
+    let x = clean(x);
     let mut out = String::with_capacity(x.len());
     for c in x.chars() {
         match c {
@@ -134,8 +146,9 @@ fn xml(x: &str) -> String {
             '>' => out.push_str("&gt;"),
             '"' => out.push_str("&quot;"),
             '\'' => out.push_str("&apos;"),
-            // Characters XML 1.0 forbids are dropped.
+            // Characters XML 1.0 forbids are dropped (controls are already written out).
             c if (c as u32) < 0x20 && !matches!(c, '\t' | '\n' | '\r') => {}
+            '\u{FFFE}' | '\u{FFFF}' => {}
             c => out.push(c),
         }
     }
@@ -158,7 +171,7 @@ fn junit(r: &ClassReport) -> String {
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"lagrange\" tests=\"{tests}\" failures=\"{failures}\" errors=\"{errors}\">\n"
     );
     for st in &r.students {
-        let suite = xml(name(st));
+        let suite = xml(&name(st));
         let f = st
             .entries
             .iter()
@@ -199,8 +212,20 @@ fn junit(r: &ClassReport) -> String {
     s
 }
 
+/// One Markdown table cell: cleaned (so no line break or CR can end the row), with the
+/// characters that would split the cell, escape the next one or start HTML escaped.
 fn md(x: &str) -> String {
-    x.replace('|', "\\|").replace('\n', " ")
+    let x = clean(x);
+    let mut out = String::with_capacity(x.len());
+    for c in x.chars() {
+        match c {
+            '\\' => out.push_str("\\\\"),
+            '|' => out.push_str("\\|"),
+            '<' => out.push_str("&lt;"),
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 fn markdown(r: &ClassReport) -> String {
@@ -213,7 +238,7 @@ fn markdown(r: &ClassReport) -> String {
         );
         s.push_str(&format!(
             "| {} | {} | {} / {} | {} | {} |\n",
-            md(name(st)),
+            md(&name(st)),
             md(&st.file),
             num(st.score),
             num(st.max_score),

@@ -37,7 +37,12 @@ pub fn normal_modes(m: &DMatrix<f64>, k: &DMatrix<f64>) -> Result<NormalModes, C
     let mut c =
         l.solve_lower_triangular(&x.transpose()).ok_or_else(|| CoreError::Domain("singular Cholesky factor".into()))?;
     c = (&c + c.transpose()) * 0.5; // remove rounding asymmetry before the symmetric solver
-    let eig = c.symmetric_eigen();
+    // Bounded iteration: the default never stops on NaN, and C can overflow for huge M, K.
+    if c.iter().any(|x| !x.is_finite()) {
+        return Err(CoreError::Domain("M⁻¹K is not finite (parameters too large or too small?)".into()));
+    }
+    let eig = nalgebra::linalg::SymmetricEigen::try_new(c, f64::EPSILON, 10_000)
+        .ok_or_else(|| CoreError::NoConvergence("eigenvalues of the reduced stiffness matrix".into()))?;
     // SymmetricEigen does not sort its eigenvalues: sort them here.
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));

@@ -66,8 +66,27 @@ pub fn growth_rate(m: Moments, axis: usize, omega0: f64) -> Result<f64, CoreErro
     }
     let mut w = [0.0; 3];
     w[axis] = omega0;
-    let eig = jacobian(m, w).complex_eigenvalues();
+    let eig = eigenvalues(jacobian(m, w))?;
     Ok(eig.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max))
+}
+
+/// Iterations the Schur decomposition may take; a 3×3 needs a handful.
+const MAX_SCHUR_ITERATIONS: usize = 1000;
+
+/// The eigenvalues of a real 3×3 matrix. Refuses non-finite entries and stops after
+/// [`MAX_SCHUR_ITERATIONS`]: nalgebra's unbounded iteration never ends on NaN or on entries
+/// whose squares overflow.
+pub fn eigenvalues(a: Matrix3<f64>) -> Result<Vec<nalgebra::Complex<f64>>, CoreError> {
+    if a.iter().any(|x| !x.is_finite()) {
+        return Err(CoreError::Domain("the linearized equations are not finite (parameters too large?)".into()));
+    }
+    let schur = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, MAX_SCHUR_ITERATIONS)
+        .ok_or_else(|| CoreError::NoConvergence("eigenvalues of the linearized equations".into()))?;
+    let eig: Vec<_> = schur.complex_eigenvalues().iter().copied().collect();
+    if eig.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+        return Err(CoreError::Domain("the eigenvalues overflow (parameters too large?)".into()));
+    }
+    Ok(eig)
 }
 
 /// The principal axes (0-based) about which steady rotation is linearly unstable.
@@ -139,6 +158,16 @@ mod tests {
         }
         let (e, j2) = invariants(Moments([1.0, 2.0, 3.0]), [1.0, 1.0, 1.0]);
         assert_eq!((e, j2), (3.0, 14.0));
+    }
+
+    #[test]
+    fn huge_or_non_finite_inputs_end_with_an_error() {
+        let m = Moments::distinct([1.0, 2.0, 3.0], 1e-9).unwrap();
+        for w in [1e308, -1e308, 1e200, f64::INFINITY, f64::NAN] {
+            let r = growth_rate(m, 2, w);
+            assert!(r.is_err() || r.as_ref().is_ok_and(|x| x.is_finite()), "{w}: {r:?}");
+        }
+        assert!(eigenvalues(Matrix3::from_element(f64::NAN)).is_err());
     }
 
     #[test]

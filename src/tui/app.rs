@@ -23,7 +23,7 @@ pub enum Context {
     TooSmall,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Action {
     Up,
     Down,
@@ -53,6 +53,8 @@ pub enum Action {
     Delete,
     ClearInput,
     Insert(char),
+    /// Text pasted in one piece (bracketed paste): inserted at once, cut at the answer limit.
+    Paste(String),
 }
 
 /// What the loop must do after an update.
@@ -197,7 +199,7 @@ impl App {
 
     /// Applies one action; returns what the loop must do.
     pub fn update(&mut self, action: Action) -> Vec<Effect> {
-        if action != Action::ToggleHelp && !matches!(action, Action::Insert(_)) {
+        if action != Action::ToggleHelp && !matches!(action, Action::Insert(_) | Action::Paste(_)) {
             self.status = None;
         }
         match action {
@@ -259,6 +261,15 @@ impl App {
             Action::PageUp => s.scroll = s.scroll.min(s.max_scroll.get()).saturating_sub(s.page.get().max(1)),
             Action::PageDown => s.scroll = s.scroll.saturating_add(s.page.get().max(1)).min(s.max_scroll.get()),
             Action::Insert(c) => s.input.insert(c),
+            Action::Paste(text) => {
+                let dropped = s.input.paste(&text);
+                if dropped > 0 {
+                    self.status = Some(format!(
+                        "The paste was cut to fit the {}-byte limit of an answer ({dropped} characters left out).",
+                        super::input::MAX_BYTES
+                    ));
+                }
+            }
             Action::Backspace => s.input.backspace(),
             Action::Delete => s.input.delete(),
             Action::CursorLeft => s.input.left(),

@@ -16,11 +16,22 @@ pub struct LineEditor {
     draft: Vec<char>,
 }
 
-/// Upper bound on the field, matching what the parser reads.
-pub const MAX_CHARS: usize = 4096;
+/// Upper bound on the field in bytes of UTF-8: exactly what the parser reads, so anything
+/// that fits in the field can be checked.
+pub const MAX_BYTES: usize = crate::answer::expr::MAX_INPUT_BYTES;
 
 fn zero_width(c: char) -> bool {
     c.width().unwrap_or(0) == 0
+}
+
+/// What a typed or pasted character becomes in the field: line breaks and tabs are spaces
+/// (a pasted formula may span lines), other control and bidi characters are dropped.
+fn accepted(c: char) -> Option<char> {
+    match c {
+        '\n' | '\r' | '\t' => Some(' '),
+        c if crate::text::is_unsafe(c) => None,
+        c => Some(c),
+    }
 }
 
 impl LineEditor {
@@ -32,9 +43,14 @@ impl LineEditor {
         self.chars.is_empty()
     }
 
+    fn bytes(&self) -> usize {
+        self.chars.iter().map(|c| c.len_utf8()).sum()
+    }
+
     pub fn set(&mut self, text: &str) {
-        self.chars = text.chars().take(MAX_CHARS).collect();
-        self.cursor = self.chars.len();
+        self.chars.clear();
+        self.cursor = 0;
+        self.paste(text);
     }
 
     pub fn clear(&mut self) {
@@ -43,10 +59,30 @@ impl LineEditor {
     }
 
     pub fn insert(&mut self, c: char) {
-        if self.chars.len() < MAX_CHARS && !c.is_control() {
+        if let Some(c) = accepted(c).filter(|c| c.len_utf8() <= MAX_BYTES.saturating_sub(self.bytes())) {
             self.chars.insert(self.cursor, c);
             self.cursor += 1;
         }
+    }
+
+    /// Inserts `text` at the cursor in one step, as much as fits in [`MAX_BYTES`]; returns
+    /// how many characters did not fit.
+    pub fn paste(&mut self, text: &str) -> usize {
+        let mut room = MAX_BYTES.saturating_sub(self.bytes());
+        let mut taken = Vec::new();
+        let mut dropped = 0;
+        for c in text.chars().filter_map(accepted) {
+            if c.len_utf8() <= room && dropped == 0 {
+                room -= c.len_utf8();
+                taken.push(c);
+            } else {
+                dropped += 1;
+            }
+        }
+        let n = taken.len();
+        self.chars.splice(self.cursor..self.cursor, taken);
+        self.cursor += n;
+        dropped
     }
 
     pub fn backspace(&mut self) {
@@ -196,6 +232,24 @@ mod tests {
         e.history_next(&h);
         assert_eq!(e.text(), "dra");
         e.insert('\u{7}');
+        e.insert('\u{202e}');
         assert_eq!(e.text(), "dra");
+    }
+
+    #[test]
+    fn a_paste_is_one_insertion_cut_at_the_limit() {
+        let mut e = LineEditor::default();
+        e.set("ab");
+        e.left();
+        assert_eq!(e.paste("1\n+\u{1b}[2J2"), 0);
+        assert_eq!(e.text(), "a1 +[2J2b");
+        let mut big = LineEditor::default();
+        assert_eq!(big.paste(&"x".repeat(MAX_BYTES + 500)), 500);
+        assert_eq!(big.text().len(), MAX_BYTES);
+        // Multi-byte characters are cut by bytes, never in the middle of one.
+        let mut greek = LineEditor::default();
+        assert_eq!(greek.paste(&"ω".repeat(MAX_BYTES)), MAX_BYTES / 2);
+        assert_eq!(greek.text().len(), MAX_BYTES);
+        assert_eq!(greek.paste("x"), 1);
     }
 }

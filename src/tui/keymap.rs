@@ -227,9 +227,15 @@ pub fn action_for(ctx: Context, ev: &KeyEvent) -> Option<Action> {
         let key = b.keys.iter().find(|k| matches(**k, ev))?;
         Some(match (key, ev.code) {
             (Key::Printable, KeyCode::Char(c)) => Action::Insert(c),
-            _ => b.action,
+            _ => b.action.clone(),
         })
     })
+}
+
+/// The action pasted text means in `ctx`: an insertion in the answer field, else nothing
+/// (a paste must not be read as a burst of commands).
+pub fn action_for_paste(ctx: Context, text: &str) -> Option<Action> {
+    (ctx == Context::Answer).then(|| Action::Paste(text.to_string()))
 }
 
 /// Help rows (keys, description) for a context, in table order.

@@ -9,25 +9,31 @@ pub mod view;
 
 use crate::course::Loaded;
 use crate::progress;
-use app::{App, Effect};
+use app::{Action, App, Effect};
 use ratatui::crossterm::event::{self, Event};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Builds the app from a loaded course and the progress at `progress_path`.
 pub fn build_app(loaded: Loaded, progress_path: Option<&std::path::Path>) -> App {
-    build_app_for(loaded, progress_path, None)
+    build_app_for(loaded, progress_path, None).0
 }
 
-/// As [`build_app`], for a student's own variants (remembered in the progress file).
-pub fn build_app_for(loaded: Loaded, progress_path: Option<&std::path::Path>, student: Option<String>) -> App {
-    let (progress, warning) = match progress_path {
+/// As [`build_app`], for a student's own variants (remembered in the progress file). Also
+/// returns where progress may be saved: nowhere when the file exists but could not be read.
+pub fn build_app_for(
+    loaded: Loaded,
+    progress_path: Option<&std::path::Path>,
+    student: Option<String>,
+) -> (App, Option<PathBuf>) {
+    let (progress, warning, save_to) = match progress_path {
         Some(p) => {
             let l = progress::load(p);
-            (l.progress, l.warning)
+            (l.progress, l.warning, l.can_save.then(|| p.to_path_buf()))
         }
         None => (
             progress::Progress::default(),
             Some("no data directory found: progress will not be saved (use --progress PATH)".into()),
+            None,
         ),
     };
     let mut app = App::new(loaded.course, loaded.problems, progress);
@@ -37,41 +43,72 @@ pub fn build_app_for(loaded: Loaded, progress_path: Option<&std::path::Path>, st
     if let Some(w) = warning {
         app.status = Some(w);
     }
-    app
+    (app, save_to)
 }
 
 /// Runs the TUI until the user quits. The terminal is restored on every exit path: normal
-/// return, error, and panic (ratatui's hook restores it before the panic message).
+/// return, error, and panic (ratatui's hook restores it before the panic message; ours,
+/// installed first, turns bracketed paste off again).
 pub fn run(loaded: Loaded, progress_path: Option<PathBuf>, student: Option<String>) -> std::io::Result<()> {
-    let mut app = build_app_for(loaded, progress_path.as_deref(), student);
+    use ratatui::crossterm::{event::DisableBracketedPaste, event::EnableBracketedPaste, execute};
+    let (mut app, save_to) = build_app_for(loaded, progress_path.as_deref(), student);
+    let previous = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let _ = execute!(std::io::stdout(), DisableBracketedPaste);
+        previous(info);
+    }));
     let mut terminal = ratatui::init();
-    let result = event_loop(&mut terminal, &mut app, progress_path.as_deref());
+    // A paste then arrives as one event, not as thousands of key presses.
+    let _ = execute!(std::io::stdout(), EnableBracketedPaste);
+    let result = event_loop(&mut terminal, &mut app, save_to.as_deref());
+    let _ = execute!(std::io::stdout(), DisableBracketedPaste);
     ratatui::restore();
     result
 }
 
-fn event_loop(
-    terminal: &mut ratatui::DefaultTerminal,
-    app: &mut App,
-    path: Option<&std::path::Path>,
-) -> std::io::Result<()> {
+/// Events handled between two frames at most: a burst of input (a paste into a terminal
+/// without bracketed paste) is applied in one go instead of one redraw per character.
+const EVENTS_PER_FRAME: usize = 4096;
+
+fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App, save_to: Option<&Path>) -> std::io::Result<()> {
     loop {
         let size = terminal.size()?;
         app.viewport = (size.width, size.height);
         terminal.draw(|f| view::draw(f, app))?;
-        let Event::Key(key) = event::read()? else { continue }; // resizes just redraw
-        let Some(action) = keymap::action_for(app.context(), &key) else { continue };
-        for effect in app.update(action) {
-            match effect {
-                Effect::SaveProgress => {
-                    if let Some(p) = path
-                        && let Err(e) = progress::save(p, &app.progress)
-                    {
-                        app.status = Some(format!("could not save progress to {}: {e}", p.display()));
-                    }
-                }
-                Effect::Quit => return Ok(()),
+        let mut handled = 0;
+        loop {
+            let action = match event::read()? {
+                Event::Key(key) => keymap::action_for(app.context(), &key),
+                Event::Paste(text) => keymap::action_for_paste(app.context(), &text),
+                _ => None, // resizes just redraw
+            };
+            if let Some(action) = action
+                && carry_out(app, action, save_to)
+            {
+                return Ok(());
+            }
+            handled += 1;
+            if handled >= EVENTS_PER_FRAME || !event::poll(std::time::Duration::ZERO)? {
+                break;
             }
         }
     }
+}
+
+/// Applies one action and carries out its effects: saves progress (only where it may be
+/// saved, see [`build_app_for`]) and reports whether to quit. Headless tests call this too.
+pub fn carry_out(app: &mut App, action: Action, save_to: Option<&Path>) -> bool {
+    for effect in app.update(action) {
+        match effect {
+            Effect::SaveProgress => {
+                if let Some(p) = save_to
+                    && let Err(e) = progress::save(p, &app.progress)
+                {
+                    app.status = Some(format!("could not save progress to {}: {e}", p.display()));
+                }
+            }
+            Effect::Quit => return true,
+        }
+    }
+    false
 }

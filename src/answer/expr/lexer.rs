@@ -184,7 +184,8 @@ pub fn lex(src: &str) -> Result<Vec<Token>, ParseError> {
                     '!' => " (factorials are not supported)",
                     _ => "",
                 };
-                return Err(ParseError::new(format!("unexpected character '{c}'{hint}"), Span::new(i, i + 1)));
+                let what = crate::text::describe_char(c);
+                return Err(ParseError::new(format!("unexpected character {what}{hint}"), Span::new(i, i + 1)));
             }
         }
         i += 1;
@@ -220,5 +221,8 @@ mod tests {
         assert!(e.message.contains("right-hand side"));
         assert!(lex("1e999").unwrap_err().message.contains("too large"));
         assert!(lex(".").is_err());
+        let esc = lex("1\u{1b}]0;x").unwrap_err();
+        assert_eq!(esc.message, "unexpected character U+001B (an invisible character)");
+        assert_eq!(esc.span, Span::new(1, 2));
     }
 }

@@ -43,31 +43,39 @@ impl ParseError {
 
     /// The display column (1-based) where the problem starts.
     pub fn column(&self, src: &str) -> usize {
-        let prefix: String = src.chars().take(self.span.start).collect();
+        let prefix: String = shown(src).take(self.span.start).collect();
         prefix.width() + 1
     }
 
     /// Display width of the offending span (at least 1).
     pub fn width(&self, src: &str) -> usize {
         let inside: String =
-            src.chars().skip(self.span.start).take(self.span.end.saturating_sub(self.span.start)).collect();
+            shown(src).skip(self.span.start).take(self.span.end.saturating_sub(self.span.start)).collect();
         inside.width().max(1)
     }
 
     /// The input line with a caret line under the offending span, then the message.
+    /// Invisible and control characters are shown as `�`, so the line is safe to print and
+    /// the caret stays under the character it points at.
     pub fn render(&self, src: &str) -> String {
-        let line: String = src.chars().map(|c| if c == '\n' || c == '\t' { ' ' } else { c }).collect();
-        let before: String = line.chars().take(self.span.start).collect();
-        let inside: String =
-            line.chars().skip(self.span.start).take(self.span.end.saturating_sub(self.span.start)).collect();
-        let pad = before.width();
-        let carets = inside.width().max(1);
-        let mut out = format!("{line}\n{}{} {}", " ".repeat(pad), "^".repeat(carets), self.message);
+        let line: String = shown(src).collect();
+        let mut out =
+            format!("{line}\n{}{} {}", " ".repeat(self.column(src) - 1), "^".repeat(self.width(src)), self.message);
         if let Some(s) = &self.suggestion {
             out.push_str(&format!("\ndid you mean: {s}"));
         }
         out
     }
+}
+
+/// The characters of an answer as an error display shows them: one per input character,
+/// spaces for line breaks and tabs, `�` for other control and bidi characters.
+fn shown(src: &str) -> impl Iterator<Item = char> + '_ {
+    src.chars().map(|c| match c {
+        '\n' | '\t' | '\r' => ' ',
+        c if crate::text::is_unsafe(c) => '\u{FFFD}',
+        c => c,
+    })
 }
 
 impl std::fmt::Display for ParseError {

@@ -181,8 +181,17 @@ impl Constant {
     }
 }
 
-/// Optimal-string-alignment distance (Levenshtein with adjacent transpositions).
-pub fn edit_distance(a: &str, b: &str) -> usize {
+/// Optimal-string-alignment distance (Levenshtein with adjacent transpositions), if it is
+/// at most `max`; `None` when it is larger.
+///
+/// Bounded so that a hostile 4 KiB (or 5 MB) name costs nothing: lengths that differ by
+/// more than `max` are rejected at once, and the table is only built for names of similar
+/// length, of which one is short (suggestions are offered for short names only).
+pub fn edit_distance_within(a: &str, b: &str, max: usize) -> Option<usize> {
+    let (la, lb) = (a.chars().count(), b.chars().count());
+    if la.abs_diff(lb) > max || la.min(lb) > MAX_SUGGESTED_LEN {
+        return None;
+    }
     let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
     let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
     for (i, row) in d.iter_mut().enumerate() {
@@ -199,9 +208,16 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
                 d[i][j] = d[i][j].min(d[i - 2][j - 2] + 1);
             }
         }
+        // Every later cell is at least the smallest of this row.
+        if d[i].iter().min().is_some_and(|&m| m > max) {
+            return None;
+        }
     }
-    d[a.len()][b.len()]
+    Some(d[a.len()][b.len()]).filter(|&x| x <= max)
 }
+
+/// Names longer than this get no spelling suggestions (no known name is nearly as long).
+pub const MAX_SUGGESTED_LEN: usize = 64;
 
 /// Splits a run-together name into known names, fewest pieces first: `gl` → `[g, l]`.
 /// Only tried on names of modest length, so the search stays small.
@@ -260,8 +276,13 @@ mod tests {
         assert_eq!(segment("omega0t", &["omega0", "t", "o"]), Some(vec!["omega0", "t"]));
         assert_eq!(segment("g", &["g"]), None);
         assert_eq!(segment("gx", &["g", "l"]), None);
-        assert_eq!(edit_distance("omgea", "omega"), 1);
-        assert_eq!(edit_distance("sqr", "sqrt"), 1);
-        assert_eq!(edit_distance("", "abc"), 3);
+        assert_eq!(edit_distance_within("omgea", "omega", 2), Some(1));
+        assert_eq!(edit_distance_within("sqr", "sqrt", 2), Some(1));
+        assert_eq!(edit_distance_within("", "abc", 3), Some(3));
+        assert_eq!(edit_distance_within("", "abc", 2), None);
+        assert_eq!(edit_distance_within("abcdef", "uvwxyz", 2), None);
+        let long = "x".repeat(5_000_000);
+        assert_eq!(edit_distance_within(&long, "omega", 4), None);
+        assert_eq!(edit_distance_within(&long, &long, 4), None);
     }
 }

@@ -388,7 +388,8 @@ impl Parser<'_> {
             return ParseError::new(format!("unknown name '{typed}' (write a product with * or a space)"), span)
                 .with_suggestion(s);
         }
-        if let Some(c) = spellings.iter().find(|s| s.to_lowercase() == folded.to_lowercase()) {
+        let lower = folded.to_lowercase();
+        if let Some(c) = spellings.iter().find(|s| s.len() == folded.len() && s.to_lowercase() == lower) {
             let c = scope.canonical(c).unwrap_or(c);
             return ParseError::new(format!("unknown name '{typed}': names are case-sensitive"), span)
                 .with_suggestion(c.to_string());
@@ -398,8 +399,8 @@ impl Parser<'_> {
         candidates.extend(["pi", "inf"]);
         let best = candidates
             .iter()
-            .map(|c| (names::edit_distance(folded, c), *c))
-            .filter(|(d, c)| *d <= 2 && *d < c.chars().count())
+            .filter_map(|c| names::edit_distance_within(folded, c, 2).map(|d| (d, *c)))
+            .filter(|(d, c)| *d < c.chars().count())
             .min();
         let mut err = ParseError::new(format!("unknown name '{typed}': {allowed}"), span);
         if let Some((_, c)) = best {

@@ -3,8 +3,8 @@
 //! figures can be read as ratios.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use lagrange::answer::check;
-use lagrange::answer::expr::parse_formula;
+use lagrange::course::check;
+use lagrange::expr::parse_formula;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use std::hint::black_box;

@@ -4,7 +4,7 @@
 //! (formula) and ≤ 5 ms (index); a file of 200,000 unknown ids graded in under a second.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use lagrange::answer::check;
+use lagrange::course::check;
 use std::hint::black_box;
 
 fn answers(c: &mut Criterion) {
@@ -60,7 +60,7 @@ fn answers(c: &mut Criterion) {
     }
     // The evaluation itself near the summation budget: 3^9 assignments of 6 factors, no
     // free index (69% of EVAL_BUDGET), so the cost per factor evaluation can be read off.
-    let chain = lagrange::answer::expr::parse_index("ε_abc ε_ade ε_bdf ε_cgh ε_egi ε_fhi").unwrap();
+    let chain = lagrange::expr::parse_index("ε_abc ε_ade ε_bdf ε_cgh ε_egi ε_fhi").unwrap();
     let form = lagrange::answer::index::IndexForm::new(&chain).unwrap();
     assert!(form.eval_work > lagrange::answer::index::EVAL_BUDGET / 2);
     g.bench_function("evaluate a chain of nine summed indices (69% of the budget)", |b| {

@@ -2,8 +2,11 @@
 pub mod answer;
 pub mod cli;
 pub mod course;
+pub mod expr;
 pub mod files;
 pub mod grade;
+pub mod models;
+pub mod numbers;
 pub mod physics;
 pub mod plot;
 pub mod plots;

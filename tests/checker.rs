@@ -2,8 +2,9 @@
 //! rejected with the right feedback. References come from the numeric core at check time.
 
 mod common;
-use lagrange::answer::{Outcome, check};
+use lagrange::answer::Outcome;
 use lagrange::course::Course;
+use lagrange::course::check;
 
 fn verdict(course: &Course, id: &str, answer: &str) -> lagrange::answer::Verdict {
     let ex = course.find(id).unwrap_or_else(|| panic!("no exercise {id}"));
@@ -280,8 +281,8 @@ fn the_notes_errata_are_pinned_by_the_core() {
     // axis is ω0 (I3 − I1)/I1 when I1 = I2 (checked through the near-symmetric limit).
     let c = common::bundled();
     let ex = c.find("13.2-stable-wobble").unwrap();
-    let v = ex.reference(&[], &[1.0, 1.0 + 1e-6, 1.5, 2.0], &[]).unwrap();
-    let lagrange::course::references::Value::Numbers(w) = v else { panic!() };
+    let v = ex.reference(&[], &[1.0, 1.0 + 1e-6, 1.5, 2.0]).unwrap();
+    let lagrange::models::Value::Numbers(w) = v else { panic!() };
     assert!((w[0] - 2.0 * 0.5 / 1.0).abs() < 1e-5);
 }
 

@@ -1,7 +1,9 @@
 //! Exercise files: every problem is reported with file and exercise id, and a broken
-//! exercise never takes the others down.
+//! exercise never takes the others down. Structural problems are found when loading; the
+//! costly semantic ones (references, variants, examples) by `check_semantics`, which
+//! `lagrange validate` runs and the last test runs over the whole bundled course.
 
-use lagrange::course::load::{load_dir, load_sources};
+use lagrange::course::load::{check_semantics, load_dir, load_sources};
 
 fn load(json: &str) -> lagrange::course::Loaded {
     load_sources(&[("exercises/test.json".to_string(), json.to_string())])
@@ -11,7 +13,8 @@ fn exercise(extra: &str) -> String {
     format!(
         r#"{{"chapter": "9", "title": "T", "exercises": [{{
             "id": "9.2-test", "title": "t", "prompt": "p at {{beta}}",
-            "answer": {{"kind": "formula"}}, "model": "legendre.power",
+            "answer": {{"kind": "formula"}},
+            "model": {{"op": "legendre", "f": "abs(v)^beta/beta", "variables": ["v"], "slopes": ["p"], "params": ["beta"]}},
             "params": [{{"name": "beta", "default": 3, "range": [1.5, 6]}}],
             "variables": [{{"name": "p", "range": [-2, 2]}}],
             "hints": ["h"], "solution": "s" {extra} }}]}}"#
@@ -28,8 +31,11 @@ fn a_good_file_loads() {
 #[test]
 fn problems_name_file_and_exercise() {
     let cases = [
-        (exercise("").replace("legendre.power", "legendre.nope"), "unknown model 'legendre.nope'"),
+        (exercise("").replace("\"op\": \"legendre\"", "\"op\": \"legendre.nope\""), "unknown variant `legendre.nope`"),
         (exercise("").replace("\"name\": \"p\"", "\"name\": \"q\""), "needs 'p'"),
+        (exercise(", \"bind\": {\"gamma\": \"1\"}"), "has no slot 'gamma'"),
+        (exercise(", \"bind\": {\"p\": \"2 x\"}"), "bind p: '2 x'"),
+        (exercise("").replace("abs(v)^beta", "abs(w)^beta"), "unknown name 'w'"),
         (exercise("").replace("\"default\": 3", "\"default\": 9"), "outside its range"),
         (exercise("").replace("[-2, 2]", "[2, -2]"), "bad range"),
         (exercise("").replace("{beta}", "{gamma}"), "no parameter gamma"),
@@ -37,17 +43,10 @@ fn problems_name_file_and_exercise() {
         (exercise("").replace("9.2-test", "8.1-test"), "chapter number 9"),
         (exercise("").replace("[\"h\"]", "[]"), "at least one hint"),
         (exercise(", \"require_positive\": [\"p +\"]"), "require_positive"),
-        (exercise(", \"require_positive\": [\"-1\"]"), "must be positive and never are: -1"),
         (exercise(", \"tolerance\": {\"rel\": -1, \"abs\": 0}"), "tolerance"),
         (
             exercise("").replace("\"kind\": \"formula\"", "\"kind\": \"list\", \"length\": 2"),
             "does not fit a list answer",
-        ),
-        (
-            exercise("")
-                .replace("\"range\": [1.5, 6]", "\"range\": [0.5, 6]")
-                .replace("\"default\": 3", "\"default\": 0.8"),
-            "β = 0.8",
         ),
     ];
     for (json, want) in cases {
@@ -89,7 +88,7 @@ fn a_broken_exercise_leaves_the_rest_loaded() {
     let two = exercise("").replace(
         "}]}",
         r#"}, {"id": "9.2-other", "title": "t", "prompt": "p", "answer": {"kind": "number"},
-             "model": "no.such", "hints": ["h"], "solution": "s"}]}"#,
+             "model": {"op": "no.such"}, "hints": ["h"], "solution": "s"}]}"#,
     );
     let l = load(&two);
     assert_eq!(l.course.exercises().count(), 1);
@@ -113,4 +112,41 @@ fn folders_report_unreadable_files_and_the_bundle_is_clean() {
     let shipped = load_dir(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/exercises"))).unwrap();
     assert!(shipped.problems.is_empty(), "{:?}", shipped.problems);
     assert_eq!(shipped.course.exercises().count(), lagrange::course::bundled().course.exercises().count());
+}
+
+#[test]
+fn semantic_problems_are_found_by_check_semantics() {
+    let cases = [
+        (exercise(", \"require_positive\": [\"-p^2 - 1\"]"), "must be positive and never are"),
+        (exercise(", \"examples\": {\"accept\": [\"abs(p)\"]}"), "example 'abs(p)' should be accepted"),
+        (
+            exercise(", \"examples\": {\"reject\": [{\"answer\": \"abs(p)\", \"says\": \"no such words\"}]}"),
+            "should say 'no such words'",
+        ),
+        (exercise("").replace("abs(v)^beta/beta", "log(v)"), "no sample point where the reference can be computed"),
+    ];
+    for (json, want) in cases {
+        let l = load(&json);
+        assert!(l.problems.is_empty(), "{want}: loads cleanly first: {:?}", l.problems);
+        let ex = l.course.exercises().next().unwrap();
+        let problems = check_semantics(ex);
+        assert!(problems.iter().any(|p| p.contains(want)), "wanted '{want}' in {problems:?}");
+    }
+    // Examples that hold pass.
+    let good = exercise(
+        ", \"examples\": {\"accept\": [\"2/3 abs(p)^(3/2)\"], \"reject\": [{\"answer\": \"abs(p)^(3/2)/3\", \"says\": \"1/2 times\"}]}",
+    );
+    let l = load(&good);
+    assert_eq!(check_semantics(l.course.exercises().next().unwrap()), Vec::<String>::new());
+}
+
+/// The one test that runs every costly check over the whole bundled course: references at
+/// the samples, variants, plot links and every exercise's own examples.
+#[test]
+fn the_bundled_course_passes_validation() {
+    let loaded = lagrange::cli::validated(None).unwrap();
+    assert!(loaded.problems.is_empty(), "{:#?}", loaded.problems);
+    let examples: usize =
+        loaded.course.exercises().map(|e| e.spec.examples.accept.len() + e.spec.examples.reject.len()).sum();
+    eprintln!("{} exercises, {examples} examples checked", loaded.course.exercises().count());
 }

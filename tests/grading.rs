@@ -174,9 +174,7 @@ fn every_variant_is_usable_and_physical() {
             for (spec, v) in ex.spec.params.iter().zip(&p) {
                 assert!((spec.range[0]..=spec.range[1]).contains(v), "{} {}: {v} outside range", ex.id(), spec.name);
             }
-            if let Ok(lagrange::course::references::Value::Numbers(v)) =
-                ex.reference(&p, &sample_point(ex), &[1, 1, 1, 1])
-            {
+            if let Ok(lagrange::models::Value::Numbers(v)) = ex.reference(&p, &sample_point(ex)) {
                 assert!(v.iter().all(|x| !x.is_nan()), "{} {p:?}", ex.id());
             }
         }
@@ -192,7 +190,11 @@ fn every_variant_is_usable_and_physical() {
     }
 }
 
+/// The middle of every variable's range (or index 1 for each free index).
 fn sample_point(ex: &lagrange::course::Exercise) -> Vec<f64> {
+    if ex.spec.variables.is_empty() {
+        return vec![1.0; ex.point_names().len()];
+    }
     ex.spec.variables.iter().map(|v| 0.5 * (v.range[0] + v.range[1])).collect()
 }
 

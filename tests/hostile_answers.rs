@@ -3,10 +3,11 @@
 //! by the code (time is measured in benches/hostile.rs, never asserted here).
 
 mod common;
-use lagrange::answer::expr::parse_index;
+use lagrange::answer::Outcome;
 use lagrange::answer::index::{EVAL_BUDGET, EXPANSION_BUDGET, IndexError, IndexForm};
-use lagrange::answer::{Outcome, check};
 use lagrange::course::Course;
+use lagrange::course::check;
+use lagrange::expr::parse_index;
 use proptest::prelude::*;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

@@ -253,7 +253,7 @@ fn edited(id: &str, edit: impl Fn(&mut serde_json::Value)) -> Vec<(String, Strin
         .iter()
         .map(|(name, text)| {
             let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
-            for e in v["exercises"].as_array_mut().unwrap() {
+            for e in v.get_mut("exercises").and_then(|e| e.as_array_mut()).into_iter().flatten() {
                 if e["id"] == id {
                     edit(e);
                 }
@@ -315,12 +315,14 @@ fn exercise_file_mistakes_are_reported_against_their_exercise() {
     );
     assert_eq!(p.len(), 1, "{}", p.len());
     assert!(p[0].ends_with("(100000 times)"), "{}", p[0]);
-    // Validation names the exercise's own variable, l, not the core's l1.
-    let p = problems_of(
-        &edited("8.4-double-pendulum-frequencies", |e| e["variables"][1]["range"] = serde_json::json!([-2, -1])),
-        "8.4-double-pendulum-frequencies",
-    );
-    assert!(p.iter().any(|m| m.contains("l = -") && m.contains("must be positive") && !m.contains("l1")), "{p:?}");
+    // Validation names the exercise's own variable, l, beside the system's l1 (this is a
+    // semantic check: it needs the reference at the samples).
+    let l = load_sources(&edited("8.4-double-pendulum-unequal", |e| {
+        e["params"][2]["range"] = serde_json::json!([-2, -1]);
+        e["params"][2]["default"] = serde_json::json!(-1.5);
+    }));
+    let p = lagrange::course::load::check_semantics(l.course.find("8.4-double-pendulum-unequal").unwrap());
+    assert!(p.iter().any(|m| m.contains("l1 = l = -1.5 must be positive")), "{p:?}");
     // Control characters in texts students see.
     let p =
         problems_of(&edited("9.2-legendre-exp", |e| e["title"] = serde_json::json!("x\u{1b}[2J")), "9.2-legendre-exp");

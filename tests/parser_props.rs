@@ -1,8 +1,8 @@
 //! Property tests for the answer parsers: no input panics, limits hold, and printing a
 //! parsed formula gives text that parses back to the same values.
 
-use lagrange::answer::expr::{Scope, parse_formula, parse_index, parse_list};
 use lagrange::answer::index::IndexForm;
+use lagrange::expr::{Scope, parse_formula, parse_index, parse_list};
 use proptest::prelude::*;
 
 fn scope() -> Scope {
@@ -152,7 +152,7 @@ proptest! {
         let l = lagrange::course::load::load_sources(&[("f.json".into(), json)]);
         prop_assert!(l.course.exercises().count() + l.problems.len() >= 1);
         for ex in l.course.exercises() {
-            let _ = lagrange::answer::check(ex, &ex.default_params(), "p");
+            let _ = lagrange::course::check(ex, &ex.default_params(), "p");
         }
     }
 }

@@ -151,7 +151,7 @@ fn bad_parameters_are_explained() {
         ("pendulum", "g=abc", "not a number"),
     ];
     for (name, param, want) in cases {
-        let e = find(name).unwrap().build_with(&[param.to_string()]).unwrap_err();
+        let e = find(name).unwrap().build_with(&[param.to_string()]).unwrap_err().to_string();
         assert!(e.contains(want), "{name} {param}: '{e}'");
     }
 }

@@ -4,15 +4,7 @@
 //! module says whether they agree, and if not, whether the difference is a sign, a constant
 //! factor, a reciprocal, a near miss from typed decimals, or something else.
 
-use crate::course::schema::Tolerance;
-
-/// Whether two values agree: equal infinities, or within `abs + rel·max(|a|,|b|)`.
-pub fn close(a: f64, b: f64, tol: Tolerance) -> bool {
-    if a.is_infinite() || b.is_infinite() {
-        return a == b;
-    }
-    (a - b).abs() <= tol.abs + tol.rel * a.abs().max(b.abs())
-}
+use crate::numbers::{Tolerance, close, short};
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum Diagnosis {
@@ -126,24 +118,6 @@ pub fn is_slip_factor(c: f64) -> bool {
 
 fn gcd(a: u32, b: u32) -> u32 {
     if b == 0 { a } else { gcd(b, a % b) }
-}
-
-/// A number for a message: four significant digits.
-pub fn short(x: f64) -> String {
-    if !x.is_finite() {
-        return crate::answer::expr::format_number(x);
-    }
-    if x == 0.0 {
-        return "0".into();
-    }
-    let a = x.abs();
-    if (1e-3..1e5).contains(&a) {
-        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
-        let s = format!("{x:.decimals$}");
-        if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
-    } else {
-        format!("{x:.3e}")
-    }
 }
 
 /// The message for a factor: "2 times", "1/2 times", "-3.14 times" …

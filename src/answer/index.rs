@@ -25,7 +25,7 @@
 //! `(1+1)^4` is one term, not sixteen), and a δ with a summed index is contracted
 //! (`δ_ab X_b = X_a`, `δ_aa = 3`), which removes that summation.
 
-use super::expr::{Expr, Index, Node};
+use crate::expr::{Expr, Index, Node};
 use crate::physics::tensor;
 use std::collections::BTreeMap;
 
@@ -514,7 +514,7 @@ impl IndexForm {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::answer::expr::parse_index;
+    use crate::expr::parse_index;
 
     fn form(s: &str) -> Result<IndexForm, IndexError> {
         IndexForm::new(&parse_index(s).unwrap())

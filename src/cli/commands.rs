@@ -1,8 +1,8 @@
 //! One function per subcommand. Each writes to the given writers and returns an exit code.
 
 use super::args::{Cli, Command, GradeArgs};
-use crate::answer::{Outcome, Verdict, check};
-use crate::course::{self, Course, Exercise, Loaded, references};
+use crate::answer::{Outcome, Verdict};
+use crate::course::{self, Course, Exercise, Loaded, check};
 use crate::progress::{self, Progress, Status};
 use crate::text::{clean, fit, wrap};
 use serde::Serialize;
@@ -23,11 +23,8 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
             return plot(name.as_deref(), params, *width, *height, *unicode, out, err);
         }
         Some(Command::Validate { dir, json, models }) => {
-            if *models {
-                return list_models(out);
-            }
             let dir = dir.clone().or(cli.global.exercises.clone());
-            return validate(dir.as_deref(), *json, out, err);
+            return validate(dir.as_deref(), *json, *models, out, err);
         }
         _ => None,
     };
@@ -129,7 +126,7 @@ fn list(course: &Course, progress_path: Option<&Path>, json: bool, out: Out) -> 
                 id: e.id(),
                 chapter: &e.chapter,
                 title: &e.spec.title,
-                kind: e.answer().kind_name(),
+                kind: e.kind().name(),
                 status: progress.status(e.id()),
             })
             .collect();
@@ -144,7 +141,7 @@ fn list(course: &Course, progress_path: Option<&Path>, json: bool, out: Out) -> 
                 out,
                 "  {} {} {} {}",
                 fit(e.id(), 32),
-                fit(e.answer().kind_name(), 9),
+                fit(e.kind().name(), 9),
                 fit(status_word(progress.status(e.id())), 6),
                 e.spec.title
             );
@@ -175,7 +172,7 @@ fn show(course: &Course, id: &str, json: bool, out: Out, err: Out) -> i32 {
             chapter: &ex.chapter,
             title: &ex.spec.title,
             prompt: ex.prompt_text(&params),
-            kind: ex.answer().kind_name(),
+            kind: ex.kind().name(),
             format: ex.format_text(),
             params: ex.spec.params.iter().map(|p| (p.name.clone(), p.default)).collect(),
             variables: ex.spec.variables.iter().map(|v| v.name.clone()).collect(),
@@ -210,13 +207,14 @@ pub fn show_text_with(course: &Course, ex: &Exercise, params: &[f64]) -> String 
             s.push_str(&format!("  {v}\n"));
         }
     }
-    if let crate::course::schema::AnswerSpec::Choice { options } = ex.answer() {
+    let options = ex.kind().options();
+    if !options.is_empty() {
         s.push_str("Options:\n");
         for o in options {
             s.push_str(&format!("  {}  {}\n", o.key, o.label));
         }
     }
-    s.push_str(&format!("Answer ({}): ", ex.answer().kind_name()));
+    s.push_str(&format!("Answer ({}): ", ex.kind().name()));
     let fmt = wrap(&ex.format_text(), 60);
     s.push_str(&fmt.join("\n    "));
     s.push('\n');
@@ -388,7 +386,7 @@ fn variant(course: &Course, id: &str, student: &str, version: &str, json: bool, 
             student: &'a str,
             course_version: &'a str,
             seed: String,
-            params: crate::answer::compare::Named,
+            params: crate::answer::Named,
             prompt: String,
         }
         let v = V {
@@ -396,7 +394,7 @@ fn variant(course: &Course, id: &str, student: &str, version: &str, json: bool, 
             student: student.trim(),
             course_version: version,
             seed,
-            params: crate::answer::compare::Named { names: ex.param_names(), values: params.clone() },
+            params: crate::answer::Named { names: ex.param_names(), values: params.clone() },
             prompt: ex.prompt_text(&params),
         };
         let _ = writeln!(out, "{}", serde_json::to_string_pretty(&v).unwrap_or_default());
@@ -409,7 +407,7 @@ fn variant(course: &Course, id: &str, student: &str, version: &str, json: bool, 
             .params
             .iter()
             .zip(&params)
-            .map(|(s, v)| format!("{} = {}", s.name, crate::answer::expr::format_number(*v)))
+            .map(|(s, v)| format!("{} = {}", s.name, crate::numbers::format_number(*v)))
             .collect();
         let _ = writeln!(out, "parameters: {}", p.join(", "));
     } else {
@@ -420,8 +418,34 @@ fn variant(course: &Course, id: &str, student: &str, version: &str, json: bool, 
     OK
 }
 
-fn validate(dir: Option<&Path>, json: bool, out: Out, err: Out) -> i32 {
-    let loaded = match load_course(dir) {
+/// Loads a course and runs every check: the loader's, then the semantic ones (references
+/// at the samples, variants, examples) and the plot links.
+pub fn validated(dir: Option<&Path>) -> Result<Loaded, String> {
+    let mut loaded = load_course(dir)?;
+    for ex in loaded.course.exercises() {
+        for message in course::load::check_semantics(ex) {
+            loaded.problems.push(course::Problem {
+                file: ex.source.clone(),
+                exercise: Some(ex.id().to_string()),
+                message,
+            });
+        }
+    }
+    loaded.problems.extend(crate::plots::check_links(&loaded.course));
+    Ok(loaded)
+}
+
+fn validate(dir: Option<&Path>, json: bool, models: bool, out: Out, err: Out) -> i32 {
+    if models {
+        return match load_course(dir) {
+            Ok(l) => list_models(&l.course, out),
+            Err(e) => {
+                let _ = writeln!(err, "lagrange: {}", clean(&e));
+                USAGE
+            }
+        };
+    }
+    let loaded = match validated(dir) {
         Ok(l) => l,
         Err(e) => {
             let _ = writeln!(err, "lagrange: {}", clean(&e.to_string()));
@@ -459,7 +483,7 @@ fn plot(name: Option<&str>, params: &[String], width: usize, height: usize, unic
         for p in crate::plots::PLOTS {
             let _ = writeln!(out, "\n  {:<16} {}", p.name, p.about);
             for (n, v, what) in p.params {
-                let _ = writeln!(out, "      {n:<8} = {:<8} {what}", crate::answer::expr::format_number(*v));
+                let _ = writeln!(out, "      {n:<8} = {:<8} {what}", crate::numbers::format_number(*v));
             }
         }
         return OK;
@@ -482,16 +506,30 @@ fn plot(name: Option<&str>, params: &[String], width: usize, height: usize, unic
             OK
         }
         Err(e) => {
-            let _ = writeln!(err, "lagrange: plot {name}: {}", clean(&e));
+            let _ = writeln!(err, "lagrange: plot {name}: {}", clean(&e.to_string()));
             USAGE
         }
     }
 }
 
-fn list_models(out: Out) -> i32 {
-    for m in references::MODELS {
-        let inputs = if m.inputs.is_empty() { "-".to_string() } else { m.inputs.join(", ") };
-        let _ = writeln!(out, "{}\n    inputs: {inputs}\n    {}", m.name, m.doc);
+fn list_models(course: &Course, out: Out) -> i32 {
+    let _ = writeln!(out, "Operators (\"model\": {{\"op\": …}} in an exercise; bind slots with \"bind\"):");
+    for (name, doc) in crate::models::OPERATORS {
+        let _ = writeln!(out, "  {name}\n      {doc}");
+    }
+    let _ = writeln!(out, "\nSystems (systems.json), for the operators that take \"system\":");
+    for s in course.systems.values() {
+        let params: Vec<&str> = s.params.iter().map(|p| p.name.as_str()).collect();
+        let eq: Vec<&str> = s.equilibria.iter().map(|e| e.name.as_str()).collect();
+        let _ = writeln!(
+            out,
+            "  {}: {}\n      coordinates {}; parameters {}; equilibria {}",
+            s.name,
+            s.title,
+            s.coords.join(", "),
+            if params.is_empty() { "none".to_string() } else { params.join(", ") },
+            if eq.is_empty() { "none".to_string() } else { eq.join(", ") }
+        );
     }
     OK
 }

@@ -1,25 +1,28 @@
 //! A validated exercise, bound to its reference model.
 
-use super::references::{Model, Value};
-use super::sampling::{IndexSamples, Samples};
+use super::sampling::Samples;
 use super::schema::{AnswerSpec, ExerciseSpec, Tolerance};
-use crate::answer::expr::{Expr, Scope, format_number};
-use crate::physics::CoreError;
+use crate::answer::Kind;
+use crate::expr::{Expr, Scope};
+use crate::models::{Model, ModelError, Value};
+use crate::numbers::format_number;
 use std::sync::{Arc, Mutex};
 
-/// Most inputs a reference model takes.
-pub const MAX_MODEL_INPUTS: usize = 8;
 /// Most parameters, and most variables, an exercise declares.
 pub const MAX_SYMBOLS: usize = 16;
 
-/// Where a model input comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Slot {
-    Param(usize),
-    Var(usize),
-    /// Position among the answer's free indices.
-    Index(usize),
+/// How one model slot gets its value: a formula in the exercise's symbols, or the slot's
+/// default (time is 0 unless the exercise binds it).
+#[derive(Debug, Clone)]
+pub(super) enum Binding {
+    Formula { expr: Expr, text: String },
+    Default(f64),
 }
+
+/// Why the reference could not be computed at a point, in the exercise's own terms.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct ReferenceError(pub String);
 
 #[derive(Debug, Clone)]
 pub struct Exercise {
@@ -28,10 +31,13 @@ pub struct Exercise {
     pub chapter: String,
     /// The file it came from, for messages.
     pub source: String,
-    pub model: &'static Model,
+    pub(super) model: Arc<dyn Model>,
+    /// One per model slot, over the layout `[parameters, point]`.
+    pub(super) bindings: Vec<Binding>,
     /// The variables a formula answer may use.
     pub scope: Scope,
-    pub(super) inputs: Vec<Slot>,
+    /// The names of a point's coordinates: the variables, or the free indices.
+    pub(super) point_names: Arc<[String]>,
     /// `require_positive` formulas, in the scope params ++ variables.
     pub(super) constraints: Vec<Expr>,
     pub tolerance: Tolerance,
@@ -42,19 +48,12 @@ pub struct Exercise {
     pub(super) cache: CacheSlot,
 }
 
-/// Recently used parameter values (as bits) with what was computed for them, most recent
-/// first; a few entries so that parallel graders working on different students share it.
-pub(super) type CacheSlot = Arc<Mutex<Vec<(Vec<u64>, Cached)>>>;
+/// Recently used parameter values (as bits) with their samples, most recent first; a few
+/// entries so that parallel graders working on different students share it.
+pub(super) type CacheSlot = Arc<Mutex<Vec<(Vec<u64>, Arc<Samples>)>>>;
 
 /// Entries kept per exercise.
 pub(super) const CACHE_ENTRIES: usize = 8;
-
-/// What the cache holds: samples for formula-like kinds, assignments for index kinds.
-#[derive(Debug, Clone)]
-pub(super) enum Cached {
-    Samples(Arc<Samples>),
-    Index(Arc<IndexSamples>),
-}
 
 impl Exercise {
     pub fn id(&self) -> &str {
@@ -65,12 +64,26 @@ impl Exercise {
         &self.spec.answer
     }
 
+    /// The answer kind's behaviour.
+    pub fn kind(&self) -> &dyn Kind {
+        self.spec.answer.kind()
+    }
+
+    pub fn model(&self) -> &dyn Model {
+        self.model.as_ref()
+    }
+
     pub fn param_names(&self) -> Arc<[String]> {
         self.spec.params.iter().map(|p| p.name.clone()).collect()
     }
 
     pub fn variable_names(&self) -> Arc<[String]> {
         self.spec.variables.iter().map(|v| v.name.clone()).collect()
+    }
+
+    /// The names of a sample point's coordinates (variables, or free indices).
+    pub fn point_names(&self) -> Arc<[String]> {
+        self.point_names.clone()
     }
 
     /// Forgets the cached sample points (benchmarks measure the cold path with it).
@@ -85,30 +98,46 @@ impl Exercise {
         self.spec.params.iter().map(|p| p.default).collect()
     }
 
-    /// The reference at one point: parameter values, variable values, free-index values.
-    pub fn reference(&self, params: &[f64], vars: &[f64], indices: &[usize]) -> Result<Value, CoreError> {
-        // Models take at most MAX_MODEL_INPUTS numbers (checked at load): no allocation here,
-        // this runs at every sample point.
-        let mut args = [f64::NAN; MAX_MODEL_INPUTS];
-        for (a, s) in args.iter_mut().zip(&self.inputs) {
-            *a = match *s {
-                Slot::Param(i) => params.get(i).copied().unwrap_or(f64::NAN),
-                Slot::Var(i) => vars.get(i).copied().unwrap_or(f64::NAN),
-                Slot::Index(i) => indices.get(i).map(|&v| v as f64).unwrap_or(f64::NAN),
-            };
-        }
-        let args = &args[..self.inputs.len()];
-        // Every model is guarded the same way: no core routine sees a non-finite number,
-        // and declared positive inputs are checked under the exercise's own names.
-        for (name, &v) in self.model.inputs.iter().zip(args) {
-            if !v.is_finite() {
-                return Err(CoreError::Domain(format!("{name} = {} is not a finite number", format_number(v))));
+    /// The model's slot values at a point: each binding evaluated over `[params, point]`.
+    pub fn slot_values(&self, params: &[f64], point: &[f64]) -> Vec<f64> {
+        let mut all = Vec::with_capacity(params.len() + point.len());
+        all.extend_from_slice(params);
+        all.extend_from_slice(point);
+        let mut scratch = Vec::new();
+        self.bindings
+            .iter()
+            .map(|b| match b {
+                Binding::Formula { expr, .. } => expr.eval_with(&all, &mut scratch),
+                Binding::Default(v) => *v,
+            })
+            .collect()
+    }
+
+    /// The reference at one point (variable values, or free-index values).
+    pub fn reference(&self, params: &[f64], point: &[f64]) -> Result<Value, ReferenceError> {
+        let slots = self.slot_values(params, point);
+        crate::models::compute_checked(self.model.as_ref(), &slots).map_err(|e| self.explain(e))
+    }
+
+    /// A model error in the exercise's own terms: `l = -0.5 must be positive`, or for a
+    /// slot bound to a formula, `l1 = 2 l = -1 must be positive`.
+    fn explain(&self, e: ModelError) -> ReferenceError {
+        let described = |slot: &str, value: f64, what: &str| {
+            let i = self.model.slots().iter().position(|s| s.name == slot);
+            let text = i.and_then(|i| match &self.bindings[i] {
+                Binding::Formula { text, .. } => Some(text.clone()),
+                Binding::Default(_) => None,
+            });
+            match text {
+                Some(t) if t.trim() != slot => format!("{slot} = {t} = {} {what}", format_number(value)),
+                _ => format!("{slot} = {} {what}", format_number(value)),
             }
-            if v <= 0.0 && self.model.positive.contains(name) {
-                return Err(CoreError::Domain(format!("{name} = {} must be positive", format_number(v))));
-            }
-        }
-        (self.model.compute)(args)
+        };
+        ReferenceError(match e {
+            ModelError::NotPositive { slot, value } => described(&slot, value, "must be positive"),
+            ModelError::NotFinite { slot, value } => described(&slot, value, "is not a finite number"),
+            other => other.to_string(),
+        })
     }
 
     /// Whether the `require_positive` formulas that use only parameters hold for `params`
@@ -129,8 +158,12 @@ impl Exercise {
         self.spec.points.unwrap_or(1.0)
     }
 
-    /// Whether every `require_positive` formula is positive at this point.
+    /// Whether every `require_positive` formula that involves a variable is positive at
+    /// this point. (Rules on the parameters alone constrain variants, see
+    /// [`Exercise::param_rules_hold`]; a check with parameters given by hand is judged on
+    /// whatever the core can compute for them.)
     pub fn constraints_hold(&self, params: &[f64], vars: &[f64]) -> bool {
+        let np = self.spec.params.len();
         if self.constraints.is_empty() {
             return true;
         }
@@ -140,7 +173,10 @@ impl Exercise {
             *a = *v;
         }
         let mut scratch = Vec::new();
-        self.constraints.iter().all(|c| c.eval_with(&all[..n], &mut scratch) > 0.0)
+        self.constraints
+            .iter()
+            .filter(|c| c.used_vars().iter().any(|&v| v >= np))
+            .all(|c| c.eval_with(&all[..n], &mut scratch) > 0.0)
     }
 
     /// `text` with `{param}` placeholders replaced by the parameter values.
@@ -167,10 +203,10 @@ impl Exercise {
 
     /// How to type the answer.
     pub fn format_text(&self) -> String {
-        self.spec.format.clone().unwrap_or_else(|| self.spec.answer.default_format())
+        self.spec.format.clone().unwrap_or_else(|| self.kind().describe())
     }
 
-    /// One line per variable: `g (9.81 ± …)`: names with their Unicode spelling and meaning.
+    /// One line per variable: names with their Unicode spelling and meaning.
     pub fn variable_lines(&self) -> Vec<String> {
         self.spec
             .variables
@@ -182,25 +218,5 @@ impl Exercise {
                 format!("{}{meaning}", spell.join(" or "))
             })
             .collect()
-    }
-
-    /// The plot that explains this exercise, built with the given parameter values.
-    pub fn build_plot(&self, params: &[f64]) -> Option<Result<crate::plot::Plot, String>> {
-        let link = self.spec.plot.as_ref()?;
-        let spec = crate::plots::find(&link.name)?;
-        let mut overrides: Vec<String> = link.params.iter().map(|(k, v)| format!("{k}={v}")).collect();
-        for name in &link.from_params {
-            if let Some(i) = self.spec.params.iter().position(|p| &p.name == name) {
-                overrides.push(format!("{name}={}", params[i]));
-            }
-        }
-        Some(spec.build_with(&overrides))
-    }
-
-    pub fn free_indices(&self) -> Vec<char> {
-        match &self.spec.answer {
-            AnswerSpec::Index { free } => free.iter().filter_map(|s| s.chars().next()).collect(),
-            _ => Vec::new(),
-        }
     }
 }

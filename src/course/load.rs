@@ -2,15 +2,22 @@
 //!
 //! A broken exercise is left out and reported; the rest of the course still loads, so the
 //! TUI always starts.
+//!
+//! Loading runs the cheap, structural checks as named steps ([`build`]); the semantic
+//! checks that cost (references computable at the samples, variants drawable, the
+//! exercise's own examples judged as they say) are [`check_semantics`], run by
+//! `lagrange validate` and by one test over the bundled course, not at every start.
 
-use super::exercise::{Exercise, MAX_SYMBOLS, Slot};
-use super::references::{self, Shape, Value};
-use super::sampling;
-use super::schema::{AnswerSpec, ChapterFile, ExerciseSpec, Scale};
+use super::exercise::{Binding, Exercise, MAX_SYMBOLS};
+use super::schema::{AnswerSpec, ChapterFile, ExerciseSpec, Scale, SystemsFile};
 use super::{Chapter, Course};
-use crate::answer::expr::{Scope, format_number, parse_formula};
+use crate::answer::SpecContext;
+use crate::expr::{Expr, Scope, parse_formula};
+use crate::models::{Model, Shape, System, Systems};
+use crate::numbers::format_number;
 use std::collections::{BTreeSet, HashMap};
 use std::path::Path;
+use std::sync::Arc;
 
 /// One thing wrong with the exercise files.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
@@ -56,24 +63,6 @@ fn valid_name(name: &str) -> bool {
 /// Most points one exercise may be worth (so that a class total stays a sane number).
 const MAX_POINTS: f64 = 1000.0;
 
-/// Why a symbol may not be spelled `s`, if it may not: the formula language already gives
-/// the spelling a meaning (a function, a constant, δ or ε), so a variable of that name
-/// would change how answers read (`sin(p)` read as `p·p`).
-fn reserved(s: &str) -> Option<&'static str> {
-    let folded = crate::answer::expr::names::fold(s);
-    if folded.trim().is_empty() {
-        Some("is empty")
-    } else if crate::answer::expr::Func::lookup(&folded).is_some() {
-        Some("is the name of a function")
-    } else if crate::answer::expr::Constant::lookup(&folded).is_some() {
-        Some("is the name of a constant")
-    } else if ["delta", "eps", "epsilon", "kronecker", "levi"].contains(&folded.as_str()) {
-        Some("is reserved for index answers")
-    } else {
-        None
-    }
-}
-
 /// Texts shown to students may not hold control or bidi characters (line breaks only in
 /// the long texts), so nothing in a course file can drive the terminal.
 fn check_texts(spec: &ExerciseSpec, errs: &mut Vec<String>) {
@@ -98,10 +87,8 @@ fn check_texts(spec: &ExerciseSpec, errs: &mut Vec<String>) {
             check("an alias", a, false);
         }
     }
-    if let AnswerSpec::Choice { options } = &spec.answer {
-        for o in options {
-            check("an option", &format!("{} {} {}", o.key, o.label, o.aliases.join(" ")), false);
-        }
+    for o in spec.answer.kind().options() {
+        check("an option", &format!("{} {} {}", o.key, o.label, o.aliases.join(" ")), false);
     }
 }
 
@@ -117,9 +104,8 @@ fn dedup(errs: Vec<String>) -> Vec<String> {
     out.into_iter().map(|(m, n)| if n > 1 { format!("{m} ({n} times)") } else { m }).collect()
 }
 
-/// Validates one exercise and binds it to its model. Returns the problems found instead.
-fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec<String>> {
-    let mut errs = Vec::new();
+/// The id, title, prompt, hints and solution are there and well formed.
+fn check_identity(spec: &ExerciseSpec, chapter: &str, errs: &mut Vec<String>) {
     if !valid_id(&spec.id) {
         errs.push(format!("id '{}' is not of the form <section>-<slug> (e.g. 8.4-double-pendulum-modes)", spec.id));
     } else if !(spec.id.starts_with(&format!("{chapter}.")) || spec.id.starts_with(&format!("{chapter}-"))) {
@@ -134,6 +120,10 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
     if spec.solution.trim().is_empty() {
         errs.push("needs a worked solution".into());
     }
+}
+
+/// Parameters and variables: names, ranges, values, spellings.
+fn check_symbols(spec: &ExerciseSpec, errs: &mut Vec<String>) {
     if spec.params.len() > MAX_SYMBOLS || spec.variables.len() > MAX_SYMBOLS {
         errs.push(format!("at most {MAX_SYMBOLS} parameters and {MAX_SYMBOLS} variables"));
     }
@@ -161,7 +151,7 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
         if p.values.as_ref().is_some_and(|v| v.is_empty() || v.iter().any(|x| !x.is_finite())) {
             errs.push(format!("parameter {}: values must be a non-empty list of numbers", p.name));
         }
-        if let Some(why) = reserved(&p.name) {
+        if let Some(why) = crate::expr::names::reserved(&p.name) {
             errs.push(format!("parameter name '{}' {why}", p.name));
         }
     }
@@ -179,7 +169,7 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
             ));
         }
         for s in std::iter::once(&v.name).chain(&v.aliases) {
-            if let Some(why) = reserved(s) {
+            if let Some(why) = crate::expr::names::reserved(s) {
                 errs.push(format!("variable {}: the spelling '{s}' {why}", v.name));
             }
         }
@@ -187,12 +177,11 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
             errs.push(format!("variable {}: a log scale needs a positive range", v.name));
         }
     }
-    let scope = Scope::new(spec.variables.iter().map(|v| (v.name.as_str(), v.aliases.as_slice())));
     // Aliases must not collide with another variable's spelling.
     let mut spell: HashMap<String, &str> = HashMap::new();
     for v in &spec.variables {
         for s in std::iter::once(&v.name).chain(&v.aliases) {
-            let folded = crate::answer::expr::names::fold(s);
+            let folded = crate::expr::names::fold(s);
             if let Some(other) = spell.insert(folded.clone(), &v.name)
                 && other != v.name
             {
@@ -200,7 +189,10 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
             }
         }
     }
-    // Placeholders in the texts must be parameters.
+}
+
+/// Placeholders in the texts must be parameters.
+fn check_placeholders(spec: &ExerciseSpec, errs: &mut Vec<String>) {
     let texts = std::iter::once(("prompt", &spec.prompt))
         .chain(spec.hints.iter().map(|h| ("a hint", h)))
         .chain(std::iter::once(("the solution", &spec.solution)));
@@ -216,160 +208,186 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str) -> Result<Exercise, Vec
             rest = &after[close + 1..];
         }
     }
+}
+
+/// Tolerance, sample count and points are in range.
+fn check_numbers(spec: &ExerciseSpec, errs: &mut Vec<String>) {
+    if let Some(t) = spec.tolerance
+        && !(t.rel >= 0.0 && t.abs >= 0.0 && t.rel < 1.0 && t.rel.is_finite() && t.abs.is_finite())
+    {
+        errs.push(format!("tolerance rel {} abs {} must be finite, non-negative, rel < 1", t.rel, t.abs));
+    }
+    let samples = spec.samples.unwrap_or(12);
+    if samples == 0 || samples > MAX_SAMPLES {
+        errs.push(format!("samples must be between 1 and {MAX_SAMPLES}"));
+    }
+    if spec.points.is_some_and(|p| !(0.0..=MAX_POINTS).contains(&p)) {
+        errs.push(format!("points must be a number from 0 to {MAX_POINTS}"));
+    }
+}
+
+/// `require_positive` formulas, parsed in the scope parameters ++ variables.
+fn parse_constraints(spec: &ExerciseSpec, errs: &mut Vec<String>) -> Vec<Expr> {
     let all_names: Vec<(&str, &[String])> = spec
         .params
         .iter()
         .map(|p| (p.name.as_str(), &[][..]))
         .chain(spec.variables.iter().map(|v| (v.name.as_str(), &[][..])))
         .collect();
-    let constraint_scope = Scope::new(all_names);
-    let mut constraints = Vec::new();
+    let scope = Scope::new(all_names);
+    let mut out = Vec::new();
     for c in &spec.require_positive {
-        match parse_formula(c, &constraint_scope) {
-            Ok(e) => constraints.push(e),
+        match parse_formula(c, &scope) {
+            Ok(e) => out.push(e),
             Err(e) => errs.push(format!("require_positive '{c}': {e}")),
         }
     }
+    out
+}
+
+/// The names of a point's coordinates: the variables, or an index answer's free indices.
+fn point_names(spec: &ExerciseSpec) -> Vec<String> {
     match &spec.answer {
-        AnswerSpec::List { length }
-        | AnswerSpec::Vector { length }
-        | AnswerSpec::Direction { length }
-        | AnswerSpec::Set { length }
-            if *length == 0 || *length > 16 =>
-        {
-            errs.push(format!("answer length {length} must be between 1 and 16"))
+        AnswerSpec::Index(k) => k.free.clone(),
+        _ => spec.variables.iter().map(|v| v.name.clone()).collect(),
+    }
+}
+
+/// Builds the model and binds each of its slots to a formula in the exercise's symbols;
+/// checks that the model's output fits the answer kind.
+fn bind_model(
+    spec: &ExerciseSpec,
+    systems: &Systems,
+    errs: &mut Vec<String>,
+) -> Option<(Arc<dyn Model>, Vec<Binding>)> {
+    let model = match crate::models::build(&spec.model, systems) {
+        Ok(m) => m,
+        Err(e) => {
+            errs.push(format!("model: {e}"));
+            return None;
         }
-        AnswerSpec::Index { free } => {
-            let mut s = BTreeSet::new();
-            if free.len() > 4
-                || free
-                    .iter()
-                    .any(|f| f.chars().count() != 1 || !f.chars().all(|c| c.is_ascii_lowercase()) || !s.insert(f))
-            {
-                errs.push("free indices must be at most 4 distinct single lowercase letters".into());
-            }
-            if !spec.variables.is_empty() {
-                errs.push("an index answer takes no variables".into());
-            }
-        }
-        AnswerSpec::Choice { options } => {
-            let mut keys = BTreeSet::new();
-            if options.len() < 2
-                || options.iter().any(|o| o.key.trim().is_empty() || !keys.insert(o.key.to_lowercase()))
-            {
-                errs.push("a choice needs at least two options with distinct, non-empty keys".into());
-            }
-        }
-        _ => {}
-    }
-    if let Some(t) = spec.tolerance
-        && !(t.rel >= 0.0 && t.abs >= 0.0 && t.rel < 1.0 && t.rel.is_finite() && t.abs.is_finite())
-    {
-        errs.push(format!("tolerance rel {} abs {} must be finite, non-negative, rel < 1", t.rel, t.abs));
-    }
-    if let Some(link) = &spec.plot {
-        match crate::plots::find(&link.name) {
-            None => errs.push(format!("unknown plot '{}' (see lagrange plot)", link.name)),
-            Some(plot) => {
-                let known = |n: &str| plot.params.iter().any(|(p, _, _)| *p == n);
-                for n in link.params.keys().chain(&link.from_params) {
-                    if !known(n) {
-                        errs.push(format!("plot {} has no parameter '{n}'", link.name));
-                    }
-                }
-                for n in &link.from_params {
-                    if !spec.params.iter().any(|p| &p.name == n) {
-                        errs.push(format!("plot from_params names '{n}', which is not a parameter of the exercise"));
-                    }
-                }
-            }
-        }
-    }
-    if spec.points.is_some_and(|p| !(0.0..=MAX_POINTS).contains(&p)) {
-        errs.push(format!("points must be a number from 0 to {MAX_POINTS}"));
-    }
-    check_texts(spec, &mut errs);
-    let samples = spec.samples.unwrap_or(12);
-    if samples == 0 || samples > MAX_SAMPLES {
-        errs.push(format!("samples must be between 1 and {MAX_SAMPLES}"));
-    }
-    let Some(model) = references::find(&spec.model) else {
-        let names: Vec<&str> = references::MODELS.iter().map(|m| m.name).collect();
-        errs.push(format!("unknown model '{}' (known: {})", spec.model, names.join(", ")));
-        return Err(errs);
     };
-    let free = match &spec.answer {
-        AnswerSpec::Index { free } => free.clone(),
-        _ => Vec::new(),
-    };
-    let mut inputs = Vec::new();
-    for input in model.inputs {
-        if let Some(i) = spec.params.iter().position(|p| p.name == *input) {
-            inputs.push(Slot::Param(i));
-        } else if let Some(i) = spec.variables.iter().position(|v| v.name == *input) {
-            inputs.push(Slot::Var(i));
-        } else if let Some(i) = free.iter().position(|f| f == input) {
-            inputs.push(Slot::Index(i));
-        } else {
-            errs.push(format!(
-                "model {} needs '{input}', which is not a parameter, variable or free index",
-                model.name
-            ));
+    let symbols: Vec<String> = spec.params.iter().map(|p| p.name.clone()).chain(point_names(spec)).collect();
+    let empty: Vec<String> = Vec::new();
+    let scope = Scope::new(symbols.iter().map(|n| (n.as_str(), &empty[..])));
+    let slot_names: Vec<&str> = model.slots().iter().map(|s| s.name.as_str()).collect();
+    for extra in spec.bind.keys().filter(|k| !slot_names.contains(&k.as_str())) {
+        errs.push(format!(
+            "bind: the model ({}) has no slot '{extra}'; its slots are {}",
+            model.op(),
+            slot_names.join(", ")
+        ));
+    }
+    let mut bindings = Vec::new();
+    for slot in model.slots() {
+        let text =
+            spec.bind.get(&slot.name).cloned().or_else(|| symbols.contains(&slot.name).then(|| slot.name.clone()));
+        match (text, slot.default) {
+            (Some(text), _) => match parse_formula(&text, &scope) {
+                Ok(expr) => bindings.push(Binding::Formula { expr, text }),
+                Err(e) => errs.push(format!("bind {}: '{text}': {e}", slot.name)),
+            },
+            (None, Some(v)) => bindings.push(Binding::Default(v)),
+            (None, None) => errs.push(format!(
+                "model {} needs '{}', which is not a parameter, variable or free index (bind it: \"bind\": {{\"{}\": \"…\"}})",
+                model.op(),
+                slot.name,
+                slot.name
+            )),
         }
     }
-    match (model.output, spec.answer.reference_len()) {
+    let kind = spec.answer.kind();
+    match (model.output(), kind.reference_len()) {
         (Shape::Numbers(n), Some(m)) if n == m => {}
         (Shape::Choice, None) => {}
-        (shape, _) => errs.push(format!(
-            "model {} returns {shape:?}, which does not fit a {} answer",
-            model.name,
-            spec.answer.kind_name()
-        )),
+        (shape, _) => {
+            errs.push(format!("model {} returns {shape:?}, which does not fit a {} answer", model.op(), kind.name()))
+        }
     }
-    if !errs.is_empty() {
+    Some((model, bindings))
+}
+
+/// Validates one exercise and binds it to its model, step by step. Returns every problem
+/// found instead when there are any.
+fn build(spec: &ExerciseSpec, chapter: &str, file: &str, systems: &Systems) -> Result<Exercise, Vec<String>> {
+    let mut errs = Vec::new();
+    check_identity(spec, chapter, &mut errs);
+    check_texts(spec, &mut errs);
+    check_symbols(spec, &mut errs);
+    check_placeholders(spec, &mut errs);
+    check_numbers(spec, &mut errs);
+    let constraints = parse_constraints(spec, &mut errs);
+    let variables: Vec<String> = spec.variables.iter().map(|v| v.name.clone()).collect();
+    errs.extend(spec.answer.kind().check_spec(&SpecContext { variables: &variables }));
+    let bound = bind_model(spec, systems, &mut errs);
+    let Some((model, bindings)) = bound.filter(|_| errs.is_empty()) else {
         return Err(errs);
-    }
-    let ex = Exercise {
+    };
+    let kind = spec.answer.kind();
+    Ok(Exercise {
         spec: spec.clone(),
         chapter: chapter.to_string(),
         source: file.to_string(),
         model,
-        scope,
-        inputs,
+        bindings,
+        scope: Scope::new(spec.variables.iter().map(|v| (v.name.as_str(), v.aliases.as_slice()))),
+        point_names: point_names(spec).into(),
         constraints,
-        tolerance: spec.tolerance.unwrap_or_else(|| spec.answer.default_tolerance()),
-        samples,
+        tolerance: spec.tolerance.unwrap_or_else(|| kind.default_tolerance()),
+        samples: spec.samples.unwrap_or(12),
         cache: Default::default(),
-    };
-    // The reference must be computable at the defaults and at sample points.
+    })
+}
+
+/// The checks that compute: the reference at the default parameters and at the sample
+/// points, choice keys, variants for a few students, and the exercise's own examples.
+pub fn check_semantics(ex: &Exercise) -> Vec<String> {
     let params = ex.default_params();
-    let check = match ex.answer() {
-        AnswerSpec::Index { .. } => sampling::index_samples(&ex, &params).map(|_| ()),
-        AnswerSpec::Choice { options } => sampling::sample(&ex, &params).and_then(|s| {
-            for r in &s.references {
-                if let Value::Choice(k) = r
-                    && !options.iter().any(|o| &o.key == k)
-                {
-                    return Err(sampling::SampleError(format!("the model answers '{k}', which is not an option key")));
-                }
-            }
-            Ok(())
-        }),
-        _ => sampling::sample(&ex, &params).map(|_| ()),
+    let samples = match super::sampling::samples(ex, &params) {
+        Ok(s) => s,
+        Err(e) => return vec![e.0],
     };
-    if let Err(e) = check {
-        return Err(vec![e.0]);
+    let options = ex.kind().options();
+    for r in &samples.references {
+        if let crate::models::Value::Choice(k) = r
+            && !options.iter().any(|o| &o.key == k)
+        {
+            return vec![format!("the model answers '{k}', which is not an option key")];
+        }
     }
-    // Variants must be drawable: a few sample students must each get usable parameters
-    // (not the fallback to the defaults).
+    let mut errs = Vec::new();
     if !ex.spec.params.is_empty() {
         for student in ["validate-a", "validate-b", "validate-c"] {
-            if super::variant::try_params(&ex, super::variant::COURSE_VERSION, student).is_none() {
-                return Err(vec![format!("no usable variant could be drawn for a sample student ({student})")]);
+            if super::variant::try_params(ex, super::variant::COURSE_VERSION, student).is_none() {
+                errs.push(format!("no usable variant could be drawn for a sample student ({student})"));
+                break;
             }
         }
     }
-    Ok(ex)
+    let examples = &ex.spec.examples;
+    for a in &examples.accept {
+        let v = super::check(ex, &params, a);
+        if v.verdict != crate::answer::Outcome::Correct {
+            errs.push(format!("example '{a}' should be accepted but is {:?}: {}", v.verdict, v.feedback));
+        }
+    }
+    for r in &examples.reject {
+        let v = super::check(ex, &params, &r.answer);
+        let want = match r.verdict.as_deref() {
+            Some("invalid") => crate::answer::Outcome::Invalid,
+            Some("incorrect") | None => crate::answer::Outcome::Incorrect,
+            Some(other) => {
+                errs.push(format!("example '{}': verdict must be incorrect or invalid, not {other}", r.answer));
+                continue;
+            }
+        };
+        if v.verdict != want {
+            errs.push(format!("example '{}' should be {want:?} but is {:?}: {}", r.answer, v.verdict, v.feedback));
+        } else if !v.feedback.contains(&r.says) {
+            errs.push(format!("example '{}': the feedback should say '{}' but says: {}", r.answer, r.says, v.feedback));
+        }
+    }
+    errs
 }
 
 /// How a malformed exercise is named: its id if that much can be read, else its place.
@@ -408,12 +426,54 @@ fn chapter_order(number: &str) -> (u32, String) {
     (number.parse().unwrap_or(u32::MAX), number.to_string())
 }
 
-/// Loads chapter files given as (file name, contents).
+/// Whether a file is a systems file (`{"systems": [...]}`) rather than a chapter.
+fn is_systems_file(text: &str) -> bool {
+    #[derive(serde::Deserialize)]
+    struct Probe {
+        systems: Option<serde::de::IgnoredAny>,
+    }
+    serde_json::from_str::<Probe>(text).is_ok_and(|p| p.systems.is_some())
+}
+
+/// Compiles the systems of every systems file.
+fn load_systems(sources: &[(String, String)], problems: &mut Vec<Problem>) -> Systems {
+    let mut systems = Systems::new();
+    for (file, text) in sources.iter().filter(|(_, t)| is_systems_file(t)) {
+        let parsed: SystemsFile = match serde_json::from_str(text) {
+            Ok(f) => f,
+            Err(e) => {
+                problems.push(Problem {
+                    file: file.clone(),
+                    exercise: None,
+                    message: format!("not a valid systems file: {e}"),
+                });
+                continue;
+            }
+        };
+        for spec in parsed.systems {
+            let problem = |message: String| Problem { file: file.clone(), exercise: None, message };
+            if systems.contains_key(&spec.name) {
+                problems.push(problem(format!("system {} is defined twice", spec.name)));
+                continue;
+            }
+            match System::compile(&spec) {
+                Ok(s) => {
+                    systems.insert(spec.name.clone(), Arc::new(s));
+                }
+                Err(e) => problems.push(problem(e.to_string())),
+            }
+        }
+    }
+    systems
+}
+
+/// Loads chapter and systems files given as (file name, contents).
 pub fn load_sources(sources: &[(String, String)]) -> Loaded {
     let mut problems = Vec::new();
+    let systems = load_systems(sources, &mut problems);
     let mut chapters: Vec<Chapter> = Vec::new();
     let mut ids: HashMap<String, String> = HashMap::new();
-    for (file, text) in sources {
+    for (file, text) in sources.iter().filter(|(_, t)| !is_systems_file(t)) {
         // The file's outline first, each exercise on its own after: a type error in one
         // exercise is reported against that exercise, and the others still load.
         let parsed: ChapterFile = match serde_json::from_str(text) {
@@ -464,7 +524,7 @@ pub fn load_sources(sources: &[(String, String)]) -> Loaded {
                 });
                 continue;
             }
-            match build(&spec, &parsed.chapter, file) {
+            match build(&spec, &parsed.chapter, file, &systems) {
                 Ok(ex) => exercises.push(ex),
                 Err(errs) => problems.extend(dedup(errs).into_iter().map(|message| Problem {
                     file: file.clone(),
@@ -476,7 +536,7 @@ pub fn load_sources(sources: &[(String, String)]) -> Loaded {
         chapters.push(Chapter { number: parsed.chapter, title: parsed.title, exercises });
     }
     chapters.sort_by_key(|c| chapter_order(&c.number));
-    Loaded { course: Course { chapters }, problems }
+    Loaded { course: Course { chapters, systems }, problems }
 }
 
 /// The `*.json` files of a folder, sorted by name.

@@ -1,15 +1,17 @@
 //! The course as data: chapter files → validated exercises bound to reference models.
 //!
-//! `schema` is the JSON form, `load` validates it, `references` maps model names to the
-//! numeric core, `sampling` draws the points a formula is compared at.
+//! `schema` is the JSON form, `load` validates it and builds each exercise's model
+//! (`crate::models`), `sampling` draws the points an answer is compared at, `variant`
+//! gives each student their own parameters, and `check` judges an answer.
 
+mod check;
 pub mod exercise;
 pub mod load;
-pub mod references;
 pub mod sampling;
 pub mod schema;
 pub mod variant;
 
+pub use check::check;
 pub use exercise::Exercise;
 pub use load::{Loaded, Problem};
 
@@ -26,6 +28,8 @@ pub struct Chapter {
 #[derive(Debug, Clone, Default)]
 pub struct Course {
     pub chapters: Vec<Chapter>,
+    /// The mechanical systems of `systems.json`, by name (the lab's presets).
+    pub systems: crate::models::Systems,
 }
 
 impl Course {
@@ -40,7 +44,7 @@ impl Course {
     /// Ids close to `id`, for "did you mean" messages. Bounded work whatever `id` is: a
     /// long id (a hostile submission's key) gets no suggestions.
     pub fn similar_ids(&self, id: &str) -> Vec<&str> {
-        use crate::answer::expr::names::{MAX_SUGGESTED_LEN, edit_distance_within};
+        use crate::expr::names::{MAX_SUGGESTED_LEN, edit_distance_within};
         if id.is_empty() || id.len() > MAX_SUGGESTED_LEN {
             return Vec::new();
         }

@@ -1,13 +1,15 @@
-//! Sample points for checking: variable values drawn inside the declared physical ranges,
-//! with the reference computed at each.
+//! The points an answer is compared at, with the reference computed at each: variable
+//! values drawn inside the declared physical ranges, or every assignment of an index
+//! answer's free indices.
 //!
 //! Deterministic: the generator is seeded from the exercise id and the parameter values, so
 //! the same answer always gets the same verdict. Points where a constraint fails or the
 //! reference is undefined are redrawn.
 
-use super::exercise::{Cached, Exercise};
-use super::references::Value;
-use super::schema::{AnswerSpec, Scale};
+use super::exercise::Exercise;
+use super::schema::Scale;
+use crate::answer::Plan;
+use crate::models::Value;
 use crate::physics::tensor;
 use crate::rng::{SplitMix64, fnv1a64};
 use std::sync::Arc;
@@ -15,18 +17,11 @@ use std::sync::Arc;
 /// Draws per point before giving up on a region where the reference is undefined.
 const MAX_TRIES: usize = 200;
 
-/// Variable values at each point, with the reference there.
+/// Point coordinates (variable or free-index values) with the reference at each.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Samples {
     pub points: Vec<Vec<f64>>,
     pub references: Vec<Value>,
-}
-
-/// Free-index assignments with the reference value at each.
-#[derive(Debug, Clone, PartialEq)]
-pub struct IndexSamples {
-    pub assignments: Vec<Vec<usize>>,
-    pub references: Vec<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -55,8 +50,16 @@ fn usable(v: &Value) -> bool {
     }
 }
 
-/// Sample points for a non-index exercise: one point when there are no variables.
-pub fn sample(ex: &Exercise, params: &[f64]) -> Result<Samples, SampleError> {
+/// The comparison points of an exercise for these parameters.
+pub fn samples(ex: &Exercise, params: &[f64]) -> Result<Samples, SampleError> {
+    match ex.kind().plan() {
+        Plan::Sample => sample(ex, params),
+        Plan::Assignments(n) => assignments(ex, params, n),
+    }
+}
+
+/// Sample points inside the variables' ranges: one point when there are no variables.
+fn sample(ex: &Exercise, params: &[f64]) -> Result<Samples, SampleError> {
     let vars = &ex.spec.variables;
     let count = if vars.is_empty() { 1 } else { ex.samples };
     let mut rng = SplitMix64::new(seed(ex, params));
@@ -69,7 +72,7 @@ pub fn sample(ex: &Exercise, params: &[f64]) -> Result<Samples, SampleError> {
             if !ex.constraints_hold(params, &point) {
                 continue;
             }
-            match ex.reference(params, &point, &[]) {
+            match ex.reference(params, &point) {
                 Ok(v) if usable(&v) => {
                     out.points.push(point);
                     out.references.push(v);
@@ -93,18 +96,16 @@ pub fn sample(ex: &Exercise, params: &[f64]) -> Result<Samples, SampleError> {
     Ok(out)
 }
 
-/// Every assignment of the free indices of an index exercise, with the reference values.
-pub fn index_samples(ex: &Exercise, params: &[f64]) -> Result<IndexSamples, SampleError> {
-    let AnswerSpec::Index { free } = ex.answer() else {
-        return Err(SampleError("not an index exercise".into()));
-    };
-    let mut out = IndexSamples { assignments: Vec::new(), references: Vec::new() };
+/// Every assignment of `n` free indices, with the reference at each.
+fn assignments(ex: &Exercise, params: &[f64], n: usize) -> Result<Samples, SampleError> {
+    let mut out = Samples { points: Vec::new(), references: Vec::new() };
     let mut err = None;
-    tensor::for_each_assignment(free.len(), |a| {
-        match ex.reference(params, &[], a) {
+    tensor::for_each_assignment(n, |a| {
+        let point: Vec<f64> = a.iter().map(|&x| x as f64).collect();
+        match ex.reference(params, &point) {
             Ok(Value::Numbers(v)) if v.len() == 1 && v[0].is_finite() => {
-                out.assignments.push(a.to_vec());
-                out.references.push(v[0]);
+                out.points.push(point);
+                out.references.push(Value::Numbers(v));
             }
             Ok(_) => err = Some("the model does not return one finite number".to_string()),
             Err(e) => err = Some(e.to_string()),
@@ -120,40 +121,18 @@ fn key(params: &[f64]) -> Vec<u64> {
     params.iter().map(|p| p.to_bits()).collect()
 }
 
-/// Looks `params` up in the exercise's small cache, computing and storing on a miss.
-fn cached<T>(
-    ex: &Exercise,
-    params: &[f64],
-    get: fn(&Cached) -> Option<&Arc<T>>,
-    wrap: fn(Arc<T>) -> Cached,
-    compute: impl FnOnce() -> Result<T, SampleError>,
-) -> Result<Arc<T>, SampleError> {
+/// [`samples`], remembered for the exercise's last few parameter values.
+pub fn samples_cached(ex: &Exercise, params: &[f64]) -> Result<Arc<Samples>, SampleError> {
     let k = key(params);
     if let Ok(guard) = ex.cache.lock()
-        && let Some(hit) = guard.iter().find(|(ck, _)| *ck == k).and_then(|(_, c)| get(c))
+        && let Some((_, hit)) = guard.iter().find(|(ck, _)| *ck == k)
     {
         return Ok(hit.clone());
     }
-    let value = Arc::new(compute()?);
+    let value = Arc::new(samples(ex, params)?);
     if let Ok(mut guard) = ex.cache.lock() {
-        guard.insert(0, (k, wrap(value.clone())));
+        guard.insert(0, (k, value.clone()));
         guard.truncate(super::exercise::CACHE_ENTRIES);
     }
     Ok(value)
-}
-
-/// [`sample`], remembered for the exercise's last parameter values.
-pub fn sample_cached(ex: &Exercise, params: &[f64]) -> Result<Arc<Samples>, SampleError> {
-    fn get(c: &Cached) -> Option<&Arc<Samples>> {
-        if let Cached::Samples(s) = c { Some(s) } else { None }
-    }
-    cached(ex, params, get, Cached::Samples, || sample(ex, params))
-}
-
-/// [`index_samples`], remembered for the exercise's last parameter values.
-pub fn index_samples_cached(ex: &Exercise, params: &[f64]) -> Result<Arc<IndexSamples>, SampleError> {
-    fn get(c: &Cached) -> Option<&Arc<IndexSamples>> {
-        if let Cached::Index(s) = c { Some(s) } else { None }
-    }
-    cached(ex, params, get, Cached::Index, || index_samples(ex, params))
 }

@@ -2,8 +2,14 @@
 //!
 //! Unknown fields are rejected so that a typo in a key is reported, not silently ignored.
 //! Nothing here is a grade: reference answers come from the model the exercise names.
+//! Mechanical systems several exercises share live in `systems.json` ([`SystemsFile`]).
 
+pub use crate::answer::AnswerSpec;
+pub use crate::answer::kinds::choice::ChoiceOption;
+pub use crate::models::{ModelSpec, SystemSpec};
+pub use crate::numbers::Tolerance;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -17,7 +23,37 @@ pub struct ChapterFile<'a> {
     pub exercises: Vec<&'a serde_json::value::RawValue>,
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
+/// `systems.json`: the systems exercises name (and the lab's presets).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SystemsFile {
+    pub systems: Vec<SystemSpec>,
+}
+
+/// Answers an exercise must accept, and wrong ones with what their feedback must say;
+/// `lagrange validate` and one test run them for every exercise.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Examples {
+    #[serde(default)]
+    pub accept: Vec<String>,
+    #[serde(default)]
+    pub reject: Vec<Rejection>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rejection {
+    pub answer: String,
+    /// A fragment the feedback must contain.
+    pub says: String,
+    /// `invalid` when the answer must be refused as unreadable, `incorrect` (the default)
+    /// when it must be judged wrong.
+    #[serde(default)]
+    pub verdict: Option<String>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExerciseSpec {
     /// `<section>-<slug>`, e.g. `8.4-double-pendulum-modes`.
@@ -27,7 +63,11 @@ pub struct ExerciseSpec {
     pub prompt: String,
     pub answer: AnswerSpec,
     /// The reference model that computes the answer (see `lagrange validate --models`).
-    pub model: String,
+    pub model: ModelSpec,
+    /// Formulas for the model's slots in the exercise's parameters and variables
+    /// (`"l1": "l"`); a slot named like one of the exercise's symbols binds to it.
+    #[serde(default)]
+    pub bind: BTreeMap<String, String>,
     /// Fixed numbers the prompt states; defaults now, per-student variants later.
     #[serde(default)]
     pub params: Vec<ParamSpec>,
@@ -57,6 +97,8 @@ pub struct ExerciseSpec {
     /// The plot that explains the exercise, shown with `p` in the TUI.
     #[serde(default)]
     pub plot: Option<PlotLink>,
+    #[serde(default)]
+    pub examples: Examples,
 }
 
 /// Which plot an exercise shows, with which parameters.
@@ -118,104 +160,4 @@ pub struct VariableSpec {
     /// What the symbol means, shown with the prompt.
     #[serde(default)]
     pub meaning: Option<String>,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct Tolerance {
-    /// Relative tolerance.
-    pub rel: f64,
-    /// Absolute tolerance, for values near zero.
-    pub abs: f64,
-}
-
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct ChoiceOption {
-    pub key: String,
-    pub label: String,
-    /// Other accepted spellings, e.g. `I2` for the option `2`.
-    #[serde(default)]
-    pub aliases: Vec<String>,
-}
-
-/// What shape of answer is expected and how it is compared.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum AnswerSpec {
-    /// One number (a constant expression; `inf` allowed). Written with braces so that
-    /// serde rejects unknown keys here too (it ignores them for unit variants).
-    Number {},
-    /// One formula in the variables.
-    Formula {},
-    /// Ordered formulas, compared component by component.
-    List { length: usize },
-    /// Ordered numbers, compared component by component.
-    Vector { length: usize },
-    /// Numbers compared up to a non-zero scale factor (sign included): a direction or mode shape.
-    Direction { length: usize },
-    /// Formulas in any order.
-    Set { length: usize },
-    /// An index expression whose free indices are these.
-    Index { free: Vec<String> },
-    /// One of the options, by key or label.
-    Choice { options: Vec<ChoiceOption> },
-}
-
-impl AnswerSpec {
-    pub fn kind_name(&self) -> &'static str {
-        match self {
-            AnswerSpec::Number {} => "number",
-            AnswerSpec::Formula {} => "formula",
-            AnswerSpec::List { .. } => "list",
-            AnswerSpec::Vector { .. } => "vector",
-            AnswerSpec::Direction { .. } => "direction",
-            AnswerSpec::Set { .. } => "set",
-            AnswerSpec::Index { .. } => "index",
-            AnswerSpec::Choice { .. } => "choice",
-        }
-    }
-
-    /// How many numbers the reference model must return.
-    pub fn reference_len(&self) -> Option<usize> {
-        match self {
-            AnswerSpec::Number {} | AnswerSpec::Formula {} | AnswerSpec::Index { .. } => Some(1),
-            AnswerSpec::List { length }
-            | AnswerSpec::Vector { length }
-            | AnswerSpec::Direction { length }
-            | AnswerSpec::Set { length } => Some(*length),
-            AnswerSpec::Choice { .. } => None,
-        }
-    }
-
-    /// Default tolerance per kind: the references are exact to ~1e-12, so a relative 1e-6
-    /// accepts exact answers with margin and rejects typed decimals like 1.414 for √2
-    /// (the feedback then says the answer is close). Index values are small integers.
-    pub fn default_tolerance(&self) -> Tolerance {
-        match self {
-            AnswerSpec::Index { .. } => Tolerance { rel: 0.0, abs: 1e-9 },
-            _ => Tolerance { rel: 1e-6, abs: 1e-9 },
-        }
-    }
-
-    /// How to type this kind of answer, when the exercise does not say.
-    pub fn default_format(&self) -> String {
-        match self {
-            AnswerSpec::Number {} => "a number or constant expression, e.g. 6, 2*pi, sqrt(2)/2, inf".into(),
-            AnswerSpec::Formula {} => "a formula in the variables, e.g. sqrt(g/l) or 2 m l^2".into(),
-            AnswerSpec::List { length } => format!("{length} formulas separated by commas, in order"),
-            AnswerSpec::Vector { length } => format!("{length} numbers separated by commas, in order"),
-            AnswerSpec::Direction { length } => {
-                format!("{length} numbers separated by commas; any non-zero multiple is accepted")
-            }
-            AnswerSpec::Set { length } => format!("{length} formulas separated by commas, in any order"),
-            AnswerSpec::Index { free } => format!(
-                "an expression in delta(a,b) and eps(a,b,c) with free indices {}; repeated indices are summed",
-                free.join(",")
-            ),
-            AnswerSpec::Choice { options } => {
-                format!("one of: {}", options.iter().map(|o| o.key.as_str()).collect::<Vec<_>>().join(", "))
-            }
-        }
-    }
 }

@@ -16,7 +16,7 @@
 
 use super::exercise::Exercise;
 use super::sampling;
-use super::schema::{AnswerSpec, ParamSpec};
+use super::schema::ParamSpec;
 use crate::rng::{SplitMix64, fnv1a64};
 
 /// The course version variants are drawn for when a submission does not say.
@@ -67,10 +67,7 @@ pub fn usable(ex: &Exercise, params: &[f64]) -> bool {
         return false;
     }
     // Cached: the check that usually follows reuses these samples.
-    match ex.answer() {
-        AnswerSpec::Index { .. } => sampling::index_samples_cached(ex, params).is_ok(),
-        _ => sampling::sample_cached(ex, params).is_ok(),
-    }
+    sampling::samples_cached(ex, params).is_ok()
 }
 
 /// A student's parameter values, or None when no usable draw was found in 100 tries.

@@ -9,8 +9,9 @@
 
 pub mod report;
 
-use crate::answer::{Outcome, check};
+use crate::answer::Outcome;
 use crate::course::Course;
+use crate::course::check;
 use crate::course::variant;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -52,7 +53,7 @@ pub struct Entry {
     pub parsed: Option<String>,
     /// The variant's seed and parameter values.
     pub seed: Option<String>,
-    pub params: crate::answer::compare::Named,
+    pub params: crate::answer::Named,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -4,6 +4,8 @@
 //! closed forms and invariants in its own module; the closed forms never leak back into the
 //! routines themselves (the core does not grade against the formula it is checking).
 
+pub mod hamiltonian;
+pub mod lagrangian;
 pub mod legendre;
 pub mod ode;
 pub mod oscillations;
@@ -22,4 +24,7 @@ pub enum CoreError {
     /// An iterative method did not reach its tolerance.
     #[error("no convergence: {0}")]
     NoConvergence(String),
+    /// A matrix that must be inverted is singular, or too close to it to trust the result.
+    #[error("{what} is singular (condition number {condition:.3e})")]
+    Singular { what: String, condition: f64 },
 }

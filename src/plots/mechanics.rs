@@ -1,6 +1,6 @@
 //! The plots themselves, one builder each.
 
-use super::{Params, PlotSpec, get, positive};
+use super::{Params, PlotError, PlotSpec, get, positive};
 use crate::physics::ode::{self, Tolerances};
 use crate::plot::{Layer, Panel, Plot, Style};
 use std::f64::consts::PI;
@@ -104,7 +104,7 @@ pub static PLOTS: &[PlotSpec] = &[
 
 /// The contractions as grids of signs: where they are +1, −1 (or 2) and 0. Index pairs are
 /// numbered n = 3(a − 1) + b, so 1 = (1,1), 2 = (1,2), …, 9 = (3,3).
-fn levi_civita(_: &Params) -> Result<Plot, String> {
+fn levi_civita(_: &Params) -> Result<Plot, PlotError> {
     use crate::physics::tensor::{eps_eps_one, eps_eps_two, for_each_assignment};
     let glyph = |v: f64| {
         if v > 0.5 {
@@ -141,7 +141,7 @@ fn levi_civita(_: &Params) -> Result<Plot, String> {
 }
 
 fn short(x: f64) -> String {
-    crate::answer::feedback::short(x)
+    crate::numbers::short(x)
 }
 
 /// Integrates with tight tolerances and a step cap, for smooth curves.
@@ -150,12 +150,12 @@ fn solve<const N: usize>(
     y0: [f64; N],
     t: f64,
     max_step: f64,
-) -> Result<crate::physics::ode::Trajectory<N>, String> {
+) -> Result<crate::physics::ode::Trajectory<N>, PlotError> {
     let tol = Tolerances { rtol: 1e-10, atol: 1e-12, max_step, max_steps: 2_000_000 };
-    ode::dopri5(f, 0.0, y0, t, tol).map_err(|e| e.to_string())
+    Ok(ode::dopri5(f, 0.0, y0, t, tol)?)
 }
 
-fn oscillator(p: &Params) -> Result<Plot, String> {
+fn oscillator(p: &Params) -> Result<Plot, PlotError> {
     let w = positive(p, "omega")?;
     let period = 2.0 * PI / w;
     let amps = [0.4, 0.8, 1.2];
@@ -181,7 +181,7 @@ fn oscillator(p: &Params) -> Result<Plot, String> {
     })
 }
 
-fn damped(p: &Params) -> Result<Plot, String> {
+fn damped(p: &Params) -> Result<Plot, PlotError> {
     let w = positive(p, "omega")?;
     let (q0, t) = (get(p, "q0"), positive(p, "t")?.min(1000.0));
     let cases = [
@@ -209,7 +209,14 @@ fn damped(p: &Params) -> Result<Plot, String> {
 }
 
 /// Runs the driven pendulum and says whether it stayed near the top (|φ| < 1 rad).
-pub fn kapitza_run(g: f64, l: f64, a: f64, omega: f64, phi0: f64, t: f64) -> Result<(Vec<(f64, f64)>, bool), String> {
+pub fn kapitza_run(
+    g: f64,
+    l: f64,
+    a: f64,
+    omega: f64,
+    phi0: f64,
+    t: f64,
+) -> Result<(Vec<(f64, f64)>, bool), PlotError> {
     let drive_period = 2.0 * PI / omega;
     let sol = solve(crate::physics::systems::kapitza(g, l, a, omega), [phi0, 0.0], t, drive_period / 20.0)?;
     let points: Vec<(f64, f64)> = sol.t.iter().zip(&sol.y).map(|(t, y)| (*t, y[0])).collect();
@@ -217,7 +224,7 @@ pub fn kapitza_run(g: f64, l: f64, a: f64, omega: f64, phi0: f64, t: f64) -> Res
     Ok((points, stable))
 }
 
-fn kapitza(p: &Params) -> Result<Plot, String> {
+fn kapitza(p: &Params) -> Result<Plot, PlotError> {
     let (g, l, a, w) = (positive(p, "g")?, positive(p, "l")?, positive(p, "a")?, positive(p, "omega")?);
     let (phi0, t) = (get(p, "phi0"), positive(p, "t")?.min(100.0));
     let (points, stable) = kapitza_run(g, l, a, w, phi0, t)?;
@@ -241,19 +248,19 @@ fn kapitza(p: &Params) -> Result<Plot, String> {
     })
 }
 
-fn kepler(p: &Params) -> Result<Plot, String> {
+fn kepler(p: &Params) -> Result<Plot, PlotError> {
     let (k, mu, e, j) = (positive(p, "k")?, positive(p, "mu")?, get(p, "E"), positive(p, "J")?);
     if e.is_nan() || e >= 0.0 {
-        return Err(format!("E = {e} must be negative for a bound orbit"));
+        return Err(PlotError::Params(format!("E = {e} must be negative for a bound orbit")));
     }
     let ueff = |r: f64| j * j / (2.0 * mu * r * r) - k / r;
     // Turning points: E r² + k r − J²/2μ = 0.
     let disc = k * k + 2.0 * e * j * j / mu;
     if disc < 0.0 {
-        return Err(format!(
+        return Err(PlotError::Params(format!(
             "E = {e} is below the minimum of the effective potential, {}",
             short(-mu * k * k / (2.0 * j * j))
-        ));
+        )));
     }
     let (r_minus, r_plus) = ((-k + disc.sqrt()) / (2.0 * e), (-k - disc.sqrt()) / (2.0 * e));
     let rmax = r_plus * 1.4;
@@ -293,9 +300,9 @@ fn kepler(p: &Params) -> Result<Plot, String> {
     })
 }
 
-fn double_pendulum(p: &Params) -> Result<Plot, String> {
+fn double_pendulum(p: &Params) -> Result<Plot, PlotError> {
     let (g, l, th0, t) = (positive(p, "g")?, positive(p, "l")?, get(p, "theta0"), positive(p, "t")?.min(200.0));
-    let modes = crate::physics::oscillations::double_pendulum(1.0, 1.0, l, l, g).map_err(|e| e.to_string())?;
+    let modes = crate::physics::oscillations::double_pendulum(1.0, 1.0, l, l, g)?;
     let mut sketch = Panel::new("normal modes", (-2.6 * l, 2.6 * l), (-2.2 * l, 0.3 * l), "", "");
     sketch.equal_aspect = true;
     let mut marks = Vec::new();
@@ -327,15 +334,15 @@ fn double_pendulum(p: &Params) -> Result<Plot, String> {
     })
 }
 
-fn chain(p: &Params) -> Result<Plot, String> {
+fn chain(p: &Params) -> Result<Plot, PlotError> {
     let n = get(p, "n").round();
     if !(2.0..=200.0).contains(&n) {
-        return Err(format!("n = {n} must be between 2 and 200"));
+        return Err(PlotError::Params(format!("n = {n} must be between 2 and 200")));
     }
     let n = n as usize;
     let (k, m) = (positive(p, "k")?, positive(p, "m")?);
-    let (mm, kk) = crate::physics::oscillations::ring_matrices(n, m, k).map_err(|e| e.to_string())?;
-    let modes = crate::physics::oscillations::normal_modes(&mm, &kk).map_err(|e| e.to_string())?;
+    let (mm, kk) = crate::physics::oscillations::ring_matrices(n, m, k)?;
+    let modes = crate::physics::oscillations::normal_modes(&mm, &kk)?;
     let top = 2.0 * (k / m).sqrt();
     let curve: Vec<(f64, f64)> =
         (0..=400).map(|i| -PI + 2.0 * PI * i as f64 / 400.0).map(|q| (q, top * (q / 2.0).sin().abs())).collect();
@@ -357,7 +364,7 @@ fn chain(p: &Params) -> Result<Plot, String> {
     })
 }
 
-fn legendre(p: &Params) -> Result<Plot, String> {
+fn legendre(p: &Params) -> Result<Plot, PlotError> {
     use crate::physics::legendre as lg;
     let (beta, slope, kind) = (get(p, "beta"), get(p, "p"), get(p, "kind"));
     // The function, its name, the sampled v range and the exact transform at the slope.
@@ -365,9 +372,9 @@ fn legendre(p: &Params) -> Result<Plot, String> {
     let (f, name, (v0, v1), lf): Choice = match kind as i64 {
         0 => {
             if !(beta > 1.0 && beta <= 10.0) {
-                return Err(format!("beta = {beta} must be in (1, 10]"));
+                return Err(PlotError::Params(format!("beta = {beta} must be in (1, 10]")));
             }
-            let lf = lg::power_over_exponent(beta, slope).map_err(|e| e.to_string())?;
+            let lf = lg::power_over_exponent(beta, slope)?;
             (
                 Box::new(move |v: f64| v.abs().powf(beta) / beta),
                 format!("f(v) = |v|^{b}/{b}", b = short(beta)),
@@ -375,19 +382,9 @@ fn legendre(p: &Params) -> Result<Plot, String> {
                 lf,
             )
         }
-        1 => (
-            Box::new(|v: f64| v.abs()),
-            "f(v) = |v|".into(),
-            (-2.5, 2.5),
-            lg::absolute_value(slope).map_err(|e| e.to_string())?,
-        ),
-        2 => (
-            Box::new(|v: f64| v.exp()),
-            "f(v) = e^v".into(),
-            (-3.0, 2.0),
-            lg::exponential(slope).map_err(|e| e.to_string())?,
-        ),
-        _ => return Err(format!("kind = {kind}: use 0 for |v|^β/β, 1 for |v|, 2 for e^v")),
+        1 => (Box::new(|v: f64| v.abs()), "f(v) = |v|".into(), (-2.5, 2.5), lg::absolute_value(slope)?),
+        2 => (Box::new(|v: f64| v.exp()), "f(v) = e^v".into(), (-3.0, 2.0), lg::exponential(slope)?),
+        _ => return Err(PlotError::Params(format!("kind = {kind}: use 0 for |v|^β/β, 1 for |v|, 2 for e^v"))),
     };
     let vs: Vec<f64> = (0..=800).map(|i| v0 + (v1 - v0) * i as f64 / 800.0).collect();
     let fs: Vec<f64> = vs.iter().map(|v| f(*v)).collect();
@@ -408,11 +405,11 @@ fn legendre(p: &Params) -> Result<Plot, String> {
     }
     // The transform by the linear-time discrete algorithm, only over the slopes the samples
     // can speak for; outside them the transform is not known from these samples.
-    let probe = lg::discrete_conjugate(&vs, &fs, &[0.0]).map_err(|e| e.to_string())?;
+    let probe = lg::discrete_conjugate(&vs, &fs, &[0.0])?;
     let (s0, s1) = probe.trusted_slopes;
     let (p0, p1) = (s0 + 0.02 * (s1 - s0), s1 - 0.02 * (s1 - s0));
     let ps: Vec<f64> = (0..=400).map(|i| p0 + (p1 - p0) * i as f64 / 400.0).collect();
-    let dc = lg::discrete_conjugate(&vs, &fs, &ps).map_err(|e| e.to_string())?;
+    let dc = lg::discrete_conjugate(&vs, &fs, &ps)?;
     let lmax = dc.values.iter().copied().fold(0.0, f64::max).max(0.5);
     let lmin = dc.values.iter().copied().fold(0.0, f64::min);
     let mut right = Panel::new("Lf(p) = sup (p v − f)", (p0, p1), (lmin - 0.1 * lmax, lmax * 1.1), "p", "Lf")
@@ -436,20 +433,20 @@ fn legendre(p: &Params) -> Result<Plot, String> {
 }
 
 /// ω(t) for a spin near principal axis `axis` (0-based), by implicit midpoint.
-pub fn rigid_body_run(i: [f64; 3], axis: usize, w0: f64, eps: f64, t: f64) -> Result<Vec<[f64; 3]>, String> {
+pub fn rigid_body_run(i: [f64; 3], axis: usize, w0: f64, eps: f64, t: f64) -> Result<Vec<[f64; 3]>, PlotError> {
     use crate::physics::rigid_body::{Moments, euler_rhs};
-    let m = Moments::distinct(i, 1e-9).map_err(|e| e.to_string())?;
+    let m = Moments::distinct(i, 1e-9)?;
     let mut start = [eps * w0; 3];
     start[axis] = w0;
     let h = 0.01 / w0.abs().max(1e-9);
     let n = ((t / h) as usize).clamp(1, 2_000_000);
-    ode::implicit_midpoint(|w: &[f64; 3]| euler_rhs(m, *w), start, h, n).map_err(|e| e.to_string())
+    Ok(ode::implicit_midpoint(|w: &[f64; 3]| euler_rhs(m, *w), start, h, n)?)
 }
 
-fn rigid_body(p: &Params) -> Result<Plot, String> {
+fn rigid_body(p: &Params) -> Result<Plot, PlotError> {
     let i = [positive(p, "I1")?, positive(p, "I2")?, positive(p, "I3")?];
     if !(i[0] < i[1] && i[1] < i[2]) {
-        return Err("give the moments in increasing order, I1 < I2 < I3".into());
+        return Err(PlotError::Params("give the moments in increasing order, I1 < I2 < I3".into()));
     }
     let (w0, eps, t) = (positive(p, "omega0")?, get(p, "eps"), positive(p, "t")?.min(1000.0));
     let mut panels = Vec::new();
@@ -504,7 +501,7 @@ fn rigid_body(p: &Params) -> Result<Plot, String> {
 }
 
 /// H = θ̇²/2 − ω² cos θ (energy per m l²); the separatrix is H = ω², through the saddles.
-fn pendulum(p: &Params) -> Result<Plot, String> {
+fn pendulum(p: &Params) -> Result<Plot, PlotError> {
     let (g, l) = (positive(p, "g")?, positive(p, "l")?);
     let w2 = g / l;
     let pmax = 2.0 * w2.sqrt() * 1.4;
@@ -540,13 +537,10 @@ fn pendulum(p: &Params) -> Result<Plot, String> {
     panel = panel
         .with(Layer::Marks { points: vec![(0.0, 0.0, 'o'), (-PI, 0.0, 'x'), (PI, 0.0, 'x'), (end.0, end.1, '@')] });
     Ok(Plot {
-        title: format!("Pendulum phase portrait, g/l = {}", crate::answer::feedback::short(w2)),
+        title: format!("Pendulum phase portrait, g/l = {}", crate::numbers::short(w2)),
         rows: vec![vec![panel]],
         legend: vec![
-            (
-                "#".into(),
-                format!("separatrix E = m g l (p = ±{} at θ = 0)", crate::answer::feedback::short(2.0 * w2.sqrt())),
-            ),
+            ("#".into(), format!("separatrix E = m g l (p = ±{} at θ = 0)", crate::numbers::short(2.0 * w2.sqrt()))),
             ("o".into(), "centre".into()),
             ("x".into(), "saddle".into()),
             (".".into(), "trajectory".into()),

@@ -1,21 +1,44 @@
 //! The catalog of plots `lagrange plot` and the TUI offer. Each builds a [`Plot`] from
 //! named parameters by running the numeric core (integrations, eigenproblems, transforms);
-//! the plot engine only draws.
+//! the plot engine only draws. Exercises link a plot by name ([`for_exercise`]); the links
+//! are checked by `lagrange validate` ([`check_links`]), since the course knows no plots.
 
 pub mod mechanics;
 
+use crate::course::{Course, Exercise, Problem};
+use crate::physics::CoreError;
 use crate::plot::Plot;
 use std::collections::BTreeMap;
 
 /// Parameter values by name.
 pub type Params = BTreeMap<String, f64>;
 
+/// Why a plot could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlotError {
+    #[error("--param takes NAME=VALUE, got '{0}'")]
+    Syntax(String),
+    #[error("plot {plot} has no parameter '{name}'; it has {known}")]
+    UnknownParam { plot: String, name: String, known: String },
+    #[error("--param {name}: '{value}' is not a number")]
+    NotANumber { name: String, value: String },
+    #[error("--param {name}: {value} is not finite")]
+    NotFinite { name: String, value: f64 },
+    #[error("{name} = {value} must be positive")]
+    NotPositive { name: String, value: f64 },
+    /// Parameters that do not make sense together (a bound orbit needs E < 0, …).
+    #[error("{0}")]
+    Params(String),
+    #[error("{0}")]
+    Core(#[from] CoreError),
+}
+
 pub struct PlotSpec {
     pub name: &'static str,
     pub about: &'static str,
     /// (name, default, meaning)
     pub params: &'static [(&'static str, f64, &'static str)],
-    pub build: fn(&Params) -> Result<Plot, String>,
+    pub build: fn(&Params) -> Result<Plot, PlotError>,
 }
 
 pub static PLOTS: &[PlotSpec] = mechanics::PLOTS;
@@ -26,25 +49,32 @@ pub fn find(name: &str) -> Option<&'static PlotSpec> {
 
 impl PlotSpec {
     /// Defaults overridden by `overrides` (NAME=VALUE strings); unknown names are errors.
-    pub fn params(&self, overrides: &[String]) -> Result<Params, String> {
+    pub fn params(&self, overrides: &[String]) -> Result<Params, PlotError> {
         let mut p: Params = self.params.iter().map(|(n, v, _)| (n.to_string(), *v)).collect();
         for o in overrides {
-            let (name, value) = o.split_once('=').ok_or_else(|| format!("--param takes NAME=VALUE, got '{o}'"))?;
+            let (name, value) = o.split_once('=').ok_or_else(|| PlotError::Syntax(o.clone()))?;
             let name = name.trim();
             if !p.contains_key(name) {
                 let known: Vec<&str> = self.params.iter().map(|(n, _, _)| *n).collect();
-                return Err(format!("plot {} has no parameter '{name}'; it has {}", self.name, known.join(", ")));
+                return Err(PlotError::UnknownParam {
+                    plot: self.name.to_string(),
+                    name: name.to_string(),
+                    known: known.join(", "),
+                });
             }
-            let v: f64 = value.trim().parse().map_err(|_| format!("--param {name}: '{value}' is not a number"))?;
+            let v: f64 = value
+                .trim()
+                .parse()
+                .map_err(|_| PlotError::NotANumber { name: name.to_string(), value: value.to_string() })?;
             if !v.is_finite() {
-                return Err(format!("--param {name}: {v} is not finite"));
+                return Err(PlotError::NotFinite { name: name.to_string(), value: v });
             }
             p.insert(name.to_string(), v);
         }
         Ok(p)
     }
 
-    pub fn build_with(&self, overrides: &[String]) -> Result<Plot, String> {
+    pub fn build_with(&self, overrides: &[String]) -> Result<Plot, PlotError> {
         (self.build)(&self.params(overrides)?)
     }
 }
@@ -53,7 +83,47 @@ pub(crate) fn get(p: &Params, name: &str) -> f64 {
     p.get(name).copied().unwrap_or(f64::NAN)
 }
 
-pub(crate) fn positive(p: &Params, name: &str) -> Result<f64, String> {
+pub(crate) fn positive(p: &Params, name: &str) -> Result<f64, PlotError> {
     let v = get(p, name);
-    if v > 0.0 && v.is_finite() { Ok(v) } else { Err(format!("{name} = {v} must be positive")) }
+    if v > 0.0 && v.is_finite() { Ok(v) } else { Err(PlotError::NotPositive { name: name.to_string(), value: v }) }
+}
+
+/// The plot that explains an exercise, built with the student's parameter values.
+pub fn for_exercise(ex: &Exercise, params: &[f64]) -> Option<Result<Plot, PlotError>> {
+    let link = ex.spec.plot.as_ref()?;
+    let spec = find(&link.name)?;
+    let mut overrides: Vec<String> = link.params.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    for name in &link.from_params {
+        if let Some(i) = ex.spec.params.iter().position(|p| &p.name == name) {
+            overrides.push(format!("{name}={}", params[i]));
+        }
+    }
+    Some(spec.build_with(&overrides))
+}
+
+/// Every exercise's plot link: a known plot, known parameters, parameters of its own.
+pub fn check_links(course: &Course) -> Vec<Problem> {
+    let mut out = Vec::new();
+    for ex in course.exercises() {
+        let Some(link) = &ex.spec.plot else { continue };
+        let mut problem = |message: String| {
+            out.push(Problem { file: ex.source.clone(), exercise: Some(ex.id().to_string()), message })
+        };
+        let Some(plot) = find(&link.name) else {
+            problem(format!("unknown plot '{}' (see lagrange plot)", link.name));
+            continue;
+        };
+        let known = |n: &str| plot.params.iter().any(|(p, _, _)| *p == n);
+        for n in link.params.keys().chain(&link.from_params) {
+            if !known(n) {
+                problem(format!("plot {} has no parameter '{n}'", link.name));
+            }
+        }
+        for n in &link.from_params {
+            if !ex.spec.params.iter().any(|p| &p.name == n) {
+                problem(format!("plot from_params names '{n}', which is not a parameter of the exercise"));
+            }
+        }
+    }
+    out
 }

@@ -3,8 +3,8 @@
 //! (saving progress, quitting) are returned as [`Effect`]s for the loop to carry out.
 
 use super::input::LineEditor;
-use crate::answer::{Outcome, Verdict, check};
-use crate::course::{Course, Exercise, Problem};
+use crate::answer::{Outcome, Verdict};
+use crate::course::{Course, Exercise, Problem, check};
 use crate::progress::{Progress, Status};
 use std::cell::Cell;
 use std::rc::Rc;
@@ -322,7 +322,7 @@ impl App {
         }
         let built = match &s.plot {
             Some(p) => Some(p.clone()),
-            None => ex.build_plot(&s.params).map(Rc::new),
+            None => crate::plots::for_exercise(ex, &s.params).map(|r| Rc::new(r.map_err(|e| e.to_string()))),
         };
         let Some(built) = built else {
             self.status = Some("This exercise has no plot.".into());

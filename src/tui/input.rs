@@ -18,7 +18,7 @@ pub struct LineEditor {
 
 /// Upper bound on the field in bytes of UTF-8: exactly what the parser reads, so anything
 /// that fits in the field can be checked.
-pub const MAX_BYTES: usize = crate::answer::expr::MAX_INPUT_BYTES;
+pub const MAX_BYTES: usize = crate::expr::MAX_INPUT_BYTES;
 
 fn zero_width(c: char) -> bool {
     c.width().unwrap_or(0) == 0

@@ -30,11 +30,12 @@ fn text_lines(ex: &Exercise, s: &Study, attempts: usize, width: usize) -> Vec<Li
     if !vars.is_empty() {
         push_wrapped(&mut out, &format!("Variables: {}", vars.join(" · ")), plain);
     }
-    if let crate::course::schema::AnswerSpec::Choice { options } = ex.answer() {
+    let options = ex.kind().options();
+    if !options.is_empty() {
         let opts: Vec<String> = options.iter().map(|o| format!("{} = {}", o.key, o.label)).collect();
         push_wrapped(&mut out, &format!("Options: {}", opts.join(" · ")), plain);
     }
-    push_wrapped(&mut out, &format!("Answer ({}): {}", ex.answer().kind_name(), ex.format_text()), plain);
+    push_wrapped(&mut out, &format!("Answer ({}): {}", ex.kind().name(), ex.format_text()), plain);
     let total = ex.spec.hints.len();
     for i in 0..s.hints_shown.min(total) {
         out.push(Line::default());

@@ -181,6 +181,24 @@ impl Constant {
     }
 }
 
+/// Why a symbol may not be spelled `s`, if it may not: the formula language already gives
+/// the spelling a meaning (a function, a constant, δ or ε), so a variable of that name
+/// would change how answers read (`sin(p)` read as `p·p`).
+pub fn reserved(s: &str) -> Option<&'static str> {
+    let folded = fold(s);
+    if folded.trim().is_empty() {
+        Some("is empty")
+    } else if Func::lookup(&folded).is_some() {
+        Some("is the name of a function")
+    } else if Constant::lookup(&folded).is_some() {
+        Some("is the name of a constant")
+    } else if ["delta", "eps", "epsilon", "kronecker", "levi"].contains(&folded.as_str()) {
+        Some("is reserved for index answers")
+    } else {
+        None
+    }
+}
+
 /// Optimal-string-alignment distance (Levenshtein with adjacent transpositions), if it is
 /// at most `max`; `None` when it is larger.
 ///

@@ -2,6 +2,7 @@
 //! tells a student how their answer was read.
 
 use super::{Expr, Func, Node};
+use crate::numbers::format_number;
 use num_dual::DualNum;
 use std::fmt;
 
@@ -33,13 +34,15 @@ fn call<T: DualNum<Primitive = f64> + Copy>(f: Func, x: T) -> T {
 /// (`(−2)^3 = −8`); other constant powers by `powf`; variable exponents by `exp(y ln x)`.
 fn pow<T: DualNum<Primitive = f64> + Copy>(base: T, exponent: T, exponent_is_constant: bool) -> T {
     let y = exponent.re();
-    if exponent_is_constant {
-        if y == y.round() && y.abs() <= 1024.0 {
-            return base.powi(y as i32);
-        }
-        return base.powf(y);
+    if exponent_is_constant && y == y.round() && y.abs() <= 1024.0 {
+        return base.powi(y as i32);
     }
-    base.powd(exponent)
+    // At a zero base num-dual's powers form 0^(y−3) or ln 0 and give NaN, though for y > 1
+    // the power is flat there (value and slope 0), as `|v|^β` is at v = 0.
+    if y > 1.0 && base.re() == 0.0 {
+        return T::from(0.0);
+    }
+    if exponent_is_constant { base.powf(y) } else { base.powd(exponent) }
 }
 
 impl Expr {
@@ -139,23 +142,4 @@ impl fmt::Display for Expr {
         }
         self.write_node(self.root(), f)
     }
-}
-
-/// Shortest round-trip decimal form; integers without a trailing `.0`, `inf` for infinity,
-/// exponent notation outside 1e-4..1e15.
-pub fn format_number(x: f64) -> String {
-    if x.is_nan() {
-        return "NaN".into();
-    }
-    if x.is_infinite() {
-        return if x > 0.0 { "inf".into() } else { "-inf".into() };
-    }
-    if x == x.trunc() && x.abs() < 1e15 {
-        return format!("{}", x as i64);
-    }
-    let a = x.abs();
-    if !(1e-4..1e15).contains(&a) {
-        return format!("{x:e}");
-    }
-    format!("{x}")
 }

@@ -223,7 +223,5 @@ impl Scope {
     }
 }
 
-pub use eval::format_number;
-
 #[cfg(test)]
 mod tests;

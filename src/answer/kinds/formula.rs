@@ -1,0 +1,43 @@
+//! One formula in the exercise's variables, compared at the sample points.
+
+use crate::answer::feedback::{Diagnosis, diagnose};
+use crate::answer::values::{capitalize, components, evaluate, explain_component};
+use crate::answer::{Judged, Judging, Kind};
+use crate::expr::parse_formula;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spec {}
+
+impl Kind for Spec {
+    fn name(&self) -> &'static str {
+        "formula"
+    }
+    fn reference_len(&self) -> Option<usize> {
+        Some(1)
+    }
+    fn describe(&self) -> String {
+        "a formula in the variables, e.g. sqrt(g/l) or 2 m l^2".into()
+    }
+    fn judge(&self, input: &str, cx: &Judging) -> Judged {
+        judge_single(input, cx)
+    }
+}
+
+/// Reads one formula and compares it at every point.
+pub(crate) fn judge_single(input: &str, cx: &Judging) -> Judged {
+    let e = match parse_formula(input, cx.scope) {
+        Ok(e) => e,
+        Err(err) => return Judged::parse_failed(input, &err),
+    };
+    let got = evaluate(std::slice::from_ref(&e), cx.points);
+    let want = components(cx.references, 1);
+    let per_point: Vec<Vec<f64>> = got[0].iter().map(|g| vec![*g]).collect();
+    let judged = if diagnose(&got[0], &want[0], cx.tolerance) == Diagnosis::Correct {
+        Judged::scored(1.0, "Correct.")
+    } else {
+        Judged::scored(0.0, capitalize(&explain_component(cx, &e, 0, &got[0], &want[0])))
+    };
+    judged.with_parsed(e.to_string()).with_got(per_point)
+}

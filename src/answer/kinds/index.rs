@@ -1,0 +1,129 @@
+//! An index expression in δ and ε (summation over repeated indices), compared with the
+//! reference on every assignment of its free indices.
+
+use crate::answer::feedback::{Diagnosis, diagnose, factor_message};
+use crate::answer::index::IndexForm;
+use crate::answer::values::capitalize;
+use crate::answer::{Judged, Judging, Kind, Plan, SpecContext};
+use crate::expr::parse_index;
+use crate::numbers::{Tolerance, close, short};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeSet;
+
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spec {
+    pub free: Vec<String>,
+}
+
+impl Spec {
+    pub fn letters(&self) -> Vec<char> {
+        self.free.iter().filter_map(|s| s.chars().next()).collect()
+    }
+}
+
+impl Kind for Spec {
+    fn name(&self) -> &'static str {
+        "index"
+    }
+    fn reference_len(&self) -> Option<usize> {
+        Some(1)
+    }
+    /// Index values are small integers.
+    fn default_tolerance(&self) -> Tolerance {
+        Tolerance { rel: 0.0, abs: 1e-9 }
+    }
+    fn describe(&self) -> String {
+        format!(
+            "an expression in delta(a,b) and eps(a,b,c) with free indices {}; repeated indices are summed",
+            self.free.join(",")
+        )
+    }
+    fn plan(&self) -> Plan {
+        Plan::Assignments(self.free.len())
+    }
+    fn check_spec(&self, cx: &SpecContext) -> Vec<String> {
+        let mut errs = Vec::new();
+        let mut s = BTreeSet::new();
+        if self.free.len() > 4
+            || self
+                .free
+                .iter()
+                .any(|f| f.chars().count() != 1 || !f.chars().all(|c| c.is_ascii_lowercase()) || !s.insert(f))
+        {
+            errs.push("free indices must be at most 4 distinct single lowercase letters".into());
+        }
+        if !cx.variables.is_empty() {
+            errs.push("an index answer takes no variables".into());
+        }
+        errs
+    }
+
+    fn judge(&self, input: &str, cx: &Judging) -> Judged {
+        let expr = match parse_index(input) {
+            Ok(e) => e,
+            Err(e) => return Judged::parse_failed(input, &e),
+        };
+        let parsed = expr.to_string();
+        let form = match IndexForm::new(&expr) {
+            Ok(f) => f,
+            Err(e) => return Judged::invalid(capitalize(&e.to_string())).with_parsed(parsed),
+        };
+        let declared = self.letters();
+        let mut sorted = declared.clone();
+        sorted.sort_unstable();
+        let list = |x: &[char]| {
+            if x.is_empty() { "none".to_string() } else { x.iter().map(char::to_string).collect::<Vec<_>>().join(",") }
+        };
+        if form.free != sorted {
+            return Judged::scored(
+                0.0,
+                format!(
+                    "Your answer has free indices {}, but it must have {}: an index that appears once on the left must appear once in every term on the right",
+                    list(&form.free),
+                    list(&declared)
+                ),
+            )
+            .with_parsed(parsed);
+        }
+        // The form orders its free indices alphabetically; the exercise declares an order.
+        let order: Vec<usize> = form.free.iter().map(|c| declared.iter().position(|d| d == c).unwrap_or(0)).collect();
+        let mut values = vec![0usize; order.len()];
+        let got: Vec<f64> = cx
+            .points
+            .iter()
+            .map(|a| {
+                for (v, &k) in values.iter_mut().zip(&order) {
+                    *v = a.get(k).map_or(0, |x| *x as usize);
+                }
+                form.eval(&values)
+            })
+            .collect();
+        let want: Vec<f64> = cx.references.iter().map(|r| r.numbers().first().copied().unwrap_or(f64::NAN)).collect();
+        let per_point = got.iter().map(|g| vec![*g]).collect();
+        let msg = match diagnose(&got, &want, cx.tolerance) {
+            Diagnosis::Correct => {
+                return Judged::scored(1.0, format!("Correct on all {} index assignments.", got.len()))
+                    .with_parsed(parsed)
+                    .with_got(per_point);
+            }
+            Diagnosis::Sign => "The sign is wrong (check the order of the indices in each δ pair)".to_string(),
+            Diagnosis::Factor(c) => capitalize(&factor_message(c)),
+            _ => {
+                let bad: Vec<usize> = (0..got.len()).filter(|&i| !close(got[i], want[i], cx.tolerance)).collect();
+                let i = bad.first().copied().unwrap_or(0);
+                let at: Vec<String> =
+                    declared.iter().zip(&cx.points[i]).map(|(c, x)| format!("{c}={}", *x as usize)).collect();
+                format!(
+                    "Wrong on {} of {} index assignments; e.g. at {}: yours is {}, the correct value {}",
+                    bad.len(),
+                    got.len(),
+                    at.join(", "),
+                    short(got[i]),
+                    short(want[i])
+                )
+            }
+        };
+        Judged::scored(0.0, msg).with_parsed(parsed).with_got(per_point)
+    }
+}

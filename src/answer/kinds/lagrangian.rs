@@ -1,0 +1,206 @@
+//! A Lagrangian typed by the student, in the exercise's coordinates. It is accepted when its
+//! Euler-Lagrange equations are the reference system's: the accelerations are compared at
+//! the sample states, so `c·L` (c ≠ 0), `L + const` and `L + dF(q, t)/dt` are all right.
+
+use crate::answer::feedback::{Diagnosis, diagnose, factor_message};
+use crate::answer::values::{at_point, capitalize, components};
+use crate::answer::{Judged, Judging, Kind, SpecContext};
+use crate::expr::{Expr, Scope, parse_formula};
+use crate::models::Value;
+use crate::numbers::{close, short};
+use crate::physics::CoreError;
+use crate::physics::lagrangian::{Lagrangian, Scalar, State, accelerations};
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spec {
+    /// The coordinates, as exercise variables; their velocities are the variables `d<q>`.
+    pub coordinates: Vec<String>,
+}
+
+/// A formula in the exercise's variables read as `L(q, q̇, t)`: the coordinates and
+/// velocities (and `t`, if the exercise has it) vary; every other variable keeps its value
+/// at the sample point.
+pub(crate) struct StudentFunction<'a> {
+    pub expr: &'a Expr,
+    pub base: &'a [f64],
+    pub first: Vec<usize>,
+    pub second: Vec<usize>,
+    pub time: Option<usize>,
+}
+
+impl StudentFunction<'_> {
+    pub fn vars<S: Scalar>(&self, a: &[S], b: &[S], t: S) -> Vec<S> {
+        let mut v: Vec<S> = self.base.iter().map(|&x| S::from(x)).collect();
+        for (&slot, &x) in self.first.iter().zip(a) {
+            v[slot] = x;
+        }
+        for (&slot, &x) in self.second.iter().zip(b) {
+            v[slot] = x;
+        }
+        if let Some(s) = self.time {
+            v[s] = t;
+        }
+        v
+    }
+
+    /// `(first, second, t)` at the base point.
+    pub fn state(&self) -> (Vec<f64>, Vec<f64>, f64) {
+        let pick = |slots: &[usize]| slots.iter().map(|&s| self.base[s]).collect();
+        (pick(&self.first), pick(&self.second), self.time.map_or(0.0, |s| self.base[s]))
+    }
+}
+
+impl Lagrangian for StudentFunction<'_> {
+    fn dof(&self) -> usize {
+        self.first.len()
+    }
+    fn value<S: Scalar>(&self, q: &[S], qd: &[S], t: S) -> S {
+        self.expr.eval(&self.vars(q, qd, t))
+    }
+}
+
+/// The variable slots of the coordinates and of their partners (`d<q>` or momenta).
+pub(crate) fn slots(scope: &Scope, names: &[String]) -> Option<Vec<usize>> {
+    names.iter().map(|n| scope.resolve(n)).collect()
+}
+
+/// Every name must be one of the exercise's variables.
+pub(crate) fn require_variables(cx: &SpecContext, names: &[String], what: &str) -> Vec<String> {
+    names
+        .iter()
+        .filter(|n| !cx.variables.contains(n))
+        .map(|n| format!("{what} '{n}' must be one of the exercise's variables (so that it is sampled)"))
+        .collect()
+}
+
+impl Spec {
+    fn velocities(&self) -> Vec<String> {
+        self.coordinates.iter().map(|c| format!("d{c}")).collect()
+    }
+}
+
+impl Kind for Spec {
+    fn name(&self) -> &'static str {
+        "lagrangian"
+    }
+    fn reference_len(&self) -> Option<usize> {
+        Some(self.coordinates.len())
+    }
+    fn describe(&self) -> String {
+        format!(
+            "a Lagrangian L in {} and their velocities {} (any equivalent L is accepted)",
+            self.coordinates.join(", "),
+            self.velocities().join(", ")
+        )
+    }
+    fn check_spec(&self, cx: &SpecContext) -> Vec<String> {
+        let mut e = require_variables(cx, &self.coordinates, "coordinate");
+        e.extend(require_variables(cx, &self.velocities(), "velocity"));
+        if self.coordinates.is_empty() {
+            e.push("a lagrangian answer needs at least one coordinate".into());
+        }
+        e
+    }
+
+    fn judge(&self, input: &str, cx: &Judging) -> Judged {
+        let expr = match parse_formula(input, cx.scope) {
+            Ok(e) => e,
+            Err(e) => return Judged::parse_failed(input, &e),
+        };
+        let parsed = expr.to_string();
+        let (Some(first), Some(second)) = (slots(cx.scope, &self.coordinates), slots(cx.scope, &self.velocities()))
+        else {
+            return Judged::invalid("this exercise cannot be checked: its coordinates are not variables");
+        };
+        let time = cx.scope.resolve("t");
+        let n = self.coordinates.len();
+        let student = |base: &[f64]| -> Result<Vec<f64>, CoreError> {
+            let f = StudentFunction { expr: &expr, base, first: first.clone(), second: second.clone(), time };
+            let (q, qd, t) = f.state();
+            Ok(accelerations(&f, &State { q, qd, t })?.qdd)
+        };
+        let mut per_point = Vec::with_capacity(cx.points.len());
+        for p in cx.points {
+            match student(p) {
+                Ok(a) => per_point.push(a),
+                Err(CoreError::Singular { condition, .. }) => {
+                    return Judged::scored(
+                        0.0,
+                        format!(
+                            "The mass matrix ∂²L/∂q̇² of your Lagrangian is singular{} (condition number {}): does L contain every velocity, squared?",
+                            at_point(cx, p),
+                            short(condition)
+                        ),
+                    )
+                    .with_parsed(parsed);
+                }
+                Err(e) => {
+                    return Judged::scored(
+                        0.0,
+                        format!("Your Lagrangian has no equations of motion{}: {e}", at_point(cx, p)),
+                    )
+                    .with_parsed(parsed);
+                }
+            }
+        }
+        let got: Vec<Vec<f64>> = (0..n).map(|c| per_point.iter().map(|a| a[c]).collect()).collect();
+        let want = components(cx.references, n);
+        let wrong: Vec<usize> =
+            (0..n).filter(|&c| diagnose(&got[c], &want[c], cx.tolerance) != Diagnosis::Correct).collect();
+        let done = |j: Judged| j.with_parsed(parsed.clone()).with_got(per_point.clone());
+        if wrong.is_empty() {
+            return done(Judged::scored(1.0, "Correct: its Euler-Lagrange equations are the system's."));
+        }
+        // At rest the velocity terms vanish and q̈ = −M⁻¹∂U/∂q: a flipped sign there means
+        // T and U were combined with the wrong relative sign.
+        let at_rest = |p: &[f64]| {
+            let mut r = p.to_vec();
+            for &s in &second {
+                r[s] = 0.0;
+            }
+            r
+        };
+        let flipped = cx.points.iter().all(|p| {
+            let rest = at_rest(p);
+            match ((cx.reference_at)(&rest), student(&rest)) {
+                (Some(Value::Numbers(r)), Ok(s)) => {
+                    r.iter().any(|x| x.abs() > 1e-9) && r.iter().zip(&s).all(|(a, b)| close(-a, *b, cx.tolerance))
+                }
+                _ => false,
+            }
+        });
+        if flipped {
+            return done(Judged::scored(
+                0.0,
+                "T and U have the wrong relative sign: the Lagrangian is L = T − U (kinetic minus potential energy).",
+            ));
+        }
+        let c = wrong[0];
+        let coordinate = &self.coordinates[c];
+        let detail = match diagnose(&got[c], &want[c], cx.tolerance) {
+            Diagnosis::Factor(f) => format!("its acceleration is off by a factor: {}", factor_message(f)),
+            Diagnosis::Sign => "its acceleration has the wrong sign".to_string(),
+            _ => {
+                let i = (0..cx.points.len()).find(|&i| !close(got[c][i], want[c][i], cx.tolerance)).unwrap_or(0);
+                format!(
+                    "{}, your L gives d²{coordinate}/dt² = {}, the correct one is {}",
+                    at_point(cx, &cx.points[i]).trim_start(),
+                    short(got[c][i]),
+                    short(want[c][i])
+                )
+            }
+        };
+        let others = if wrong.len() > 1 {
+            let rest: Vec<&str> = wrong[1..].iter().map(|&k| self.coordinates[k].as_str()).collect();
+            format!(" (the equation for {} differs too)", rest.join(", "))
+        } else {
+            String::new()
+        };
+        done(Judged::scored(
+            0.0,
+            capitalize(&format!("the equation of motion for {coordinate} differs: {detail}{others}.")),
+        ))
+    }
+}

@@ -1,0 +1,83 @@
+//! Ordered formulas, compared component by component, with partial credit for the ones
+//! that are right.
+
+use crate::answer::feedback::{Diagnosis, diagnose};
+use crate::answer::values::{components, evaluate, explain_component, printed_list};
+use crate::answer::{Judged, Judging, Kind, SpecContext};
+use crate::expr::{Expr, parse_list};
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spec {
+    pub length: usize,
+}
+
+impl Kind for Spec {
+    fn name(&self) -> &'static str {
+        "list"
+    }
+    fn reference_len(&self) -> Option<usize> {
+        Some(self.length)
+    }
+    fn describe(&self) -> String {
+        format!("{} formulas separated by commas, in order", self.length)
+    }
+    fn check_spec(&self, _cx: &SpecContext) -> Vec<String> {
+        super::check_length(self.length)
+    }
+    fn judge(&self, input: &str, cx: &Judging) -> Judged {
+        match read_list(input, cx, self.length, &self.describe()) {
+            Ok(exprs) => judge_components(&exprs, cx),
+            Err(j) => *j,
+        }
+    }
+}
+
+/// Parses a list of exactly `length` formulas.
+pub(crate) fn read_list(input: &str, cx: &Judging, length: usize, format: &str) -> Result<Vec<Expr>, Box<Judged>> {
+    let exprs = parse_list(input, cx.scope).map_err(|e| Box::new(Judged::parse_failed(input, &e)))?;
+    if exprs.len() != length {
+        return Err(Box::new(
+            Judged::invalid(format!(
+                "expected {length} {}, got {}: {format}",
+                if length == 1 { "value" } else { "values separated by commas" },
+                exprs.len()
+            ))
+            .with_parsed(printed_list(&exprs)),
+        ));
+    }
+    Ok(exprs)
+}
+
+/// Compares each component with the reference's; the score is the fraction right.
+pub(crate) fn judge_components(exprs: &[Expr], cx: &Judging) -> Judged {
+    let n = exprs.len();
+    let got = evaluate(exprs, cx.points);
+    let want = components(cx.references, n);
+    let mut wrong = Vec::new();
+    let mut first_message = None;
+    for c in 0..n {
+        if diagnose(&got[c], &want[c], cx.tolerance) != Diagnosis::Correct {
+            if first_message.is_none() {
+                let msg = explain_component(cx, &exprs[c], c, &got[c], &want[c]);
+                first_message = Some(format!("Component {}: {msg}.", c + 1));
+            }
+            wrong.push(c + 1);
+        }
+    }
+    let per_point = (0..cx.points.len()).map(|i| (0..n).map(|c| got[c][i]).collect()).collect();
+    let judged = match first_message {
+        None => Judged::scored(1.0, "Correct."),
+        Some(first) => {
+            let right = n - wrong.len();
+            let mut msg = format!("{right} of {n} components are right. {first}");
+            if wrong.len() > 1 {
+                let rest: Vec<String> = wrong[1..].iter().map(|c| c.to_string()).collect();
+                msg.push_str(&format!(" Also wrong: component {}.", rest.join(", ")));
+            }
+            Judged::scored(right as f64 / n as f64, msg)
+        }
+    };
+    judged.with_parsed(printed_list(exprs)).with_got(per_point)
+}

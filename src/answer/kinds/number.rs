@@ -1,0 +1,23 @@
+//! One number: a constant expression (`6`, `2*pi`, `sqrt(2)/2`, `inf`).
+
+use crate::answer::{Judged, Judging, Kind};
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spec {}
+
+impl Kind for Spec {
+    fn name(&self) -> &'static str {
+        "number"
+    }
+    fn reference_len(&self) -> Option<usize> {
+        Some(1)
+    }
+    fn describe(&self) -> String {
+        "a number or constant expression, e.g. 6, 2*pi, sqrt(2)/2, inf".into()
+    }
+    fn judge(&self, input: &str, cx: &Judging) -> Judged {
+        super::formula::judge_single(input, cx)
+    }
+}

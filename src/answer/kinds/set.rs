@@ -1,0 +1,96 @@
+//! Formulas in any order: at every point the answer's values must equal the reference's as
+//! multisets. An element counts as right when it matches some reference element at every
+//! point (a maximum matching by augmenting paths), with partial credit.
+
+use crate::answer::feedback::Diagnosis;
+use crate::answer::feedback::diagnose;
+use crate::answer::values::{capitalize, components, dependency_note, evaluate, explain, printed_list};
+use crate::answer::{Judged, Judging, Kind, SpecContext};
+use crate::numbers::close;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spec {
+    pub length: usize,
+}
+
+impl Kind for Spec {
+    fn name(&self) -> &'static str {
+        "set"
+    }
+    fn reference_len(&self) -> Option<usize> {
+        Some(self.length)
+    }
+    fn describe(&self) -> String {
+        format!("{} formulas separated by commas, in any order", self.length)
+    }
+    fn check_spec(&self, _cx: &SpecContext) -> Vec<String> {
+        super::check_length(self.length)
+    }
+    fn judge(&self, input: &str, cx: &Judging) -> Judged {
+        let exprs = match super::list::read_list(input, cx, self.length, &self.describe()) {
+            Ok(e) => e,
+            Err(j) => return *j,
+        };
+        let n = exprs.len();
+        let got = evaluate(&exprs, cx.points);
+        let want = components(cx.references, n);
+        let points = cx.points.len();
+        let matches = |c: usize, r: usize| (0..points).all(|i| close(got[c][i], want[r][i], cx.tolerance));
+        let mut owner: Vec<Option<usize>> = vec![None; n];
+        fn augment(c: usize, seen: &mut [bool], owner: &mut [Option<usize>], m: &dyn Fn(usize, usize) -> bool) -> bool {
+            for r in 0..owner.len() {
+                if !seen[r] && m(c, r) {
+                    seen[r] = true;
+                    if owner[r].is_none_or(|o| augment(o, seen, owner, m)) {
+                        owner[r] = Some(c);
+                        return true;
+                    }
+                }
+            }
+            false
+        }
+        let mut right = 0;
+        for c in 0..n {
+            let mut seen = vec![false; n];
+            if augment(c, &mut seen, &mut owner, &matches) {
+                right += 1;
+            }
+        }
+        let mut matched_answer = vec![false; n];
+        for o in owner.iter().flatten() {
+            matched_answer[*o] = true;
+        }
+        let per_point = (0..points).map(|i| (0..n).map(|c| got[c][i]).collect()).collect();
+        let done = |j: Judged| j.with_parsed(printed_list(&exprs)).with_got(per_point);
+        if right == n {
+            return done(Judged::scored(1.0, "Correct."));
+        }
+        let mut parts = vec![format!("{right} of {n} elements are right")];
+        if right > 0 {
+            let good: Vec<String> = (0..n).filter(|&c| matched_answer[c]).map(|c| exprs[c].to_string()).collect();
+            parts.push(format!("right: {}", good.join(", ")));
+        }
+        // Explain the first unmatched element against the nearest missing reference element.
+        let misfit = |c: usize, r: usize| {
+            (0..points).map(|i| (got[c][i] - want[r][i]).abs() / want[r][i].abs().max(1e-300)).sum::<f64>()
+        };
+        if let Some(c) = (0..n).find(|&c| !matched_answer[c]) {
+            let missing = (0..n).filter(|&r| owner[r].is_none());
+            if let Some(r) = missing.min_by(|&a, &b| misfit(c, a).total_cmp(&misfit(c, b))) {
+                let d = diagnose(&got[c], &want[r], cx.tolerance);
+                let base = explain(&d, cx, &got[c], &want[r]);
+                let why = match d {
+                    Diagnosis::Differs(_) | Diagnosis::Factor(_) => match dependency_note(cx, &exprs[c], r) {
+                        Some(note) => format!("{note}; {base}"),
+                        None => base,
+                    },
+                    _ => base,
+                };
+                parts.push(format!("for {}, compared with the nearest missing value: {why}", exprs[c]));
+            }
+        }
+        done(Judged::scored(right as f64 / n as f64, capitalize(&parts.join("; "))))
+    }
+}

@@ -1,0 +1,334 @@
+//! Reference models: where the formula language meets the numeric core. This is the only
+//! module that joins `expr` and `physics`.
+//!
+//! A model is built at load time from a serde spec tagged by its operator ([`ModelSpec`]),
+//! holds its formulas already parsed, and implements one trait, [`Model`]: named input
+//! slots, an output shape, and `compute` at a point with typed errors. An exercise binds
+//! every slot to a formula in its own parameters and variables (`"l1": "l"`; a slot with
+//! the name of one of the exercise's symbols binds to it by default).
+//!
+//! Two families of operators:
+//! - on a mechanical system declared as data ([`system`]): accelerations, momenta, energy,
+//!   cyclic coordinates, equilibria and normal modes, the Hamiltonian, Hamilton's equations,
+//!   Poisson brackets, period and action, trajectories ([`mechanics`]); and the Legendre
+//!   transform of any formula;
+//! - built in ([`builtin`]): δ and ε contractions, the body angular velocity from Euler
+//!   angles, and the stability of a free rigid body's principal axes.
+
+pub mod builtin;
+pub mod mechanics;
+pub mod system;
+
+use crate::physics::CoreError;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::sync::Arc;
+pub use system::{System, SystemSpec};
+
+/// What a model returns at one point.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    Numbers(Vec<f64>),
+    Choice(String),
+}
+
+impl Value {
+    /// The numbers of a numeric value (none for a choice).
+    pub fn numbers(&self) -> &[f64] {
+        match self {
+            Value::Numbers(x) => x,
+            Value::Choice(_) => &[],
+        }
+    }
+}
+
+/// The shape of a model's output, checked against the answer kind at load time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    Numbers(usize),
+    /// One of these option keys.
+    Choice,
+}
+
+/// One named input of a model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Slot {
+    pub name: String,
+    /// Used when the exercise binds nothing to the slot (time defaults to 0).
+    pub default: Option<f64>,
+    /// Checked before the core is called, so the message names the exercise's symbol.
+    pub positive: bool,
+}
+
+impl Slot {
+    pub fn new(name: impl Into<String>) -> Self {
+        Self { name: name.into(), default: None, positive: false }
+    }
+    pub fn positive(name: impl Into<String>) -> Self {
+        Self { positive: true, ..Self::new(name) }
+    }
+    pub fn with_default(name: impl Into<String>, v: f64) -> Self {
+        Self { default: Some(v), ..Self::new(name) }
+    }
+}
+
+/// Why a model could not compute its value at a point.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    #[error("{slot} = {value} must be positive")]
+    NotPositive { slot: String, value: f64 },
+    #[error("{slot} = {value} is not a finite number")]
+    NotFinite { slot: String, value: f64 },
+    #[error("{0}")]
+    Core(#[from] CoreError),
+    #[error("{0}")]
+    Unsupported(String),
+}
+
+/// A reference model: named slots in, a value of a fixed shape out.
+pub trait Model: Send + Sync + std::fmt::Debug {
+    /// The operator, as exercise files name it.
+    fn op(&self) -> &str;
+    fn slots(&self) -> &[Slot];
+    fn output(&self) -> Shape;
+    /// The value at `inputs` (one per slot, in order). Inputs are already checked to be
+    /// finite and, where the slot says so, positive.
+    fn compute(&self, inputs: &[f64]) -> Result<Value, ModelError>;
+    /// The mechanical system the model works on, if any.
+    fn system(&self) -> Option<&Arc<System>> {
+        None
+    }
+}
+
+/// Checks the inputs against the slots, then computes.
+pub fn compute_checked(model: &dyn Model, inputs: &[f64]) -> Result<Value, ModelError> {
+    for (slot, &v) in model.slots().iter().zip(inputs) {
+        if !v.is_finite() {
+            return Err(ModelError::NotFinite { slot: slot.name.clone(), value: v });
+        }
+        if slot.positive && v <= 0.0 {
+            return Err(ModelError::NotPositive { slot: slot.name.clone(), value: v });
+        }
+    }
+    model.compute(inputs)
+}
+
+/// A system named in `systems.json`, or declared in place.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum SystemRef {
+    Named(String),
+    Inline(Box<SystemSpec>),
+}
+
+/// What the `modes` operator reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ModesOutput {
+    /// ω² of every mode, ascending.
+    #[default]
+    Omega2,
+    /// ω of every mode, ascending.
+    Omega,
+    /// The shape of mode `mode` (1 = slowest), M-orthonormal.
+    Shape,
+    /// M, row by row.
+    MassMatrix,
+    /// K, row by row.
+    StiffnessMatrix,
+    /// "stable" or "unstable".
+    Stability,
+}
+
+/// What the `libration` operator reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LibrationOutput {
+    Period,
+    Action,
+    Frequency,
+}
+
+/// A model as exercise files write it: `{"op": "...", ...}`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "op", deny_unknown_fields)]
+pub enum ModelSpec {
+    /// `q̈` from the Euler-Lagrange equations at the state (coordinates, velocities `d<q>`, `t`).
+    #[serde(rename = "accelerations")]
+    Accelerations { system: SystemRef },
+    /// `p = ∂L/∂q̇` at the state.
+    #[serde(rename = "momenta")]
+    Momenta { system: SystemRef },
+    /// `E = q̇·p − L` at the state.
+    #[serde(rename = "energy")]
+    Energy { system: SystemRef },
+    /// The multipliers λ of the system's constraints at the state.
+    #[serde(rename = "multipliers")]
+    Multipliers { system: SystemRef },
+    /// 1 for each coordinate L does not depend on, else 0.
+    #[serde(rename = "cyclic")]
+    Cyclic { system: SystemRef },
+    /// The coordinates of a named equilibrium (refined by Newton where it is a guess).
+    #[serde(rename = "equilibrium")]
+    Equilibrium { system: SystemRef, at: String },
+    /// Small oscillations about a named equilibrium.
+    #[serde(rename = "modes")]
+    Modes {
+        system: SystemRef,
+        at: String,
+        #[serde(default)]
+        output: ModesOutput,
+        /// Which mode's shape, 1 = the slowest.
+        #[serde(default)]
+        mode: Option<usize>,
+    },
+    /// `H(q, p, t)` at a phase-space point (momenta `p_<q>`).
+    #[serde(rename = "hamiltonian")]
+    Hamiltonian { system: SystemRef },
+    /// Hamilton's equations `(q̇, ṗ)` at a phase-space point.
+    #[serde(rename = "hamilton")]
+    Hamilton { system: SystemRef },
+    /// The Poisson bracket `{f, g}` (notes' sign) at a phase-space point.
+    #[serde(rename = "poisson")]
+    Poisson { system: SystemRef, f: String, g: String },
+    /// Period, action or frequency of a one-dimensional motion at energy `E` in the well of
+    /// a named equilibrium.
+    #[serde(rename = "libration")]
+    Libration { system: SystemRef, at: String, output: LibrationOutput },
+    /// The state `(q, q̇)` after time `duration` from the state given.
+    #[serde(rename = "trajectory")]
+    Trajectory { system: SystemRef },
+    /// `sup_v (p·v − f(v))` of a formula `f` in `variables` (and `params`), at slopes `slopes`.
+    #[serde(rename = "legendre")]
+    Legendre {
+        f: String,
+        variables: Vec<String>,
+        slopes: Vec<String>,
+        #[serde(default)]
+        params: Vec<String>,
+    },
+    #[serde(rename = "kronecker.trace")]
+    KroneckerTrace {},
+    #[serde(rename = "levi_civita.contract_one")]
+    LeviCivitaOne {},
+    #[serde(rename = "levi_civita.contract_two")]
+    LeviCivitaTwo {},
+    #[serde(rename = "levi_civita.contract_all")]
+    LeviCivitaAll {},
+    #[serde(rename = "rotation.body_omega")]
+    BodyOmega {},
+    #[serde(rename = "rigid_body.unstable_axis")]
+    UnstableAxis {},
+    #[serde(rename = "rigid_body.unstable_growth_rate")]
+    GrowthRate {},
+    #[serde(rename = "rigid_body.largest_axis_wobble")]
+    Wobble {},
+}
+
+/// Why a model spec could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BuildError {
+    #[error("no system named '{0}' (systems are declared in systems.json; known: {1})")]
+    UnknownSystem(String, String),
+    #[error("system {system}: {message}")]
+    System { system: String, message: String },
+    #[error("{0}")]
+    Spec(String),
+}
+
+/// The systems of a course, by name.
+pub type Systems = BTreeMap<String, Arc<System>>;
+
+fn resolve(r: &SystemRef, systems: &Systems) -> Result<Arc<System>, BuildError> {
+    match r {
+        SystemRef::Named(name) => systems.get(name).cloned().ok_or_else(|| {
+            BuildError::UnknownSystem(name.clone(), systems.keys().cloned().collect::<Vec<_>>().join(", "))
+        }),
+        SystemRef::Inline(spec) => Ok(Arc::new(System::compile(spec)?)),
+    }
+}
+
+/// Builds the model a spec describes.
+pub fn build(spec: &ModelSpec, systems: &Systems) -> Result<Arc<dyn Model>, BuildError> {
+    use mechanics::{Op, SystemModel};
+    let on = |r: &SystemRef, op: Op| -> Result<Arc<dyn Model>, BuildError> {
+        Ok(Arc::new(SystemModel::new(resolve(r, systems)?, op)?))
+    };
+    match spec {
+        ModelSpec::Accelerations { system } => on(system, Op::Accelerations),
+        ModelSpec::Momenta { system } => on(system, Op::Momenta),
+        ModelSpec::Energy { system } => on(system, Op::Energy),
+        ModelSpec::Multipliers { system } => on(system, Op::Multipliers),
+        ModelSpec::Cyclic { system } => on(system, Op::Cyclic),
+        ModelSpec::Equilibrium { system, at } => on(system, Op::Equilibrium(at.clone())),
+        ModelSpec::Modes { system, at, output, mode } => {
+            on(system, Op::Modes { at: at.clone(), output: *output, mode: mode.unwrap_or(1) })
+        }
+        ModelSpec::Hamiltonian { system } => on(system, Op::Hamiltonian),
+        ModelSpec::Hamilton { system } => on(system, Op::Hamilton),
+        ModelSpec::Poisson { system, f, g } => {
+            let sys = resolve(system, systems)?;
+            let (f, g) = (sys.parse_phase(f)?, sys.parse_phase(g)?);
+            Ok(Arc::new(SystemModel::new(sys, Op::Poisson(Box::new((f, g))))?))
+        }
+        ModelSpec::Libration { system, at, output } => on(system, Op::Libration { at: at.clone(), output: *output }),
+        ModelSpec::Trajectory { system } => on(system, Op::Trajectory),
+        ModelSpec::Legendre { f, variables, slopes, params } => {
+            Ok(Arc::new(mechanics::LegendreModel::new(f, variables, slopes, params)?))
+        }
+        ModelSpec::KroneckerTrace {} => Ok(Arc::new(builtin::Builtin::new(builtin::Kind::KroneckerTrace))),
+        ModelSpec::LeviCivitaOne {} => Ok(Arc::new(builtin::Builtin::new(builtin::Kind::ContractOne))),
+        ModelSpec::LeviCivitaTwo {} => Ok(Arc::new(builtin::Builtin::new(builtin::Kind::ContractTwo))),
+        ModelSpec::LeviCivitaAll {} => Ok(Arc::new(builtin::Builtin::new(builtin::Kind::ContractAll))),
+        ModelSpec::BodyOmega {} => Ok(Arc::new(builtin::Builtin::new(builtin::Kind::BodyOmega))),
+        ModelSpec::UnstableAxis {} => Ok(Arc::new(builtin::Builtin::new(builtin::Kind::UnstableAxis))),
+        ModelSpec::GrowthRate {} => Ok(Arc::new(builtin::Builtin::new(builtin::Kind::GrowthRate))),
+        ModelSpec::Wobble {} => Ok(Arc::new(builtin::Builtin::new(builtin::Kind::Wobble))),
+    }
+}
+
+/// The operators, with what they compute and the slots they add (for `validate --models`).
+pub const OPERATORS: &[(&str, &str)] = &[
+    (
+        "accelerations",
+        "q̈ from the Euler-Lagrange equations; slots: the system's parameters, its coordinates, velocities d<q>, t",
+    ),
+    ("momenta", "p = ∂L/∂q̇ at a state; slots as for accelerations"),
+    ("energy", "E = q̇·p − L at a state; slots as for accelerations"),
+    ("multipliers", "the Lagrange multipliers of the system's constraints at a state"),
+    ("cyclic", "1 for each coordinate L does not depend on, else 0"),
+    ("equilibrium", "the coordinates of the equilibrium \"at\" (Newton from its guess); slots: parameters, t"),
+    (
+        "modes",
+        "small oscillations about \"at\": output omega2 | omega | shape (with mode) | mass_matrix | stiffness_matrix | stability",
+    ),
+    (
+        "hamiltonian",
+        "H(q, p, t) by a numeric Legendre transform (or the system's own H); slots: parameters, q, p_<q>, t",
+    ),
+    ("hamilton", "Hamilton's equations (q̇..., ṗ...) at a phase-space point"),
+    ("poisson", "{f, g} = Σ ∂f/∂p ∂g/∂q − ∂g/∂p ∂f/∂q of formulas f, g in q, p_<q>, t and parameters"),
+    (
+        "libration",
+        "one coordinate: output period | action | frequency at energy E in the well of \"at\"; slots: parameters, E",
+    ),
+    ("trajectory", "the state (q..., q̇...) after time duration from the given state"),
+    ("legendre", "sup_v (p·v − f(v)) of the formula f in variables, at slopes; slots: slopes, params"),
+    ("kronecker.trace", "δ_ii summed: the dimension of space"),
+    ("levi_civita.contract_one", "Σ_i ε_ijk ε_ilm at the free indices j, k, l, m"),
+    ("levi_civita.contract_two", "Σ_ij ε_ijk ε_ijm at the free indices k, m"),
+    ("levi_civita.contract_all", "ε_ijk ε_ijk, all indices summed"),
+    (
+        "rotation.body_omega",
+        "body components of ω: the axial vector of Rᵀ Ṙ for R = Rz(φ)Rx(θ)Rz(ψ); slots phi, theta, psi, dphi, dtheta, dpsi",
+    ),
+    (
+        "rigid_body.unstable_axis",
+        "the principal axis (\"1\", \"2\", \"3\") whose steady rotation is unstable; slots I1, I2, I3",
+    ),
+    (
+        "rigid_body.unstable_growth_rate",
+        "largest real eigenvalue of Euler's equations linearized about spin omega0 about the unstable axis",
+    ),
+    ("rigid_body.largest_axis_wobble", "frequency of small wobbles about spin omega0 about the axis of largest moment"),
+];

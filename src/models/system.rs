@@ -1,0 +1,524 @@
+//! Mechanical systems as data: coordinates, parameters, and one of a Lagrangian, particles
+//! with positions and a potential, or a Hamiltonian; optional Rayleigh dissipation,
+//! holonomic constraints and named equilibria.
+//!
+//! Formulas are parsed once, when the system is compiled. In them, each coordinate `q`
+//! has its velocity `dq` (or the dotted letter, `θ̇`), time is `t`, and the parameters are
+//! the system's own names. With particles, the kinetic energy is derived, not typed:
+//! `T = Σ ½ m |ṙ|²`, where each `ṙ` is the derivative of the position formula along the
+//! motion (one dual-number pass per component), as the notes' recipe says: choose
+//! coordinates, write the positions, differentiate.
+
+use super::BuildError;
+use crate::expr::{Expr, Scope, names, parse_formula};
+use crate::physics::hamiltonian::PhaseFunction;
+use crate::physics::lagrangian::{Lagrangian, Scalar};
+use num_dual::Dual;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// Most coordinates a system may have.
+pub const MAX_DOF: usize = 6;
+
+/// A coordinate: its ASCII name, with extra spellings.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum CoordinateSpec {
+    Name(String),
+    Full {
+        name: String,
+        #[serde(default)]
+        aliases: Vec<String>,
+    },
+}
+
+impl CoordinateSpec {
+    fn name(&self) -> &str {
+        match self {
+            CoordinateSpec::Name(n) | CoordinateSpec::Full { name: n, .. } => n,
+        }
+    }
+    fn aliases(&self) -> &[String] {
+        match self {
+            CoordinateSpec::Name(_) => &[],
+            CoordinateSpec::Full { aliases, .. } => aliases,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SystemParamSpec {
+    pub name: String,
+    /// A value for the lab and for plots.
+    #[serde(default)]
+    pub default: Option<f64>,
+    /// Masses, lengths and the like: refused when not positive.
+    #[serde(default)]
+    pub positive: bool,
+    #[serde(default)]
+    pub meaning: Option<String>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParticleSpec {
+    /// The mass, a formula in the parameters.
+    pub mass: String,
+    /// Cartesian position components (one to three), formulas in the coordinates and `t`.
+    pub position: Vec<String>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EquilibriumSpec {
+    pub name: String,
+    /// Coordinate values, formulas in the parameters (`"acos(g/(R Omega^2))"` or `"0"`).
+    pub q: BTreeMap<String, String>,
+    /// Whether `q` is a starting guess that Newton's method refines (else it is exact).
+    #[serde(default)]
+    pub guess: bool,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SystemSpec {
+    pub name: String,
+    #[serde(default)]
+    pub title: Option<String>,
+    #[serde(default)]
+    pub about: Option<String>,
+    pub coordinates: Vec<CoordinateSpec>,
+    #[serde(default)]
+    pub params: Vec<SystemParamSpec>,
+    #[serde(default)]
+    pub lagrangian: Option<String>,
+    #[serde(default)]
+    pub particles: Option<Vec<ParticleSpec>>,
+    /// With particles: `U(q, q̇, t)`, so `L = T − U` (velocity-dependent for a charge).
+    #[serde(default)]
+    pub potential: Option<String>,
+    /// `H(q, p, t)` with momenta `p_<q>` (or the names in `momenta`).
+    #[serde(default)]
+    pub hamiltonian: Option<String>,
+    #[serde(default)]
+    pub momenta: Option<Vec<String>>,
+    /// Rayleigh's dissipation function `F(q, q̇, t)`.
+    #[serde(default)]
+    pub dissipation: Option<String>,
+    /// Holonomic constraints `g(q, t) = 0`.
+    #[serde(default)]
+    pub constraints: Vec<String>,
+    #[serde(default)]
+    pub equilibria: Vec<EquilibriumSpec>,
+    /// A state to start from in the lab: coordinate and velocity values.
+    #[serde(default)]
+    pub state: BTreeMap<String, f64>,
+}
+
+/// A parameter of a compiled system.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Param {
+    pub name: String,
+    pub default: Option<f64>,
+    pub positive: bool,
+    pub meaning: Option<String>,
+}
+
+#[derive(Debug, Clone)]
+enum Form {
+    Lagrangian(Expr),
+    Particles { particles: Vec<(Expr, Vec<Expr>)>, potential: Option<Expr> },
+    Hamiltonian(Expr),
+}
+
+#[derive(Debug, Clone)]
+pub struct Equilibrium {
+    pub name: String,
+    /// One formula per coordinate, in the parameters.
+    pub q: Vec<Expr>,
+    pub guess: bool,
+}
+
+/// A compiled system: formulas parsed in the layout `[q, q̇ (or p), t, parameters]`.
+#[derive(Debug, Clone)]
+pub struct System {
+    pub name: String,
+    pub title: String,
+    pub about: String,
+    pub coords: Vec<String>,
+    /// Spellings accepted for each coordinate (folded to the ASCII name).
+    pub coord_aliases: Vec<Vec<String>>,
+    pub momenta: Vec<String>,
+    pub params: Vec<Param>,
+    form: Form,
+    dissipation: Option<Expr>,
+    constraints: Vec<Expr>,
+    pub equilibria: Vec<Equilibrium>,
+    pub state: BTreeMap<String, f64>,
+    /// The source formulas, for display.
+    pub source: String,
+}
+
+fn err(system: &str, message: impl Into<String>) -> BuildError {
+    BuildError::System { system: system.to_string(), message: message.into() }
+}
+
+fn valid_name(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars.next().is_some_and(|c| c.is_ascii_alphabetic()) && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+impl System {
+    /// Checks and parses a system spec.
+    pub fn compile(spec: &SystemSpec) -> Result<System, BuildError> {
+        let name = spec.name.as_str();
+        let n = spec.coordinates.len();
+        if n == 0 || n > MAX_DOF {
+            return Err(err(name, format!("needs 1 to {MAX_DOF} coordinates, not {n}")));
+        }
+        let coords: Vec<String> = spec.coordinates.iter().map(|c| c.name().to_string()).collect();
+        let momenta: Vec<String> = match &spec.momenta {
+            Some(m) if m.len() != n => return Err(err(name, "give one momentum name per coordinate")),
+            Some(m) => m.clone(),
+            None => coords.iter().map(|c| format!("p_{c}")).collect(),
+        };
+        let velocities: Vec<String> = coords.iter().map(|c| format!("d{c}")).collect();
+        let params: Vec<Param> = spec
+            .params
+            .iter()
+            .map(|p| Param {
+                name: p.name.clone(),
+                default: p.default,
+                positive: p.positive,
+                meaning: p.meaning.clone(),
+            })
+            .collect();
+        let mut seen = std::collections::BTreeSet::new();
+        for s in coords.iter().chain(&velocities).chain(&momenta).chain(params.iter().map(|p| &p.name)) {
+            if !valid_name(s) || !seen.insert(names::fold(s)) {
+                return Err(err(name, format!("the name '{s}' is invalid or used twice")));
+            }
+            if let Some(why) = names::reserved(s) {
+                return Err(err(name, format!("the name '{s}' {why}")));
+            }
+        }
+        if seen.contains("t") {
+            return Err(err(name, "t is time; give the coordinate or parameter another name"));
+        }
+        let forms = [spec.lagrangian.is_some(), spec.particles.is_some(), spec.hamiltonian.is_some()];
+        if forms.iter().filter(|x| **x).count() != 1 {
+            return Err(err(name, "give exactly one of lagrangian, particles (with potential) or hamiltonian"));
+        }
+        if spec.potential.is_some() && spec.particles.is_none() {
+            return Err(err(name, "a potential goes with particles; with a lagrangian, write L = T − U"));
+        }
+        let empty: Vec<String> = Vec::new();
+        let aliases: Vec<Vec<String>> = spec.coordinates.iter().map(|c| c.aliases().to_vec()).collect();
+        // [q, q̇, t, params] and [q, p, t, params].
+        let layout = |second: &[String]| -> Scope {
+            let mut entries: Vec<(&str, &[String])> = Vec::new();
+            for (c, a) in coords.iter().zip(&aliases) {
+                entries.push((c, a));
+            }
+            for s in second {
+                entries.push((s, &empty));
+            }
+            entries.push(("t", &empty));
+            for p in &params {
+                entries.push((&p.name, &empty));
+            }
+            Scope::new(entries)
+        };
+        let state_scope = layout(&velocities);
+        let phase_scope = layout(&momenta);
+        let parse = |what: &str, text: &str, scope: &Scope| -> Result<Expr, BuildError> {
+            parse_formula(text, scope).map_err(|e| err(name, format!("{what} '{text}': {e}")))
+        };
+        let form = if let Some(l) = &spec.lagrangian {
+            Form::Lagrangian(parse("lagrangian", l, &state_scope)?)
+        } else if let Some(ps) = &spec.particles {
+            if ps.is_empty() {
+                return Err(err(name, "particles must not be empty"));
+            }
+            let mut particles = Vec::new();
+            for (k, p) in ps.iter().enumerate() {
+                if p.position.is_empty() || p.position.len() > 3 {
+                    return Err(err(name, format!("particle {}: a position has 1 to 3 components", k + 1)));
+                }
+                let mass = parse(&format!("particle {} mass", k + 1), &p.mass, &state_scope)?;
+                let pos = p
+                    .position
+                    .iter()
+                    .map(|x| parse(&format!("particle {} position", k + 1), x, &state_scope))
+                    .collect::<Result<Vec<_>, _>>()?;
+                particles.push((mass, pos));
+            }
+            let potential = spec.potential.as_ref().map(|u| parse("potential", u, &state_scope)).transpose()?;
+            Form::Particles { particles, potential }
+        } else {
+            Form::Hamiltonian(parse("hamiltonian", spec.hamiltonian.as_deref().unwrap_or("0"), &phase_scope)?)
+        };
+        let dissipation = spec.dissipation.as_ref().map(|f| parse("dissipation", f, &state_scope)).transpose()?;
+        let constraints =
+            spec.constraints.iter().map(|g| parse("constraint", g, &state_scope)).collect::<Result<Vec<_>, _>>()?;
+        let param_scope = Scope::new(params.iter().map(|p| (p.name.as_str(), &empty[..])));
+        let mut equilibria = Vec::new();
+        for e in &spec.equilibria {
+            if let Some(extra) = e.q.keys().find(|k| !coords.contains(k)) {
+                return Err(err(name, format!("equilibrium {}: '{extra}' is not a coordinate", e.name)));
+            }
+            let q = coords
+                .iter()
+                .map(|c| {
+                    let text = e.q.get(c).map(String::as_str).unwrap_or("0");
+                    parse(&format!("equilibrium {} {c}", e.name), text, &param_scope)
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            equilibria.push(Equilibrium { name: e.name.clone(), q, guess: e.guess });
+        }
+        for k in spec.state.keys() {
+            if !coords.contains(k) && !velocities.contains(k) {
+                return Err(err(name, format!("state: '{k}' is not a coordinate or velocity")));
+            }
+        }
+        let source = spec
+            .lagrangian
+            .as_ref()
+            .map(|l| format!("L = {l}"))
+            .or_else(|| spec.hamiltonian.as_ref().map(|h| format!("H = {h}")))
+            .unwrap_or_else(|| {
+                let ps = spec.particles.as_deref().unwrap_or(&[]);
+                let parts: Vec<String> =
+                    ps.iter().map(|p| format!("m = {}, r = ({})", p.mass, p.position.join(", "))).collect();
+                format!("{}; U = {}", parts.join("; "), spec.potential.as_deref().unwrap_or("0"))
+            });
+        Ok(System {
+            name: name.to_string(),
+            title: spec.title.clone().unwrap_or_else(|| name.to_string()),
+            about: spec.about.clone().unwrap_or_default(),
+            coords,
+            coord_aliases: aliases,
+            momenta,
+            params,
+            form,
+            dissipation,
+            constraints,
+            equilibria,
+            state: spec.state.clone(),
+            source,
+        })
+    }
+
+    pub fn dof(&self) -> usize {
+        self.coords.len()
+    }
+
+    /// Whether the system is given by a Hamiltonian (its L-based operators are refused).
+    pub fn is_hamiltonian(&self) -> bool {
+        matches!(self.form, Form::Hamiltonian(_))
+    }
+
+    pub fn velocity_names(&self) -> Vec<String> {
+        self.coords.iter().map(|c| format!("d{c}")).collect()
+    }
+
+    /// The scope of phase-space formulas: `[q, p, t, params]`.
+    pub fn phase_scope(&self) -> Scope {
+        let empty: Vec<String> = Vec::new();
+        let mut entries: Vec<(&str, &[String])> = Vec::new();
+        for (c, a) in self.coords.iter().zip(&self.coord_aliases) {
+            entries.push((c, a));
+        }
+        for m in &self.momenta {
+            entries.push((m, &empty));
+        }
+        entries.push(("t", &empty));
+        for p in &self.params {
+            entries.push((&p.name, &empty));
+        }
+        Scope::new(entries)
+    }
+
+    /// Parses an observable `f(q, p, t)` of this system.
+    pub fn parse_phase(&self, text: &str) -> Result<Expr, BuildError> {
+        parse_formula(text, &self.phase_scope()).map_err(|e| err(&self.name, format!("observable '{text}': {e}")))
+    }
+
+    /// The system with its parameters set.
+    pub fn bind<'a>(&'a self, params: &'a [f64]) -> Bound<'a> {
+        Bound { sys: self, params }
+    }
+
+    /// Where the named equilibrium is, for these parameters (before any refinement).
+    pub fn equilibrium_guess(&self, name: &str, params: &[f64]) -> Option<(Vec<f64>, bool)> {
+        let e = self.equilibria.iter().find(|e| e.name == name)?;
+        Some((e.q.iter().map(|x| x.eval(params)).collect(), e.guess))
+    }
+}
+
+/// A system with its parameter values: a [`Lagrangian`] (or a Hamiltonian) to differentiate.
+#[derive(Debug, Clone, Copy)]
+pub struct Bound<'a> {
+    pub sys: &'a System,
+    pub params: &'a [f64],
+}
+
+impl Bound<'_> {
+    /// `[q, second, t, params]` lifted to the scalar `S`.
+    fn layout<S: Scalar>(&self, q: &[S], second: &[S], t: S) -> Vec<S> {
+        let mut v = Vec::with_capacity(2 * q.len() + 1 + self.params.len());
+        v.extend_from_slice(q);
+        v.extend_from_slice(second);
+        v.push(t);
+        v.extend(self.params.iter().map(|&p| S::from(p)));
+        v
+    }
+}
+
+impl Lagrangian for Bound<'_> {
+    fn dof(&self) -> usize {
+        self.sys.dof()
+    }
+
+    fn value<S: Scalar>(&self, q: &[S], qd: &[S], t: S) -> S {
+        let vars = self.layout(q, qd, t);
+        match &self.sys.form {
+            Form::Lagrangian(l) => l.eval(&vars),
+            Form::Particles { particles, potential } => {
+                // ṙ is the derivative of r(q(τ), τ) along q̇: one pass of Dual<S> per component.
+                let lifted: Vec<Dual<S>> = q
+                    .iter()
+                    .zip(qd)
+                    .map(|(&x, &v)| Dual::new(x, v))
+                    .chain(qd.iter().map(|&v| Dual::from_re(v)))
+                    .chain(std::iter::once(Dual::new(t, S::from(1.0))))
+                    .chain(self.params.iter().map(|&p| Dual::from_re(S::from(p))))
+                    .collect();
+                let mut kinetic = S::from(0.0);
+                let mut scratch = Vec::new();
+                for (mass, position) in particles {
+                    let m = mass.eval(&vars);
+                    let mut v2 = S::from(0.0);
+                    for x in position {
+                        let rd = x.eval_with(&lifted, &mut scratch).eps;
+                        v2 += rd * rd;
+                    }
+                    kinetic += m * v2 * 0.5;
+                }
+                kinetic - potential.as_ref().map_or(S::from(0.0), |u| u.eval(&vars))
+            }
+            // Hamiltonian systems have no Lagrangian here; their operators use H.
+            Form::Hamiltonian(_) => S::from(f64::NAN),
+        }
+    }
+
+    fn dissipation<S: Scalar>(&self, q: &[S], qd: &[S], t: S) -> Option<S> {
+        self.sys.dissipation.as_ref().map(|f| f.eval(&self.layout(q, qd, t)))
+    }
+
+    fn constraint_count(&self) -> usize {
+        self.sys.constraints.len()
+    }
+
+    fn constraint<S: Scalar>(&self, k: usize, q: &[S], t: S) -> S {
+        let zero = vec![S::from(0.0); q.len()];
+        self.sys.constraints.get(k).map_or(S::from(0.0), |g| g.eval(&self.layout(q, &zero, t)))
+    }
+}
+
+impl PhaseFunction for Bound<'_> {
+    fn dof(&self) -> usize {
+        self.sys.dof()
+    }
+    fn value<S: Scalar>(&self, q: &[S], p: &[S], t: S) -> S {
+        match &self.sys.form {
+            Form::Hamiltonian(h) => h.eval(&self.layout(q, p, t)),
+            _ => S::from(f64::NAN),
+        }
+    }
+}
+
+/// An observable `f(q, p, t)` of a bound system.
+#[derive(Debug, Clone, Copy)]
+pub struct Observable<'a> {
+    pub bound: Bound<'a>,
+    pub f: &'a Expr,
+}
+
+impl PhaseFunction for Observable<'_> {
+    fn dof(&self) -> usize {
+        self.bound.sys.dof()
+    }
+    fn value<S: Scalar>(&self, q: &[S], p: &[S], t: S) -> S {
+        self.f.eval(&self.bound.layout(q, p, t))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::lagrangian::{State, accelerations, energy};
+    use crate::physics::systems;
+    use crate::rng::SplitMix64;
+
+    fn spec(json: &str) -> SystemSpec {
+        serde_json::from_str(json).unwrap()
+    }
+
+    const DOUBLE: &str = r#"{
+        "name": "double-pendulum",
+        "coordinates": ["theta1", "theta2"],
+        "params": [{"name": "m1", "positive": true}, {"name": "m2", "positive": true},
+                   {"name": "l1", "positive": true}, {"name": "l2", "positive": true}, {"name": "g"}],
+        "particles": [
+            {"mass": "m1", "position": ["l1 sin(theta1)", "-l1 cos(theta1)"]},
+            {"mass": "m2", "position": ["l1 sin(theta1) + l2 sin(theta2)", "-l1 cos(theta1) - l2 cos(theta2)"]}
+        ],
+        "potential": "-(m1 + m2) g l1 cos(theta1) - m2 g l2 cos(theta2)",
+        "equilibria": [{"name": "hanging", "q": {"theta1": "0", "theta2": "0"}}]
+    }"#;
+
+    #[test]
+    fn particles_give_the_double_pendulum_lagrangian() {
+        let sys = System::compile(&spec(DOUBLE)).unwrap();
+        let mut r = SplitMix64::new(11);
+        for _ in 0..200 {
+            let p: Vec<f64> = vec![
+                r.uniform(0.2, 5.0),
+                r.uniform(0.2, 5.0),
+                r.uniform(0.2, 3.0),
+                r.uniform(0.2, 3.0),
+                r.uniform(1.0, 20.0),
+            ];
+            let s = State {
+                q: vec![r.uniform(-3.0, 3.0), r.uniform(-3.0, 3.0)],
+                qd: vec![r.uniform(-4.0, 4.0), r.uniform(-4.0, 4.0)],
+                t: 0.0,
+            };
+            let b = sys.bind(&p);
+            let got = accelerations(&b, &s).unwrap().qdd;
+            let want = systems::double_pendulum(p[0], p[1], p[2], p[3], p[4])(0.0, &[s.q[0], s.q[1], s.qd[0], s.qd[1]]);
+            for i in 0..2 {
+                assert!((got[i] - want[2 + i]).abs() <= 1e-12 * (1.0 + want[2 + i].abs()), "{got:?} {want:?}");
+            }
+            let e = systems::double_pendulum_energy(p[0], p[1], p[2], p[3], p[4], &[s.q[0], s.q[1], s.qd[0], s.qd[1]]);
+            assert!((energy(&b, &s) - e).abs() <= 1e-12 * (1.0 + e.abs()));
+        }
+    }
+
+    #[test]
+    fn bad_systems_are_explained() {
+        let bad = [
+            (DOUBLE.replace("\"particles\"", "\"lagrangian\": \"0\", \"particles\""), "exactly one of"),
+            (DOUBLE.replace("-l1 cos(theta1)\"]}", "-l1 cos(theta3)\"]}"), "unknown name 'theta3'"),
+            (DOUBLE.replace("\"theta2\"]", "\"theta1\"]"), "used twice"),
+            (DOUBLE.replace("\"name\": \"g\"", "\"name\": \"e\""), "constant"),
+            (DOUBLE.replace("\"theta1\": \"0\",", "\"phi\": \"0\","), "not a coordinate"),
+        ];
+        for (json, want) in bad {
+            let e = System::compile(&spec(&json)).unwrap_err().to_string();
+            assert!(e.contains(want), "{want}: {e}");
+        }
+    }
+}

@@ -1,0 +1,97 @@
+//! Numbers as people read them and as the checker compares them: the one home for
+//! formatting (round-trip, short, JSON) and for tolerance comparison, used by every layer
+//! from the formula language up to the reports.
+
+use serde::{Deserialize, Serialize};
+
+/// Shortest round-trip decimal form; integers without a trailing `.0`, `inf` for infinity,
+/// exponent notation outside 1e-4..1e15.
+pub fn format_number(x: f64) -> String {
+    if x.is_nan() {
+        return "NaN".into();
+    }
+    if x.is_infinite() {
+        return if x > 0.0 { "inf".into() } else { "-inf".into() };
+    }
+    if x == x.trunc() && x.abs() < 1e15 {
+        return format!("{}", x as i64);
+    }
+    let a = x.abs();
+    if !(1e-4..1e15).contains(&a) {
+        return format!("{x:e}");
+    }
+    format!("{x}")
+}
+
+/// A number for a message: four significant digits.
+pub fn short(x: f64) -> String {
+    if !x.is_finite() {
+        return format_number(x);
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    let a = x.abs();
+    if (1e-3..1e5).contains(&a) {
+        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{x:.decimals$}");
+        if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+/// A number in a report: JSON has no infinity, so non-finite values are written as strings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Num(pub f64);
+
+impl Serialize for Num {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        if self.0 == self.0.trunc() && self.0.abs() < 1e15 {
+            s.serialize_i64(self.0 as i64)
+        } else if self.0.is_finite() {
+            s.serialize_f64(self.0)
+        } else {
+            s.serialize_str(&format_number(self.0))
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tolerance {
+    /// Relative tolerance.
+    pub rel: f64,
+    /// Absolute tolerance, for values near zero.
+    pub abs: f64,
+}
+
+/// Whether two values agree: equal infinities, or within `abs + rel·max(|a|,|b|)`.
+pub fn close(a: f64, b: f64, tol: Tolerance) -> bool {
+    if a.is_infinite() || b.is_infinite() {
+        return a == b;
+    }
+    (a - b).abs() <= tol.abs + tol.rel * a.abs().max(b.abs())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn formatting_and_closeness() {
+        assert_eq!(format_number(2.0), "2");
+        assert_eq!(format_number(0.5), "0.5");
+        assert_eq!(format_number(f64::INFINITY), "inf");
+        assert_eq!(format_number(1e20), "1e20");
+        assert_eq!(short(9.8123456), "9.812");
+        assert_eq!(short(1234.5678), "1235");
+        assert_eq!(short(1e-7), "1.000e-7");
+        let t = Tolerance { rel: 1e-6, abs: 1e-9 };
+        assert!(close(1.0, 1.0 + 1e-7, t));
+        assert!(!close(1.0, 1.001, t));
+        assert!(!close(f64::NAN, f64::NAN, t), "NaN never compares equal");
+        assert!(close(f64::INFINITY, f64::INFINITY, t));
+        assert!(!close(1.7e308, -1.7e308, t));
+    }
+}

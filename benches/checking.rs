@@ -101,6 +101,9 @@ fn process(c: &mut Criterion) {
                 .unwrap()
         })
     });
+    g.bench_function("lagrange list", |b| {
+        b.iter(|| Command::new(exe).arg("list").env("LAGRANGE_PROGRESS", "/nonexistent/p.json").output().unwrap())
+    });
     g.finish();
 }
 

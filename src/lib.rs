@@ -5,6 +5,7 @@ pub mod course;
 pub mod expr;
 pub mod files;
 pub mod grade;
+pub mod lab;
 pub mod models;
 pub mod numbers;
 pub mod physics;

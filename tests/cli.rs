@@ -102,3 +102,50 @@ fn help_teaches_by_example() {
         assert_cmd_snapshot!("cli_help_check", lagrange(&dir).args(["check", "--help"]));
     });
 }
+
+#[test]
+fn the_lab_on_the_command_line() {
+    let dir = tempfile::tempdir().unwrap();
+    snapshot_settings().bind(|| {
+        assert_cmd_snapshot!("cli_lab_list", lagrange(&dir).args(["lab", "--list"]));
+        assert_cmd_snapshot!(
+            "cli_lab_double_pendulum_json",
+            lagrange(&dir).args(["lab", "double-pendulum", "--state", "theta1=0.3,theta2=-0.2,dtheta1=0.1", "--json"])
+        );
+        assert_cmd_snapshot!(
+            "cli_lab_bead_on_hoop_json",
+            lagrange(&dir).args(["lab", "bead-on-hoop", "--equilibrium", "theta=1", "--evolve", "5", "--json"])
+        );
+        assert_cmd_snapshot!(
+            "cli_lab_pendulum_plot",
+            lagrange(&dir).args(["lab", "pendulum", "--evolve", "3", "--plot"])
+        );
+        assert_cmd_snapshot!("cli_lab_bad_formula", lagrange(&dir).args(["lab", "--lagrangian", "dx^2/2 - k x^^2"]));
+        assert_cmd_snapshot!("cli_show_lagrangian", lagrange(&dir).args(["show", "8.4-double-pendulum-lagrangian"]));
+    });
+    let json = |args: &[&str]| -> serde_json::Value {
+        let out = lagrange(&dir).args(args).output().unwrap();
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    // The pendulum over --evolve 100 keeps its energy to better than 1e-8 (the default step).
+    let p = json(&["lab", "pendulum", "--state", "theta=2", "--evolve", "100", "--json"]);
+    assert!(p["max_energy_error"].as_f64().unwrap() < 1e-8, "{}", p["max_energy_error"]);
+    for key in ["accelerations", "momenta", "energy", "cyclic", "equilibrium", "hamiltonian", "final_state"] {
+        assert!(p.get(key).is_some(), "{key}");
+    }
+    for key in ["q", "M", "K", "omega2", "modes", "stable"] {
+        assert!(p["equilibrium"].get(key).is_some(), "{key}");
+    }
+    // Errors are exit 2 with a message: a singular mass matrix, no equilibrium near a guess.
+    for args in [
+        vec!["lab", "--lagrangian", "(dx + dy)^2/2 - x^2 - y^2"],
+        vec!["lab", "central-potential", "--equilibrium", "r=1"],
+        vec!["lab", "no-such-preset"],
+        vec!["lab", "pendulum", "--state", "phi=1"],
+    ] {
+        let out = lagrange(&dir).args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(!out.stderr.is_empty());
+    }
+}

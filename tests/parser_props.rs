@@ -156,3 +156,58 @@ proptest! {
         }
     }
 }
+
+/// Lagrangian-like text: velocities, coordinates, functions and operators, glued.
+fn lagrangian_text() -> impl Strategy<Value = String> {
+    let token = prop_oneof![
+        Just("x".to_string()),
+        Just("dx".to_string()),
+        Just("y".to_string()),
+        Just("dy".to_string()),
+        Just("k".to_string()),
+        Just("t".to_string()),
+        (0u32..20).prop_map(|n| n.to_string()),
+        Just("+".to_string()),
+        Just("-".to_string()),
+        Just("*".to_string()),
+        Just("/".to_string()),
+        Just("^".to_string()),
+        Just("^2".to_string()),
+        Just("(".to_string()),
+        Just(")".to_string()),
+        Just(" ".to_string()),
+        Just("sqrt(".to_string()),
+        Just("cos(".to_string()),
+        Just("exp(".to_string()),
+        Just("ln(".to_string()),
+    ];
+    prop::collection::vec(token, 1..30).prop_map(|v| v.concat())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+
+    /// Any formula as a Lagrangian: the lab analyses it, integrates it or explains why not,
+    /// and the lagrangian answer kind judges it; nothing panics.
+    #[test]
+    fn random_formulas_as_lagrangians_never_panic(l in lagrangian_text(), x in -2.0f64..2.0, v in -2.0f64..2.0) {
+        thread_local!(static COURSE: lagrange::course::Course = lagrange::course::bundled().course);
+        COURSE.with(|course| {
+            let req = lagrange::lab::Request {
+                lagrangian: Some(format!("dx^2/2 + dy^2/2 + {l}")),
+                state: vec![("x".into(), x), ("dx".into(), v)],
+                evolve: Some(0.5),
+                ..Default::default()
+            };
+            if let Ok(lab) = lagrange::lab::prepare(&course.systems, &req)
+                && let Ok(a) = lagrange::lab::analyse(lab, &req)
+            {
+                let _ = a.text();
+                let _ = a.json();
+                let _ = a.plot();
+            }
+            let ex = course.find("8.4-double-pendulum-lagrangian").unwrap();
+            let _ = lagrange::course::check(ex, &[], &l.replace('x', "theta1").replace('y', "theta2"));
+        });
+    }
+}

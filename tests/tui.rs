@@ -24,7 +24,7 @@ fn chapter_and_exercise_lists() {
     snapshot_settings().bind(|| {
         let mut a = app(80, 24);
         insta::assert_snapshot!("tui_chapters", render(&a));
-        press(&mut a, &[K::Code(KeyCode::Down), K::Code(KeyCode::Enter)]);
+        common::open_chapter(&mut a, "8");
         insta::assert_snapshot!("tui_exercises_chapter_8", render(&a));
     });
 }
@@ -186,7 +186,7 @@ fn progress_survives_a_restart() {
     let mut b = lagrange::tui::build_app(lagrange::course::bundled(), Some(&path));
     b.viewport = (80, 24);
     assert!(b.status.is_none());
-    press(&mut b, &[K::Code(KeyCode::Down), K::Code(KeyCode::Down), K::Code(KeyCode::Enter)]);
+    common::open_chapter(&mut b, "9");
     assert!(screen_text(&b).contains("✗ 9.2-legendre-power"), "{}", screen_text(&b));
     let mut b = lagrange::tui::build_app(lagrange::course::bundled(), Some(&path));
     b.viewport = (80, 24);
@@ -205,7 +205,7 @@ fn progress_survives_a_restart() {
 #[test]
 fn broken_exercise_files_are_announced_not_fatal() {
     let loaded = lagrange::course::load::load_sources(&[
-        ("good.json".into(), lagrange::course::BUNDLED[0].1.to_string()),
+        ("good.json".into(), common::bundled_file("02-euler-lagrange.json")),
         ("bad.json".into(), "{".into()),
     ]);
     assert_eq!(loaded.problems.len(), 1);
@@ -246,7 +246,8 @@ fn the_plot_pane_opens_with_p_on_exercises_that_have_one() {
         assert!(text.contains("|v|^4/4"), "{text}");
         insta::assert_snapshot!("tui_plot_pane_legendre_120x40", render(&a));
         // An exercise without a plot says so.
-        let plain = lagrange::course::BUNDLED[0].1.replace("\"plot\": { \"name\": \"levi-civita\" },", "");
+        let plain =
+            common::bundled_file("02-euler-lagrange.json").replace("\"plot\": { \"name\": \"levi-civita\" },", "");
         let loaded = lagrange::course::load::load_sources(&[("plain.json".into(), plain)]);
         assert!(loaded.problems.is_empty());
         let mut a = lagrange::tui::app::App::new(loaded.course, vec![], Default::default());
@@ -254,5 +255,53 @@ fn the_plot_pane_opens_with_p_on_exercises_that_have_one() {
         open(&mut a, "2.10-eps-delta");
         press(&mut a, &[K::Code(KeyCode::F(4))]);
         assert_eq!(a.status.as_deref(), Some("This exercise has no plot."));
+    });
+}
+
+/// Opens the lab from the last row of the chapter list.
+fn open_lab(a: &mut lagrange::tui::app::App) {
+    let rows = a.course.chapters.len();
+    press(a, &vec![K::Code(KeyCode::Down); rows]);
+    press(a, &[K::Code(KeyCode::Enter)]);
+    assert_eq!(a.screen, Screen::Lab);
+}
+
+#[test]
+fn the_lab_analyses_presets_and_typed_lagrangians() {
+    snapshot_settings().bind(|| {
+        let mut a = app(80, 24);
+        open_lab(&mut a);
+        assert_eq!(a.context(), Context::Lab);
+        // The double pendulum preset.
+        let row = a.lab.as_ref().unwrap().presets.iter().position(|p| p == "double-pendulum").unwrap();
+        press(&mut a, &vec![K::Code(KeyCode::Down); row]);
+        press(&mut a, &[K::Code(KeyCode::Enter)]);
+        let text = screen_text(&a);
+        assert!(text.contains("ω² = 5.747, 33.49 (stable)"), "{text}");
+        insta::assert_snapshot!("tui_lab_preset", render(&a));
+        press(&mut a, &[K::Text("p")]);
+        assert!(a.lab.as_ref().unwrap().plot_open);
+        assert!(screen_text(&a).contains("coordinates against time"));
+        // A typed Lagrangian, with a parameter and the state after semicolons.
+        let mut a = app(80, 24);
+        open_lab(&mut a);
+        press(&mut a, &[K::Code(KeyCode::Tab), K::Text("m dx^2/2 - k x^2/2; k=4; x=1"), K::Code(KeyCode::Enter)]);
+        let text = screen_text(&a);
+        assert!(text.contains("ddx = -4") && text.contains("ω² = 4 (stable)"), "{text}");
+        insta::assert_snapshot!("tui_lab_typed", render(&a));
+        // A formula that does not parse gets the checker's caret display.
+        press(&mut a, &[K::Ctrl('u'), K::Text("dx^2/2 - k x^^2"), K::Code(KeyCode::Enter)]);
+        let text = screen_text(&a);
+        assert!(text.contains("^ an operator needs something on its"), "{text}");
+        insta::assert_snapshot!("tui_lab_bad_formula", render(&a));
+        // Esc leaves the field, a second Esc the lab.
+        press(&mut a, &[K::Code(KeyCode::Esc), K::Code(KeyCode::Esc)]);
+        assert_eq!(a.screen, Screen::Chapters);
+        for (w, h) in [(60, 18), (120, 40), (200, 60)] {
+            let mut a = app(w, h);
+            open_lab(&mut a);
+            press(&mut a, &[K::Code(KeyCode::Enter), K::Text("p")]);
+            let _ = render(&a);
+        }
     });
 }

@@ -65,6 +65,42 @@ fn parse_percent(s: &str) -> Result<f64, String> {
     }
 }
 
+#[derive(Debug, Args)]
+pub struct LabArgs {
+    /// A preset system (see --list): pendulum, double-pendulum, bead-on-hoop, …
+    pub preset: Option<String>,
+    /// Your own Lagrangian, e.g. 'm l^2 dtheta^2/2 + m g l cos(theta)' (velocities are d<q>).
+    #[arg(long, value_name = "L", allow_hyphen_values = true, conflicts_with = "hamiltonian")]
+    pub lagrangian: Option<String>,
+    /// Your own Hamiltonian in q and the momenta p_<q>, e.g. 'p_x^2/2 + x^4/4' (needs --coords).
+    #[arg(long, value_name = "H", allow_hyphen_values = true)]
+    pub hamiltonian: Option<String>,
+    /// The coordinates of a typed formula [default: every q whose velocity dq appears].
+    #[arg(long, value_name = "q1,q2", value_delimiter = ',')]
+    pub coords: Option<Vec<String>>,
+    /// Set a parameter, e.g. --param g=9.81 (repeatable; unset ones are 1 for typed formulas).
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub params: Vec<String>,
+    /// The state to analyse: coordinates and velocities (or momenta), e.g. theta=1,dtheta=0.
+    #[arg(long, value_name = "q=…,dq=…", allow_hyphen_values = true)]
+    pub state: Option<String>,
+    /// Look for the equilibrium near this guess (else near the state); exit 2 if there is none.
+    #[arg(long, value_name = "q=…", allow_hyphen_values = true)]
+    pub equilibrium: Option<String>,
+    /// Integrate the equations of motion for this long and report the energy error.
+    #[arg(long, value_name = "T")]
+    pub evolve: Option<f64>,
+    /// Draw the phase portrait (one coordinate) or the coordinates against time (needs --evolve).
+    #[arg(long)]
+    pub plot: bool,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// List the presets.
+    #[arg(long)]
+    pub list: bool,
+}
+
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Open the study TUI (the default).
@@ -153,6 +189,12 @@ pub enum Command {
         #[arg(long)]
         unicode: bool,
     },
+    /// The Lagrangian lab: analyse a system at a state (accelerations, momenta, energy,
+    /// cyclic coordinates, equilibrium and normal modes, Hamiltonian), optionally integrated.
+    #[command(
+        after_help = "Examples:\n  lagrange lab --list\n  lagrange lab double-pendulum --state theta1=0.3,theta2=-0.2\n  lagrange lab bead-on-hoop --equilibrium theta=1 --param Omega=8\n  lagrange lab pendulum --evolve 100 --plot\n  lagrange lab --lagrangian 'm l^2 dtheta^2/2 + m g l cos(theta)' --param g=9.81 --json\n  lagrange lab --hamiltonian 'p_x^2/2 + x^4/4' --coords x --state x=1,p_x=0 --evolve 20\n\nExit status: 0 analysed, 2 the system or the state could not be read, the mass matrix is singular, or there is no equilibrium near --equilibrium."
+    )]
+    Lab(LabArgs),
     /// Check exercise files and report every problem with file and exercise id.
     #[command(
         after_help = "Examples:\n  lagrange validate              the bundled exercises\n  lagrange validate exercises/   a folder of chapter files\n  lagrange validate --models     list the reference models an exercise can name\n\nExit status: 0 no problems, 1 problems found, 2 the folder could not be read."

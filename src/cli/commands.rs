@@ -1,6 +1,6 @@
 //! One function per subcommand. Each writes to the given writers and returns an exit code.
 
-use super::args::{Cli, Command, GradeArgs};
+use super::args::{Cli, Command, GradeArgs, LabArgs};
 use crate::answer::{Outcome, Verdict};
 use crate::course::{self, Course, Exercise, Loaded, check};
 use crate::progress::{self, Progress, Status};
@@ -55,6 +55,7 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
         Command::Variant { id, student, course_version, json } => {
             variant(&loaded.course, &id, &student, &course_version, json, out, err)
         }
+        Command::Lab(a) => lab(&loaded.course, &a, out, err),
         Command::Validate { .. } | Command::Plot { .. } => unreachable!("handled above"),
     }
 }
@@ -141,7 +142,7 @@ fn list(course: &Course, progress_path: Option<&Path>, json: bool, out: Out) -> 
                 out,
                 "  {} {} {} {}",
                 fit(e.id(), 32),
-                fit(e.kind().name(), 9),
+                fit(e.kind().name(), 11),
                 fit(status_word(progress.status(e.id())), 6),
                 e.spec.title
             );
@@ -432,6 +433,9 @@ pub fn validated(dir: Option<&Path>) -> Result<Loaded, String> {
         }
     }
     loaded.problems.extend(crate::plots::check_links(&loaded.course));
+    for e in loaded.course.systems.check_all() {
+        loaded.problems.push(course::Problem { file: "systems".into(), exercise: None, message: e.to_string() });
+    }
     Ok(loaded)
 }
 
@@ -518,7 +522,7 @@ fn list_models(course: &Course, out: Out) -> i32 {
         let _ = writeln!(out, "  {name}\n      {doc}");
     }
     let _ = writeln!(out, "\nSystems (systems.json), for the operators that take \"system\":");
-    for s in course.systems.values() {
+    for s in course.systems.names().filter_map(|n| course.systems.get(n).ok()) {
         let params: Vec<&str> = s.params.iter().map(|p| p.name.as_str()).collect();
         let eq: Vec<&str> = s.equilibria.iter().map(|e| e.name.as_str()).collect();
         let _ = writeln!(
@@ -530,6 +534,80 @@ fn list_models(course: &Course, out: Out) -> i32 {
             if params.is_empty() { "none".to_string() } else { params.join(", ") },
             if eq.is_empty() { "none".to_string() } else { eq.join(", ") }
         );
+    }
+    OK
+}
+
+fn lab(course: &Course, a: &LabArgs, out: Out, err: Out) -> i32 {
+    use crate::lab::{self, Request};
+    if a.list {
+        let _ = writeln!(out, "Presets (lagrange lab NAME):");
+        for line in lab::preset_lines(&course.systems) {
+            let _ = writeln!(out, "  {line}");
+        }
+        return OK;
+    }
+    let fail = |err: Out, e: &dyn std::fmt::Display| {
+        for line in e.to_string().lines() {
+            let _ = writeln!(err, "lagrange: {}", clean(line));
+        }
+        USAGE
+    };
+    let mut params = Vec::new();
+    for p in &a.params {
+        match lab::assignments(p) {
+            Ok(mut v) => params.append(&mut v),
+            Err(e) => return fail(err, &e),
+        }
+    }
+    let parse = |s: &Option<String>| s.as_deref().map(lab::assignments).transpose();
+    let (state, equilibrium) = match (parse(&a.state), parse(&a.equilibrium)) {
+        (Ok(s), Ok(e)) => (s.unwrap_or_default(), e),
+        (Err(e), _) | (_, Err(e)) => return fail(err, &e),
+    };
+    if let Some(t) = a.evolve
+        && !(t.is_finite() && (0.0..=1e6).contains(&t))
+    {
+        return fail(err, &format!("--evolve {t} must be a time from 0 to 10⁶"));
+    }
+    let req = Request {
+        preset: a.preset.clone(),
+        lagrangian: a.lagrangian.clone(),
+        hamiltonian: a.hamiltonian.clone(),
+        coords: a.coords.clone(),
+        params,
+        state,
+        equilibrium,
+        evolve: a.evolve,
+    };
+    let analysis = match lab::prepare(&course.systems, &req).and_then(|l| lab::analyse(l, &req)) {
+        Ok(x) => x,
+        Err(e) => return fail(err, &e),
+    };
+    if a.json {
+        let _ = writeln!(out, "{}", serde_json::to_string_pretty(&analysis.json()).unwrap_or_default());
+        return OK;
+    }
+    for line in analysis.text() {
+        // Wrap long lines, keeping their indentation.
+        let body = line.trim_start();
+        let indent = " ".repeat(line.len() - body.len());
+        for w in wrap(body, 100 - indent.len()) {
+            let _ = writeln!(out, "{indent}{}", clean(&w));
+        }
+    }
+    if a.plot {
+        match analysis.plot() {
+            Some(p) => {
+                let _ = writeln!(out);
+                for line in crate::plot::render(&p, 80, 24, crate::plot::Mode::Ascii).lines {
+                    let _ = writeln!(out, "{line}");
+                }
+            }
+            None => {
+                let _ = writeln!(err, "lagrange: --plot draws an integration: add --evolve T");
+            }
+        }
     }
     OK
 }

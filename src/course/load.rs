@@ -13,7 +13,7 @@ use super::schema::{AnswerSpec, ChapterFile, ExerciseSpec, Scale, SystemsFile};
 use super::{Chapter, Course};
 use crate::answer::SpecContext;
 use crate::expr::{Expr, Scope, parse_formula};
-use crate::models::{Model, Shape, System, Systems};
+use crate::models::{Model, Shape, Systems};
 use crate::numbers::format_number;
 use std::collections::{BTreeSet, HashMap};
 use std::path::Path;
@@ -426,19 +426,32 @@ fn chapter_order(number: &str) -> (u32, String) {
     (number.parse().unwrap_or(u32::MAX), number.to_string())
 }
 
-/// Whether a file is a systems file (`{"systems": [...]}`) rather than a chapter.
+/// Whether a file is a systems file (`{"systems": [...]}`) rather than a chapter: read
+/// from its first key only, without parsing the rest.
 fn is_systems_file(text: &str) -> bool {
-    #[derive(serde::Deserialize)]
-    struct Probe {
-        systems: Option<serde::de::IgnoredAny>,
+    use serde::Deserializer;
+    use serde::de::{MapAccess, Visitor};
+    struct FirstKey<'a>(&'a std::cell::Cell<bool>);
+    impl<'de> Visitor<'de> for FirstKey<'_> {
+        type Value = ();
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("an object")
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut m: A) -> Result<(), A::Error> {
+            self.0.set(m.next_key::<String>()?.as_deref() == Some("systems"));
+            // Stop here: the deserializer then reports an unfinished map, which is ignored.
+            Ok(())
+        }
     }
-    serde_json::from_str::<Probe>(text).is_ok_and(|p| p.systems.is_some())
+    let found = std::cell::Cell::new(false);
+    let _ = serde_json::Deserializer::from_str(text).deserialize_map(FirstKey(&found));
+    found.get()
 }
 
 /// Compiles the systems of every systems file.
-fn load_systems(sources: &[(String, String)], problems: &mut Vec<Problem>) -> Systems {
-    let mut systems = Systems::new();
-    for (file, text) in sources.iter().filter(|(_, t)| is_systems_file(t)) {
+fn load_systems(files: &[&(String, String)], problems: &mut Vec<Problem>) -> Systems {
+    let mut systems = Systems::default();
+    for (file, text) in files.iter().map(|f| (&f.0, &f.1)) {
         let parsed: SystemsFile = match serde_json::from_str(text) {
             Ok(f) => f,
             Err(e) => {
@@ -451,16 +464,13 @@ fn load_systems(sources: &[(String, String)], problems: &mut Vec<Problem>) -> Sy
             }
         };
         for spec in parsed.systems {
-            let problem = |message: String| Problem { file: file.clone(), exercise: None, message };
-            if systems.contains_key(&spec.name) {
-                problems.push(problem(format!("system {} is defined twice", spec.name)));
-                continue;
-            }
-            match System::compile(&spec) {
-                Ok(s) => {
-                    systems.insert(spec.name.clone(), Arc::new(s));
-                }
-                Err(e) => problems.push(problem(e.to_string())),
+            let name = spec.name.clone();
+            if !systems.insert(spec) {
+                problems.push(Problem {
+                    file: file.clone(),
+                    exercise: None,
+                    message: format!("system {name} is defined twice"),
+                });
             }
         }
     }
@@ -470,73 +480,80 @@ fn load_systems(sources: &[(String, String)], problems: &mut Vec<Problem>) -> Sy
 /// Loads chapter and systems files given as (file name, contents).
 pub fn load_sources(sources: &[(String, String)]) -> Loaded {
     let mut problems = Vec::new();
-    let systems = load_systems(sources, &mut problems);
+    let (system_files, chapter_files): (Vec<_>, Vec<_>) = sources.iter().partition(|(_, t)| is_systems_file(t));
+    let systems = load_systems(&system_files, &mut problems);
     let mut chapters: Vec<Chapter> = Vec::new();
     let mut ids: HashMap<String, String> = HashMap::new();
-    for (file, text) in sources.iter().filter(|(_, t)| !is_systems_file(t)) {
-        // The file's outline first, each exercise on its own after: a type error in one
-        // exercise is reported against that exercise, and the others still load.
-        let parsed: ChapterFile = match serde_json::from_str(text) {
-            Ok(c) => c,
-            Err(e) => {
-                problems.push(Problem {
-                    file: file.clone(),
-                    exercise: None,
-                    message: format!("not a valid chapter file: {e}"),
-                });
-                continue;
-            }
-        };
-        if let Some(c) = format!("{}{}", parsed.chapter, parsed.title).chars().find(|&c| crate::text::is_unsafe(c)) {
-            problems.push(Problem {
-                file: file.clone(),
-                exercise: None,
-                message: format!("the chapter number or title contains the control character U+{:04X}", c as u32),
-            });
+    for (file, text) in chapter_files {
+        let problem = |exercise: Option<String>, message: String| Problem { file: file.clone(), exercise, message };
+        let Some((number, title, specs)) = parse_chapter(file, text, &mut problems) else { continue };
+        if let Some(c) = format!("{number}{title}").chars().find(|&c| crate::text::is_unsafe(c)) {
+            problems.push(problem(
+                None,
+                format!("the chapter number or title contains the control character U+{:04X}", c as u32),
+            ));
             continue;
         }
-        if chapters.iter().any(|c| c.number == parsed.chapter) {
-            problems.push(Problem {
-                file: file.clone(),
-                exercise: None,
-                message: format!("chapter {} is defined in another file too", parsed.chapter),
-            });
+        if chapters.iter().any(|c| c.number == number) {
+            problems.push(problem(None, format!("chapter {number} is defined in another file too")));
             continue;
         }
         let mut exercises = Vec::new();
-        for (n, raw) in parsed.exercises.iter().enumerate() {
-            let spec: ExerciseSpec = match serde_json::from_str(raw.get()) {
-                Ok(spec) => spec,
-                Err(e) => {
-                    problems.push(Problem {
-                        file: file.clone(),
-                        exercise: Some(exercise_label(raw.get(), n)),
-                        message: format!("{} ({})", error_text(&e), position(text, raw.get(), &e)),
-                    });
-                    continue;
-                }
-            };
+        for spec in specs {
             if let Some(other) = ids.insert(spec.id.clone(), file.clone()) {
-                problems.push(Problem {
-                    file: file.clone(),
-                    exercise: Some(spec.id.clone()),
-                    message: format!("duplicate id (also in {other})"),
-                });
+                problems.push(problem(Some(spec.id.clone()), format!("duplicate id (also in {other})")));
                 continue;
             }
-            match build(&spec, &parsed.chapter, file, &systems) {
+            match build(&spec, &number, file, &systems) {
                 Ok(ex) => exercises.push(ex),
-                Err(errs) => problems.extend(dedup(errs).into_iter().map(|message| Problem {
-                    file: file.clone(),
-                    exercise: Some(spec.id.clone()),
-                    message,
-                })),
+                Err(errs) => {
+                    problems.extend(dedup(errs).into_iter().map(|message| problem(Some(spec.id.clone()), message)))
+                }
             }
         }
-        chapters.push(Chapter { number: parsed.chapter, title: parsed.title, exercises });
+        chapters.push(Chapter { number, title, exercises });
     }
     chapters.sort_by_key(|c| chapter_order(&c.number));
     Loaded { course: Course { chapters, systems }, problems }
+}
+
+/// A chapter file's number, title and exercise specs. A well-formed file is parsed in one
+/// pass; otherwise its outline first and each exercise on its own, so that a type error in
+/// one exercise is reported against that exercise (with its line) and the others load.
+fn parse_chapter(file: &str, text: &str, problems: &mut Vec<Problem>) -> Option<(String, String, Vec<ExerciseSpec>)> {
+    #[derive(serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Whole {
+        chapter: String,
+        title: String,
+        exercises: Vec<ExerciseSpec>,
+    }
+    if let Ok(w) = serde_json::from_str::<Whole>(text) {
+        return Some((w.chapter, w.title, w.exercises));
+    }
+    let outline: ChapterFile = match serde_json::from_str(text) {
+        Ok(c) => c,
+        Err(e) => {
+            problems.push(Problem {
+                file: file.to_string(),
+                exercise: None,
+                message: format!("not a valid chapter file: {e}"),
+            });
+            return None;
+        }
+    };
+    let mut specs = Vec::new();
+    for (n, raw) in outline.exercises.iter().enumerate() {
+        match serde_json::from_str::<ExerciseSpec>(raw.get()) {
+            Ok(spec) => specs.push(spec),
+            Err(e) => problems.push(Problem {
+                file: file.to_string(),
+                exercise: Some(exercise_label(raw.get(), n)),
+                message: format!("{} ({})", error_text(&e), position(text, raw.get(), &e)),
+            }),
+        }
+    }
+    Some((outline.chapter, outline.title, specs))
 }
 
 /// The `*.json` files of a folder, sorted by name.

@@ -76,6 +76,69 @@ impl Expr {
         v.last().copied().unwrap_or(T::from(f64::NAN))
     }
 
+    /// The formula with some variables fixed (`fixed[slot]`): each replaced by its value,
+    /// and every subtree that then depends on no free variable folded to one number,
+    /// evaluated as [`Expr::eval`] would. A system's parameters are bound this way once,
+    /// before the formula is differentiated many times.
+    pub fn specialize(&self, fixed: &[Option<f64>]) -> Expr {
+        let n = self.nodes.len();
+        let mut folded: Vec<Option<f64>> = Vec::with_capacity(n);
+        for node in &self.nodes {
+            let v = |i: usize| folded[i];
+            let x = match *node {
+                Node::Num(x) => Some(x),
+                Node::Const(c) => Some(c.value()),
+                Node::Var(s) => fixed.get(s).copied().flatten(),
+                Node::Neg(a) => v(a).map(|x| -x),
+                Node::Add(a, b) => v(a).zip(v(b)).map(|(x, y)| x + y),
+                Node::Sub(a, b) => v(a).zip(v(b)).map(|(x, y)| x - y),
+                Node::Mul(a, b) => v(a).zip(v(b)).map(|(x, y)| x * y),
+                Node::Div(a, b) => v(a).zip(v(b)).map(|(x, y)| x / y),
+                Node::Pow(a, b) => v(a).zip(v(b)).map(|(x, y)| pow(x, y, self.constant[b])),
+                Node::Call(f, a) => v(a).map(|x| call(f, x)),
+                Node::Delta(..) | Node::Eps(..) => None,
+            };
+            folded.push(x);
+        }
+        // Keep only the nodes the root still needs (children of folded nodes are not).
+        let mut needed = vec![false; n];
+        if n > 0 {
+            needed[n - 1] = true;
+        }
+        for i in (0..n).rev() {
+            if !needed[i] || folded[i].is_some() {
+                continue;
+            }
+            match self.nodes[i] {
+                Node::Neg(a) | Node::Call(_, a) => needed[a] = true,
+                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Pow(a, b) => {
+                    needed[a] = true;
+                    needed[b] = true;
+                }
+                _ => {}
+            }
+        }
+        let mut map = vec![usize::MAX; n];
+        let mut nodes = Vec::new();
+        for i in (0..n).filter(|&i| needed[i]) {
+            let m = |j: usize| map[j];
+            let node = match (folded[i], &self.nodes[i]) {
+                (Some(x), _) => Node::Num(x),
+                (None, Node::Neg(a)) => Node::Neg(m(*a)),
+                (None, Node::Add(a, b)) => Node::Add(m(*a), m(*b)),
+                (None, Node::Sub(a, b)) => Node::Sub(m(*a), m(*b)),
+                (None, Node::Mul(a, b)) => Node::Mul(m(*a), m(*b)),
+                (None, Node::Div(a, b)) => Node::Div(m(*a), m(*b)),
+                (None, Node::Pow(a, b)) => Node::Pow(m(*a), m(*b)),
+                (None, Node::Call(f, a)) => Node::Call(*f, m(*a)),
+                (None, other) => other.clone(),
+            };
+            map[i] = nodes.len();
+            nodes.push(node);
+        }
+        Expr::new(nodes, self.var_names.clone())
+    }
+
     fn prec(&self, id: usize) -> u8 {
         match self.nodes[id] {
             Node::Add(..) | Node::Sub(..) => 1,

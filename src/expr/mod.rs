@@ -15,6 +15,26 @@ pub use lexer::Span;
 pub use names::{Constant, Func};
 pub use parser::{parse_formula, parse_index, parse_list};
 
+/// The names a formula mentions (folded to ASCII, in order of first use), without the
+/// functions it calls and the constants it uses: what the lab reads coordinates and
+/// parameters from.
+pub fn identifiers(src: &str) -> Result<Vec<String>, ParseError> {
+    let toks = lexer::lex(src)?;
+    let mut out: Vec<String> = Vec::new();
+    for (i, t) in toks.iter().enumerate() {
+        let lexer::Tok::Ident(name) = &t.tok else { continue };
+        let folded = names::fold(name);
+        let called = matches!(toks.get(i + 1).map(|n| &n.tok), Some(lexer::Tok::Open('(')));
+        if (called && Func::lookup(&folded).is_some()) || Constant::lookup(&folded).is_some() {
+            continue;
+        }
+        if !out.contains(&folded) {
+            out.push(folded);
+        }
+    }
+    Ok(out)
+}
+
 use std::collections::HashMap;
 use unicode_width::UnicodeWidthStr;
 
@@ -132,13 +152,14 @@ pub enum Node {
 pub struct Expr {
     pub nodes: Vec<Node>,
     /// Names of the variable slots, as the scope spells them (for display).
-    pub var_names: Vec<String>,
+    pub var_names: std::sync::Arc<[String]>,
     /// For each node: does its value depend on no variable? (Chooses how to raise powers.)
     constant: Vec<bool>,
 }
 
 impl Expr {
-    pub fn new(nodes: Vec<Node>, var_names: Vec<String>) -> Self {
+    pub fn new(nodes: Vec<Node>, var_names: impl Into<std::sync::Arc<[String]>>) -> Self {
+        let var_names = var_names.into();
         let mut constant: Vec<bool> = Vec::with_capacity(nodes.len());
         for node in &nodes {
             let k = match *node {

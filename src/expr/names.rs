@@ -41,6 +41,10 @@ const GREEK: &[(char, &str)] = &[
 /// digits, and a combining dot over a name to a `d` prefix (`θ̇` → `dtheta`, `ẋ` → `dx`;
 /// two dots → `ddx`). ASCII names come back unchanged; case is kept (m and M differ).
 pub fn fold(name: &str) -> String {
+    // Most names are plain ASCII already (the course's own): nothing to fold.
+    if name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_') {
+        return name.to_string();
+    }
     let mut base = String::new();
     let mut dots = 0;
     for c in name.chars() {

@@ -164,3 +164,17 @@ fn dual_evaluation_gives_derivatives() {
     let want = 3.0 * x * x + x.cos() + 2f64.powf(x) * 2f64.ln();
     assert!((d.eps - want).abs() < 1e-14);
 }
+
+#[test]
+fn specializing_fixes_variables_and_folds_what_is_left_constant() {
+    let empty: Vec<String> = Vec::new();
+    let sc = Scope::new(["x", "a", "b"].iter().map(|n| (*n, empty.as_slice())));
+    let e = parse_formula("(a + b)^2 x^2 / 2 + sin(b) + a^b x", &sc).unwrap();
+    let s = e.specialize(&[None, Some(1.5), Some(2.0)]);
+    assert!(s.nodes.len() < e.nodes.len(), "{} vs {}", s.nodes.len(), e.nodes.len());
+    for x in [-2.0, 0.3, 1.7] {
+        let (full, short) = (e.eval(&[x, 1.5, 2.0]), s.eval(&[x, f64::NAN, f64::NAN]));
+        assert!((full - short).abs() <= 1e-14 * full.abs().max(1.0), "{full} vs {short}");
+    }
+    assert_eq!(e.specialize(&[Some(1.0), Some(2.0), Some(3.0)]).nodes.len(), 1);
+}

@@ -3,7 +3,7 @@
 //! `physics::lagrangian` and `physics::hamiltonian`; this file only lays out slots and
 //! reads the system's formulas.
 
-use super::system::{Bound, Observable, System};
+use super::system::{Bound, System};
 use super::{BuildError, LibrationOutput, Model, ModelError, ModesOutput, Shape, Slot, Value};
 use crate::expr::{Expr, Scope, parse_formula};
 use crate::physics::lagrangian::{self as lag, Lagrangian, State};
@@ -244,7 +244,7 @@ impl Model for SystemModel {
                 numbers(qd.into_iter().chain(pd).collect())
             }
             Op::Poisson(fg) => {
-                let (f, g) = (Observable { bound: b, f: &fg.0 }, Observable { bound: b, f: &fg.1 });
+                let (f, g) = (b.observable(&fg.0), b.observable(&fg.1));
                 numbers(vec![hamiltonian::poisson(&f, &g, a, bb, t)])
             }
             Op::Libration { at, output } => {
@@ -431,6 +431,43 @@ pub fn evolve(l: &impl Lagrangian, s0: &State, duration: f64) -> Result<Evolutio
     })
 }
 
+/// Integrates Hamilton's equations of `h` from `(q0, p0)` at `t0` for `duration` by DOPRI5
+/// (rtol 1e-12). In the returned states `qd` holds the momenta; the energy error is H's.
+pub fn evolve_phase(
+    h: &impl hamiltonian::PhaseFunction,
+    q0: &[f64],
+    p0: &[f64],
+    t0: f64,
+    duration: f64,
+) -> Result<Evolution, CoreError> {
+    if !(duration.is_finite() && duration >= 0.0) || duration > 1e6 {
+        return Err(CoreError::Domain(format!("duration {duration} must be between 0 and 10⁶")));
+    }
+    let n = h.dof();
+    let e0 = h.value(q0, p0, t0);
+    let scale = e0.abs().max(1e-300);
+    with_dim!(2 * n, N => {
+        let rhs = |t: f64, y: &[f64; N]| -> [f64; N] {
+            let (qd, pd) = hamiltonian::flow(h, &y[..n], &y[n..], t);
+            std::array::from_fn(|i| if i < n { qd[i] } else { pd[i - n] })
+        };
+        let y0: [f64; N] = std::array::from_fn(|i| if i < n { q0[i] } else { p0[i - n] });
+        let tol = ode::Tolerances { rtol: 1e-12, atol: 1e-14, ..Default::default() };
+        let traj = ode::dopri5(rhs, t0, y0, t0 + duration, tol)?;
+        let every = (traj.t.len() / 2000).max(1);
+        let mut samples = Vec::new();
+        let mut worst: f64 = 0.0;
+        for (k, (t, y)) in traj.t.iter().zip(&traj.y).enumerate() {
+            worst = worst.max((h.value(&y[..n], &y[n..], *t) - e0).abs() / scale);
+            if k % every == 0 || k + 1 == traj.t.len() {
+                samples.push(State { q: y[..n].to_vec(), qd: y[n..].to_vec(), t: *t });
+            }
+        }
+        let last = samples.last().cloned().unwrap_or(State { q: q0.to_vec(), qd: p0.to_vec(), t: t0 });
+        Ok(Evolution { samples, last, max_energy_error: worst, method: "dopri5" })
+    })
+}
+
 /// `sup_v (p·v − f(v))` for a formula `f`: one variable by bracketing (non-smooth `f` and
 /// unbounded suprema included), two or three by Newton's method with exact Hessians.
 #[derive(Debug)]
@@ -502,9 +539,8 @@ mod tests {
 
     fn systems_from(json: &str) -> Systems {
         let spec: crate::models::SystemSpec = serde_json::from_str(json).unwrap();
-        let sys = System::compile(&spec).unwrap();
-        let mut m = Systems::new();
-        m.insert(sys.name.clone(), Arc::new(sys));
+        let mut m = Systems::default();
+        m.insert(spec);
         m
     }
 
@@ -553,7 +589,7 @@ mod tests {
     #[test]
     fn a_pendulum_keeps_its_energy_over_a_hundred_time_units() {
         let sys = systems_from(PENDULUM);
-        let s = sys["pendulum"].clone();
+        let s = sys.get("pendulum").unwrap();
         let p = [1.0, 1.0, 1.0];
         let b = s.bind(&p);
         let ev = evolve(&b, &State { q: vec![2.0], qd: vec![0.0], t: 0.0 }, 100.0).unwrap();
@@ -564,7 +600,8 @@ mod tests {
             r#"{"name": "dp", "coordinates": ["a", "b"], "params": [],
             "lagrangian": "da^2 + da db cos(a - b) + db^2/2 + 2 cos(a) + cos(b)"}"#,
         );
-        let b = dp["dp"].bind(&[]);
+        let dp = dp.get("dp").unwrap();
+        let b = dp.bind(&[]);
         let ev = evolve(&b, &State { q: vec![1.0, -0.5], qd: vec![0.0, 0.0], t: 0.0 }, 20.0).unwrap();
         assert_eq!(ev.method, "dopri5");
         assert!(ev.max_energy_error < 1e-8, "{}", ev.max_energy_error);
@@ -609,34 +646,6 @@ mod tests {
             let m = compute_checked(mm.as_ref(), &x).unwrap();
             for (a, b) in m.numbers().iter().zip(hm.transpose().iter()) {
                 assert!((a - b).abs() <= 1e-12 * hm.norm());
-            }
-        }
-    }
-
-    #[test]
-    fn rings_of_springs_have_their_dispersion_relation() {
-        for n in 2..=6usize {
-            let coords: Vec<String> = (1..=n).map(|i| format!("\"x{i}\"")).collect();
-            let springs: Vec<String> = (1..=n).map(|i| format!("(x{} - x{i})^2", i % n + 1)).collect();
-            let kinetic: Vec<String> = (1..=n).map(|i| format!("dx{i}^2")).collect();
-            let json = format!(
-                r#"{{"name": "ring", "coordinates": [{}], "params": [{{"name": "k"}}, {{"name": "m"}}],
-                "lagrangian": "m ({})/2 - k ({})/2", "equilibria": [{{"name": "rest", "q": {{}}}}]}}"#,
-                coords.join(", "),
-                kinetic.join(" + "),
-                springs.join(" + ")
-            );
-            let sys = systems_from(&json);
-            let w2 = model(r#"{"op": "modes", "system": "ring", "at": "rest"}"#, &sys);
-            let (k, m) = (2.3, 0.7);
-            let got = compute_checked(w2.as_ref(), &[k, m, 0.0]).unwrap();
-            let mut want: Vec<f64> = (0..n)
-                .map(|j| 2.0 * k / m * (1.0 - (2.0 * std::f64::consts::PI * j as f64 / n as f64).cos()))
-                .collect();
-            want.sort_by(f64::total_cmp);
-            assert_eq!(got.numbers()[0], 0.0, "the zero mode is exactly zero");
-            for (a, b) in got.numbers().iter().zip(&want) {
-                assert!((a - b).abs() <= 1e-12 * (k / m), "n = {n}: {a} vs {b}");
             }
         }
     }

@@ -236,14 +236,66 @@ pub enum BuildError {
     Spec(String),
 }
 
-/// The systems of a course, by name.
-pub type Systems = BTreeMap<String, Arc<System>>;
+/// The systems of a course by name, compiled the first time one is asked for: most runs
+/// use a few of them (the lab all), and `lagrange validate` compiles every one.
+#[derive(Debug, Default)]
+pub struct Systems {
+    specs: BTreeMap<String, SystemSpec>,
+    compiled: std::sync::Mutex<BTreeMap<String, Arc<System>>>,
+}
+
+impl Clone for Systems {
+    fn clone(&self) -> Self {
+        let compiled = self.compiled.lock().map(|c| c.clone()).unwrap_or_default();
+        Systems { specs: self.specs.clone(), compiled: std::sync::Mutex::new(compiled) }
+    }
+}
+
+impl Systems {
+    /// Adds a system; false (and nothing added) when the name is taken.
+    pub fn insert(&mut self, spec: SystemSpec) -> bool {
+        if self.specs.contains_key(&spec.name) {
+            return false;
+        }
+        self.specs.insert(spec.name.clone(), spec);
+        true
+    }
+
+    pub fn names(&self) -> impl Iterator<Item = &String> {
+        self.specs.keys()
+    }
+
+    /// The system's title, without compiling it.
+    pub fn title(&self, name: &str) -> Option<&str> {
+        self.specs.get(name).map(|s| s.title.as_deref().unwrap_or(&s.name))
+    }
+
+    /// The compiled system.
+    pub fn get(&self, name: &str) -> Result<Arc<System>, BuildError> {
+        if let Ok(c) = self.compiled.lock()
+            && let Some(s) = c.get(name)
+        {
+            return Ok(s.clone());
+        }
+        let spec = self.specs.get(name).ok_or_else(|| {
+            BuildError::UnknownSystem(name.to_string(), self.specs.keys().cloned().collect::<Vec<_>>().join(", "))
+        })?;
+        let sys = Arc::new(System::compile(spec)?);
+        if let Ok(mut c) = self.compiled.lock() {
+            c.insert(name.to_string(), sys.clone());
+        }
+        Ok(sys)
+    }
+
+    /// Compiles every system, returning the problems.
+    pub fn check_all(&self) -> Vec<BuildError> {
+        self.specs.keys().filter_map(|n| self.get(n).err()).collect()
+    }
+}
 
 fn resolve(r: &SystemRef, systems: &Systems) -> Result<Arc<System>, BuildError> {
     match r {
-        SystemRef::Named(name) => systems.get(name).cloned().ok_or_else(|| {
-            BuildError::UnknownSystem(name.clone(), systems.keys().cloned().collect::<Vec<_>>().join(", "))
-        }),
+        SystemRef::Named(name) => systems.get(name),
         SystemRef::Inline(spec) => Ok(Arc::new(System::compile(spec)?)),
     }
 }

@@ -18,7 +18,7 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 
 /// Most coordinates a system may have.
-pub const MAX_DOF: usize = 6;
+pub const MAX_DOF: usize = 12;
 
 /// A coordinate: its ASCII name, with extra spellings.
 #[derive(Debug, Clone, Deserialize)]
@@ -345,9 +345,24 @@ impl System {
         parse_formula(text, &self.phase_scope()).map_err(|e| err(&self.name, format!("observable '{text}': {e}")))
     }
 
-    /// The system with its parameters set.
+    /// The system with its parameters set: every formula specialized to these values, so
+    /// the many derivative passes that follow evaluate only what depends on the state.
     pub fn bind<'a>(&'a self, params: &'a [f64]) -> Bound<'a> {
-        Bound { sys: self, params }
+        let n = self.dof();
+        let fixed: Vec<Option<f64>> =
+            std::iter::repeat_n(None, 2 * n + 1).chain(params.iter().map(|&p| Some(p))).collect();
+        let sp = |e: &Expr| e.specialize(&fixed);
+        let form = match &self.form {
+            Form::Lagrangian(l) => Form::Lagrangian(sp(l)),
+            Form::Particles { particles, potential } => Form::Particles {
+                particles: particles.iter().map(|(m, r)| (sp(m), r.iter().map(sp).collect())).collect(),
+                potential: potential.as_ref().map(sp),
+            },
+            Form::Hamiltonian(h) => Form::Hamiltonian(sp(h)),
+        };
+        let dissipation = self.dissipation.as_ref().map(sp);
+        let constraints = self.constraints.iter().map(sp).collect();
+        Bound { sys: self, params, fixed, form, dissipation, constraints }
     }
 
     /// Where the named equilibrium is, for these parameters (before any refinement).
@@ -358,10 +373,22 @@ impl System {
 }
 
 /// A system with its parameter values: a [`Lagrangian`] (or a Hamiltonian) to differentiate.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Bound<'a> {
     pub sys: &'a System,
     pub params: &'a [f64],
+    /// The layout's parameter slots, fixed (to specialize observables alike).
+    fixed: Vec<Option<f64>>,
+    form: Form,
+    dissipation: Option<Expr>,
+    constraints: Vec<Expr>,
+}
+
+impl Bound<'_> {
+    /// An observable `f(q, p, t)` of the system, specialized to these parameters.
+    pub fn observable(&self, f: &Expr) -> Observable<'_> {
+        Observable { bound: self, f: f.specialize(&self.fixed) }
+    }
 }
 
 impl Bound<'_> {
@@ -383,7 +410,7 @@ impl Lagrangian for Bound<'_> {
 
     fn value<S: Scalar>(&self, q: &[S], qd: &[S], t: S) -> S {
         let vars = self.layout(q, qd, t);
-        match &self.sys.form {
+        match &self.form {
             Form::Lagrangian(l) => l.eval(&vars),
             Form::Particles { particles, potential } => {
                 // ṙ is the derivative of r(q(τ), τ) along q̇: one pass of Dual<S> per component.
@@ -414,16 +441,16 @@ impl Lagrangian for Bound<'_> {
     }
 
     fn dissipation<S: Scalar>(&self, q: &[S], qd: &[S], t: S) -> Option<S> {
-        self.sys.dissipation.as_ref().map(|f| f.eval(&self.layout(q, qd, t)))
+        self.dissipation.as_ref().map(|f| f.eval(&self.layout(q, qd, t)))
     }
 
     fn constraint_count(&self) -> usize {
-        self.sys.constraints.len()
+        self.constraints.len()
     }
 
     fn constraint<S: Scalar>(&self, k: usize, q: &[S], t: S) -> S {
         let zero = vec![S::from(0.0); q.len()];
-        self.sys.constraints.get(k).map_or(S::from(0.0), |g| g.eval(&self.layout(q, &zero, t)))
+        self.constraints.get(k).map_or(S::from(0.0), |g| g.eval(&self.layout(q, &zero, t)))
     }
 }
 
@@ -432,7 +459,7 @@ impl PhaseFunction for Bound<'_> {
         self.sys.dof()
     }
     fn value<S: Scalar>(&self, q: &[S], p: &[S], t: S) -> S {
-        match &self.sys.form {
+        match &self.form {
             Form::Hamiltonian(h) => h.eval(&self.layout(q, p, t)),
             _ => S::from(f64::NAN),
         }
@@ -440,10 +467,10 @@ impl PhaseFunction for Bound<'_> {
 }
 
 /// An observable `f(q, p, t)` of a bound system.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Observable<'a> {
-    pub bound: Bound<'a>,
-    pub f: &'a Expr,
+    pub bound: &'a Bound<'a>,
+    pub f: Expr,
 }
 
 impl PhaseFunction for Observable<'_> {

@@ -166,12 +166,26 @@ pub fn accelerations(l: &impl Lagrangian, s: &State) -> Result<Motion, CoreError
     check_state(l, s)?;
     let n = l.dof();
     let m = mass_matrix(l, s);
+    let f = force(l, s);
+    let k = l.constraint_count();
+    // The usual case, a positive-definite M: Cholesky, with the squared ratio of the
+    // factor's diagonal as a cheap condition estimate; anything else gets the exact one.
+    if k == 0
+        && let Some(chol) = m.clone().cholesky()
+    {
+        let d = chol.l_dirty().diagonal();
+        let (lo, hi) = d.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), x| (lo.min(x.abs()), hi.max(x.abs())));
+        if lo > 0.0 && (hi / lo).powi(2) <= MAX_CONDITION {
+            let qdd = chol.solve(&f);
+            if qdd.iter().all(|x| x.is_finite()) {
+                return Ok(Motion { qdd: qdd.iter().copied().collect(), multipliers: Vec::new() });
+            }
+        }
+    }
     let cond = condition_number(&m);
     if cond.is_nan() || cond > MAX_CONDITION {
         return Err(CoreError::Singular { what: "the mass matrix ∂²L/∂q̇²".into(), condition: cond });
     }
-    let f = force(l, s);
-    let k = l.constraint_count();
     if k == 0 {
         let qdd =
             m.lu().solve(&f).ok_or_else(|| CoreError::Singular { what: "the mass matrix".into(), condition: cond })?;
@@ -362,22 +376,32 @@ pub fn velocities(l: &impl Lagrangian, q: &[f64], p: &[f64], t: f64) -> Result<V
     let n = l.dof();
     let mut s = State { q: q.to_vec(), qd: vec![0.0; n], t };
     let target = DVector::from_column_slice(p);
-    for _ in 0..100 {
-        let r = DVector::from_vec(momenta(l, &s)) - &target;
+    let residual = |s: &State| DVector::from_vec(momenta(l, s)) - &target;
+    let mut r = residual(&s);
+    for _ in 0..200 {
         if !r.iter().all(|x| x.is_finite()) {
             return Err(CoreError::Domain("the momenta are not finite".into()));
         }
-        let m = mass_matrix(l, &s);
         if r.norm() <= 1e-14 * (1.0 + target.norm()) {
             return Ok(s.qd);
         }
-        let Some(dv) = solve(m, &(-r)) else {
+        let Some(dv) = solve(mass_matrix(l, &s), &(-&r)) else {
             return Err(CoreError::Singular {
                 what: "the mass matrix ∂²L/∂q̇²".into(), condition: f64::INFINITY
             });
         };
-        for (v, d) in s.qd.iter_mut().zip(dv.iter()) {
-            *v += d;
+        // Backtracking: a full step can leave the domain of L (|v| > c for a relativistic
+        // particle); halve it until the residual is finite and smaller.
+        let mut step = 1.0;
+        loop {
+            let trial = State { qd: s.qd.iter().zip(dv.iter()).map(|(v, d)| v + step * d).collect(), ..s.clone() };
+            let rt = residual(&trial);
+            if (rt.iter().all(|x| x.is_finite()) && rt.norm() < r.norm()) || step < 1e-12 {
+                s = trial;
+                r = rt;
+                break;
+            }
+            step *= 0.5;
         }
     }
     Err(CoreError::NoConvergence("q̇(p): the Legendre map could not be inverted".into()))

@@ -25,6 +25,10 @@ pub enum CoreError {
     #[error("no convergence: {0}")]
     NoConvergence(String),
     /// A matrix that must be inverted is singular, or too close to it to trust the result.
-    #[error("{what} is singular (condition number {condition:.3e})")]
+    #[error("{what} is singular{}", condition_text(*condition))]
     Singular { what: String, condition: f64 },
+}
+
+fn condition_text(condition: f64) -> String {
+    if condition.is_finite() { format!(" (condition number {condition:.3e})") } else { String::new() }
 }

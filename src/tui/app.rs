@@ -21,6 +21,8 @@ pub enum Context {
     Help,
     /// The terminal is below the minimum size: only quitting works.
     TooSmall,
+    /// The lab's list of systems (typing a Lagrangian uses the answer field's keys).
+    Lab,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -69,6 +71,8 @@ pub enum Screen {
     Chapters,
     Exercises,
     Exercise,
+    /// The Lagrangian lab, reached from the last row of the chapter list.
+    Lab,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -113,6 +117,27 @@ pub struct App {
     pub study: Option<Study>,
     /// Terminal size as last seen by the loop (columns, rows).
     pub viewport: (u16, u16),
+    pub lab: Option<LabScreen>,
+}
+
+/// The lab screen: a list of preset systems and a last row to type one's own Lagrangian;
+/// the analysis of the chosen one, and its phase plot.
+#[derive(Debug, Clone)]
+pub struct LabScreen {
+    /// Preset names, in list order.
+    pub presets: Vec<String>,
+    /// Position in the list; `presets.len()` is the row for a typed Lagrangian.
+    pub cursor: usize,
+    /// The typed Lagrangian, with `; name=value` settings after it.
+    pub input: LineEditor,
+    /// `Answer` while typing.
+    pub focus: Focus,
+    /// The analysis (or the error) as lines of text.
+    pub output: Vec<String>,
+    pub error: bool,
+    pub scroll: u16,
+    pub plot: Option<Rc<crate::plot::Plot>>,
+    pub plot_open: bool,
 }
 
 impl App {
@@ -134,6 +159,7 @@ impl App {
             status,
             study: None,
             viewport: (80, 24),
+            lab: None,
         }
     }
 
@@ -147,6 +173,8 @@ impl App {
         match (self.screen, self.study.as_ref().map(|s| s.focus)) {
             (Screen::Exercise, Some(Focus::Answer)) => Context::Answer,
             (Screen::Exercise, _) => Context::Text,
+            (Screen::Lab, _) if self.lab.as_ref().is_some_and(|l| l.focus == Focus::Answer) => Context::Answer,
+            (Screen::Lab, _) => Context::Lab,
             _ => Context::Lists,
         }
     }
@@ -210,17 +238,20 @@ impl App {
                 Screen::Chapters => self.update_chapters(action),
                 Screen::Exercises => self.update_exercises(action),
                 Screen::Exercise => return self.update_exercise(action),
+                Screen::Lab => self.update_lab(action),
             },
         }
         Vec::new()
     }
 
     fn update_chapters(&mut self, action: Action) {
+        // The rows are the chapters, then the lab.
         let n = self.course.chapters.len();
         match action {
             Action::Up => self.chapter_cursor = self.chapter_cursor.saturating_sub(1),
-            Action::Down => self.chapter_cursor = (self.chapter_cursor + 1).min(n.saturating_sub(1)),
-            Action::Open if n > 0 => {
+            Action::Down => self.chapter_cursor = (self.chapter_cursor + 1).min(n),
+            Action::Open if self.chapter_cursor == n => self.open_lab(),
+            Action::Open => {
                 self.exercise_cursor = 0;
                 self.screen = Screen::Exercises;
             }
@@ -309,6 +340,120 @@ impl App {
             _ => {}
         }
         Vec::new()
+    }
+
+    fn open_lab(&mut self) {
+        let presets: Vec<String> = self.course.systems.names().cloned().collect();
+        let mut lab = LabScreen {
+            presets,
+            cursor: 0,
+            input: LineEditor::default(),
+            focus: Focus::Text,
+            output: Vec::new(),
+            error: false,
+            scroll: 0,
+            plot: None,
+            plot_open: false,
+        };
+        lab.output = vec![
+            "Choose a system and press Enter: the lab computes its accelerations, momenta, energy,".into(),
+            "cyclic coordinates, the nearest equilibrium with its normal modes, and integrates it".into(),
+            "for 20 time units (p shows the phase plot).".into(),
+            String::new(),
+            "Or go to the last row and type your own Lagrangian, velocities as d<q>:".into(),
+            "  m l^2 dtheta^2/2 + m g l cos(theta); g=9.81; theta=1".into(),
+        ];
+        self.lab = Some(lab);
+        self.screen = Screen::Lab;
+    }
+
+    /// Runs the lab on the selected preset, or on the typed Lagrangian.
+    fn run_lab(&mut self) {
+        let Some(lab) = self.lab.as_mut() else { return };
+        let mut req = crate::lab::Request { evolve: Some(20.0), ..Default::default() };
+        if let Some(name) = lab.presets.get(lab.cursor) {
+            req.preset = Some(name.clone());
+        } else {
+            let text = lab.input.text();
+            let mut parts = text.split(';');
+            let formula = parts.next().unwrap_or("").trim().to_string();
+            let mut settings = Vec::new();
+            for part in parts {
+                match crate::lab::assignments(part) {
+                    Ok(mut v) => settings.append(&mut v),
+                    Err(e) => {
+                        lab.output = vec![e.to_string()];
+                        lab.error = true;
+                        return;
+                    }
+                }
+            }
+            if formula.is_empty() {
+                self.status = Some("Type a Lagrangian first, e.g. m dx^2/2 - k x^2/2; x=1".into());
+                return;
+            }
+            // Settings of coordinates and velocities are the state; the rest, parameters.
+            let (state, params) = crate::lab::split_settings(&formula, settings);
+            req.lagrangian = Some(formula);
+            req.params = params;
+            req.state = state;
+        }
+        let result = crate::lab::prepare(&self.course.systems, &req).and_then(|l| crate::lab::analyse(l, &req));
+        lab.scroll = 0;
+        match result {
+            Ok(a) => {
+                lab.output = a.text();
+                lab.error = false;
+                lab.plot = a.plot().map(Rc::new);
+            }
+            Err(e) => {
+                lab.output = e.to_string().lines().map(str::to_string).collect();
+                lab.error = true;
+                lab.plot = None;
+                lab.plot_open = false;
+            }
+        }
+    }
+
+    fn update_lab(&mut self, action: Action) {
+        let Some(lab) = self.lab.as_mut() else {
+            self.screen = Screen::Chapters;
+            return;
+        };
+        let rows = lab.presets.len() + 1;
+        match action {
+            Action::Up => lab.cursor = lab.cursor.saturating_sub(1),
+            Action::Down => lab.cursor = (lab.cursor + 1).min(rows - 1),
+            Action::Open if lab.cursor + 1 == rows => lab.focus = Focus::Answer,
+            Action::Open | Action::Submit => self.run_lab(),
+            Action::FocusAnswer => {
+                lab.cursor = rows - 1;
+                lab.focus = Focus::Answer;
+            }
+            Action::FocusText => lab.focus = Focus::Text,
+            Action::Back => {
+                self.screen = Screen::Chapters;
+                self.chapter_cursor = self.course.chapters.len();
+            }
+            Action::TogglePlot => match lab.plot {
+                Some(_) => lab.plot_open = !lab.plot_open,
+                None => self.status = Some("Run the lab on a system first (Enter); then p shows its plot.".into()),
+            },
+            Action::PageUp | Action::ScrollUp => lab.scroll = lab.scroll.saturating_sub(5),
+            Action::PageDown | Action::ScrollDown => lab.scroll = lab.scroll.saturating_add(5),
+            Action::Insert(c) => lab.input.insert(c),
+            Action::Paste(text) => {
+                lab.input.paste(&text);
+            }
+            Action::Backspace => lab.input.backspace(),
+            Action::Delete => lab.input.delete(),
+            Action::CursorLeft => lab.input.left(),
+            Action::CursorRight => lab.input.right(),
+            Action::Home => lab.input.home(),
+            Action::End => lab.input.end(),
+            Action::ClearInput => lab.input.clear(),
+            _ => {}
+        }
     }
 
     fn toggle_plot(&mut self) {

@@ -22,10 +22,10 @@ pub struct Binding {
     pub help: &'static str,
 }
 
-use Context::{Answer, Help, Lists, Text, TooSmall};
+use Context::{Answer, Help, Lab, Lists, Text, TooSmall};
 use Key::{Char, Code, Ctrl, Printable};
 
-const ALL: &[Context] = &[Lists, Text, Answer, Help, TooSmall];
+const ALL: &[Context] = &[Lists, Text, Answer, Help, TooSmall, Lab];
 
 pub static BINDINGS: &[Binding] = &[
     Binding {
@@ -42,7 +42,7 @@ pub static BINDINGS: &[Binding] = &[
         label: "Esc ? q",
         help: "close this help",
     },
-    Binding { contexts: &[Lists, Text], keys: &[Char('q')], action: Action::Quit, label: "q", help: "quit" },
+    Binding { contexts: &[Lists, Text, Lab], keys: &[Char('q')], action: Action::Quit, label: "q", help: "quit" },
     Binding {
         contexts: &[TooSmall],
         keys: &[Char('q'), Code(KeyCode::Esc)],
@@ -51,29 +51,35 @@ pub static BINDINGS: &[Binding] = &[
         help: "quit",
     },
     Binding {
-        contexts: &[Lists, Text, Answer],
+        contexts: &[Lists, Text, Answer, Lab],
         keys: &[Char('?'), Code(KeyCode::F(1))],
         action: Action::ToggleHelp,
         label: "? F1",
         help: "this help",
     },
     Binding {
-        contexts: &[Lists],
+        contexts: &[Lists, Lab],
         keys: &[Code(KeyCode::Up), Char('k')],
         action: Action::Up,
         label: "↑↓ j k",
         help: "move",
     },
-    Binding { contexts: &[Lists], keys: &[Code(KeyCode::Down), Char('j')], action: Action::Down, label: "", help: "" },
     Binding {
-        contexts: &[Lists],
+        contexts: &[Lists, Lab],
+        keys: &[Code(KeyCode::Down), Char('j')],
+        action: Action::Down,
+        label: "",
+        help: "",
+    },
+    Binding {
+        contexts: &[Lists, Lab],
         keys: &[Code(KeyCode::Enter), Code(KeyCode::Right), Char('l')],
         action: Action::Open,
         label: "Enter",
         help: "open",
     },
     Binding {
-        contexts: &[Lists, Text],
+        contexts: &[Lists, Text, Lab],
         keys: &[Code(KeyCode::Esc), Code(KeyCode::Backspace), Code(KeyCode::Left)],
         action: Action::Back,
         label: "Esc",
@@ -94,14 +100,14 @@ pub static BINDINGS: &[Binding] = &[
         help: "",
     },
     Binding {
-        contexts: &[Text, Answer],
+        contexts: &[Text, Answer, Lab],
         keys: &[Code(KeyCode::PageUp)],
         action: Action::PageUp,
         label: "PgUp PgDn",
         help: "scroll a page",
     },
     Binding {
-        contexts: &[Text, Answer],
+        contexts: &[Text, Answer, Lab],
         keys: &[Code(KeyCode::PageDown)],
         action: Action::PageDown,
         label: "",
@@ -124,7 +130,7 @@ pub static BINDINGS: &[Binding] = &[
         help: "worked solution",
     },
     Binding {
-        contexts: &[Text],
+        contexts: &[Text, Lab],
         keys: &[Char('p')],
         action: Action::TogglePlot,
         label: "p",
@@ -146,7 +152,7 @@ pub static BINDINGS: &[Binding] = &[
     },
     Binding { contexts: &[Text], keys: &[Char('N')], action: Action::PrevExercise, label: "", help: "" },
     Binding {
-        contexts: &[Text],
+        contexts: &[Text, Lab],
         keys: &[Code(KeyCode::Tab), Code(KeyCode::Enter), Char('i'), Char('a')],
         action: Action::FocusAnswer,
         label: "Tab i",

@@ -31,6 +31,7 @@ pub fn app(w: u16, h: u16) -> App {
 }
 
 /// A key event as crossterm reports it.
+#[derive(Clone)]
 pub enum K<'a> {
     Code(KeyCode),
     Ctrl(char),
@@ -54,6 +55,19 @@ pub fn press(app: &mut App, keys: &[K]) {
             }
         }
     }
+}
+
+/// One bundled chapter or systems file by name.
+pub fn bundled_file(name: &str) -> String {
+    course::BUNDLED.iter().find(|(n, _)| *n == name).map(|(_, t)| t.to_string()).expect("a bundled file")
+}
+
+/// Opens the exercise list of chapter `number` from the chapter list.
+pub fn open_chapter(app: &mut App, number: &str) {
+    let ci = app.course.chapters.iter().position(|c| c.number == number).expect("the chapter");
+    let mut keys: Vec<K> = (0..ci).map(|_| K::Code(KeyCode::Down)).collect();
+    keys.push(K::Code(KeyCode::Enter));
+    press(app, &keys);
 }
 
 /// Navigates from the chapter list to exercise `id` with the keys a student would press.

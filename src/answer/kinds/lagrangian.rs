@@ -126,12 +126,16 @@ impl Kind for Spec {
             match student(p) {
                 Ok(a) => per_point.push(a),
                 Err(CoreError::Singular { condition, .. }) => {
+                    let cond = if condition.is_finite() {
+                        format!(" (condition number {})", short(condition))
+                    } else {
+                        String::new()
+                    };
                     return Judged::scored(
                         0.0,
                         format!(
-                            "The mass matrix ∂²L/∂q̇² of your Lagrangian is singular{} (condition number {}): does L contain every velocity, squared?",
-                            at_point(cx, p),
-                            short(condition)
+                            "The mass matrix ∂²L/∂q̇² of your Lagrangian is singular{}{cond}: does L contain every velocity, squared?",
+                            at_point(cx, p)
                         ),
                     )
                     .with_parsed(parsed);

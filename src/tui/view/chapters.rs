@@ -43,13 +43,24 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
         frame.render_widget(msg, list_area);
         return;
     }
+    let mut items = items;
+    items.push(ListItem::new(format!("lab  {}", fit("Lagrangian lab: analyse any system", title_width + 19))));
     let list = List::new(items)
         .block(block)
         .highlight_style(Style::new().add_modifier(Modifier::REVERSED))
         .highlight_symbol("> ");
     let mut state = ListState::default().with_selected(Some(app.chapter_cursor));
     frame.render_stateful_widget(list, list_area, &mut state);
-    if wide && let Some(ch) = app.course.chapters.get(app.chapter_cursor) {
+    if wide && app.chapter_cursor == app.course.chapters.len() {
+        let lines = vec![
+            Line::from("Pick a system from the notes, or type a Lagrangian of your own:"),
+            Line::from("the lab derives its equations of motion, momenta, energy, cyclic"),
+            Line::from("coordinates, equilibria and normal modes, and integrates it."),
+        ];
+        let preview =
+            Paragraph::new(lines).block(Block::bordered().title(" Lagrangian lab ")).wrap(Wrap { trim: true });
+        frame.render_widget(preview, side);
+    } else if wide && let Some(ch) = app.course.chapters.get(app.chapter_cursor) {
         let lines: Vec<Line> = ch
             .exercises
             .iter()

@@ -5,6 +5,7 @@ mod chapters;
 mod exercise;
 mod exercises;
 mod help;
+mod lab;
 
 use super::app::{App, Screen};
 use ratatui::Frame;
@@ -30,6 +31,7 @@ pub fn draw(frame: &mut Frame, app: &App) {
         Screen::Chapters => chapters::draw(frame, body, app),
         Screen::Exercises => exercises::draw(frame, body, app),
         Screen::Exercise => exercise::draw(frame, body, app),
+        Screen::Lab => lab::draw(frame, body, app),
     }
     draw_footer(frame, footer, app);
     if app.help_open {
@@ -52,6 +54,10 @@ fn key_hints(app: &App) -> &'static str {
         Context::Help => "Esc close help",
         Context::TooSmall => "q quit",
         Context::Lists if app.screen == Screen::Chapters => "↑↓ move · Enter open · ? help · q quit",
+        Context::Lab => "↑↓ move · Enter analyse · Tab type L · p plot · PgUp/PgDn scroll · Esc back",
+        Context::Answer if app.screen == Screen::Lab => {
+            "Enter analyse · Ctrl-U clear · Tab/Esc back to the list · ? help"
+        }
         Context::Lists => "↑↓ move · Enter open · Esc back · ? help · q quit",
         Context::Text => "h hint · s solution · p plot · Tab answer · n/N next/prev · Esc back · ? help",
         Context::Answer => "Enter check · ↑↓ history · F2 hint · F3 solution · Tab/Esc keys · ? help",

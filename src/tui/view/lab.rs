@@ -1,0 +1,89 @@
+//! The lab screen: the systems on the left (and a row to type one's own Lagrangian), the
+//! analysis or the phase plot on the right, the typed Lagrangian at the bottom.
+
+use super::App;
+use crate::text::{fit, window, wrap};
+use crate::tui::app::Focus;
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Position, Rect};
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::Line;
+use ratatui::widgets::{Block, List, ListItem, ListState, Paragraph};
+
+pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
+    let Some(lab) = app.lab.as_ref() else { return };
+    let [top, input_area] = Layout::vertical([Constraint::Min(6), Constraint::Length(3)]).areas(area);
+    let list_width = (area.width / 3).clamp(24, 36);
+    let [list_area, out_area] = Layout::horizontal([Constraint::Length(list_width), Constraint::Min(10)]).areas(top);
+    let inner = list_width.saturating_sub(4) as usize;
+    let mut items: Vec<ListItem> = lab
+        .presets
+        .iter()
+        .map(|name| {
+            let title = app.course.systems.title(name).unwrap_or(name.as_str());
+            ListItem::new(fit(title, inner))
+        })
+        .collect();
+    items.push(ListItem::new(fit("Your own Lagrangian…", inner)));
+    let list = List::new(items)
+        .block(Block::bordered().title(" Lagrangian lab "))
+        .highlight_style(Style::new().add_modifier(Modifier::REVERSED))
+        .highlight_symbol("> ");
+    let mut state = ListState::default().with_selected(Some(lab.cursor));
+    frame.render_stateful_widget(list, list_area, &mut state);
+
+    if lab.plot_open
+        && let Some(plot) = &lab.plot
+    {
+        let block = Block::bordered().title(" plot (p hides it) ");
+        let inner = block.inner(out_area);
+        frame.render_widget(block, out_area);
+        let r = crate::plot::render(
+            plot,
+            inner.width.max(40) as usize,
+            inner.height.max(12) as usize,
+            crate::plot::Mode::Ascii,
+        );
+        let lines: Vec<Line> = r.lines.into_iter().map(Line::from).collect();
+        frame.render_widget(Paragraph::new(lines), inner);
+    } else {
+        let width = out_area.width.saturating_sub(2).max(8) as usize;
+        let lines: Vec<Line> = lab
+            .output
+            .iter()
+            .flat_map(|l| {
+                let body = l.trim_start();
+                let indent = " ".repeat(l.len() - body.len());
+                wrap(body, width.saturating_sub(indent.len()).max(8)).into_iter().map(move |w| format!("{indent}{w}"))
+            })
+            .map(Line::from)
+            .collect();
+        let style = if lab.error { Style::new().fg(Color::Red) } else { Style::new() };
+        let max = (lines.len() as u16).saturating_sub(out_area.height.saturating_sub(2));
+        let title = if lab.error { " the lab could not analyse this " } else { " analysis " };
+        let text =
+            Paragraph::new(lines).style(style).scroll((lab.scroll.min(max), 0)).block(Block::bordered().title(title));
+        frame.render_widget(text, out_area);
+    }
+
+    let focused = lab.focus == Focus::Answer;
+    let title = if focused {
+        " your Lagrangian · Enter analyses · add ; k=2; x=1 for values "
+    } else {
+        " your Lagrangian (Tab to type) "
+    };
+    let block = Block::bordered().title(title);
+    let field = block.inner(input_area);
+    frame.render_widget(block, input_area);
+    let text = lab.input.text();
+    let width = field.width.saturating_sub(3) as usize;
+    let cursor = lab.input.cursor_column();
+    let start = cursor.saturating_sub(width.saturating_sub(1));
+    let shown = window(&text, start, width);
+    let style = if focused { Style::new() } else { Style::new().add_modifier(Modifier::DIM) };
+    frame.render_widget(Paragraph::new(Line::styled(format!("L = {shown}"), style)), field);
+    if focused {
+        let x = field.x + 4 + (cursor - start).min(width) as u16;
+        frame.set_cursor_position(Position::new(x.min(field.x + field.width.saturating_sub(1)), field.y));
+    }
+}

@@ -17,8 +17,15 @@ fn lagrange(dir: &tempfile::TempDir) -> Command {
 fn list_show_check_outputs() {
     let dir = tempfile::tempdir().unwrap();
     snapshot_settings().bind(|| {
-        assert_cmd_snapshot!("cli_list", lagrange(&dir).arg("list"));
-        assert_cmd_snapshot!("cli_list_json", lagrange(&dir).args(["list", "--json"]));
+        // Whole-course listings use the frozen fixture course, so new exercises do not
+        // rewrite them; copied next to the progress file so the path in the snapshot is
+        // relative.
+        common::copy_fixture(&dir.path().join("course"));
+        assert_cmd_snapshot!("cli_list", lagrange(&dir).env("LAGRANGE_EXERCISES", "course").arg("list"));
+        assert_cmd_snapshot!(
+            "cli_list_json",
+            lagrange(&dir).env("LAGRANGE_EXERCISES", "course").args(["list", "--json"])
+        );
         assert_cmd_snapshot!("cli_show_modes", lagrange(&dir).args(["show", "8.4-double-pendulum-modes"]));
         assert_cmd_snapshot!("cli_show_choice", lagrange(&dir).args(["show", "13.2-unstable-axis"]));
         assert_cmd_snapshot!("cli_show_json", lagrange(&dir).args(["show", "9.2-legendre-power", "--json"]));

@@ -64,7 +64,9 @@ fn write_class(dir: &std::path::Path) {
 fn every_report_format_on_a_class_with_bad_input() {
     let dir = tempfile::tempdir().unwrap();
     write_class(dir.path());
-    let course = common::bundled();
+    // The frozen fixture course: the reports list every exercise, and new bundled ones
+    // should not rewrite these snapshots.
+    let course = common::fixture();
     let files = submission_files(&dir.path().join("class")).unwrap();
     assert_eq!(files.len(), 7);
     let mut report = grade_files(&course, &files, 2);
@@ -129,7 +131,9 @@ fn every_report_format_on_a_class_with_bad_input() {
 fn reports_are_byte_identical_whatever_the_thread_count() {
     let dir = tempfile::tempdir().unwrap();
     write_class(dir.path());
-    let course = common::bundled();
+    // The frozen fixture course: the reports list every exercise, and new bundled ones
+    // should not rewrite these snapshots.
+    let course = common::fixture();
     let files = submission_files(&dir.path().join("class")).unwrap();
     let one = render(&grade_files(&course, &files, 1), Format::Json);
     for jobs in [2, 3, 8] {

@@ -17,6 +17,24 @@ pub fn snapshot_settings() -> insta::Settings {
     s
 }
 
+/// The folder of the frozen fixture course (see tests/fixtures/README.md).
+pub const FIXTURE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/course");
+
+/// The fixture course, for snapshots that list a whole course.
+pub fn fixture() -> Course {
+    let loaded = course::load::load_dir(std::path::Path::new(FIXTURE)).expect("the fixture course");
+    assert!(loaded.problems.is_empty(), "fixture problems: {:?}", loaded.problems);
+    loaded.course
+}
+
+/// Copies the fixture course's files into `dest`.
+pub fn copy_fixture(dest: &std::path::Path) {
+    std::fs::create_dir_all(dest).unwrap();
+    for e in std::fs::read_dir(FIXTURE).unwrap().flatten() {
+        std::fs::copy(e.path(), dest.join(e.file_name())).unwrap();
+    }
+}
+
 pub fn bundled() -> Course {
     let loaded = course::bundled();
     assert!(loaded.problems.is_empty(), "bundled exercises have problems: {:?}", loaded.problems);

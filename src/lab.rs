@@ -225,8 +225,8 @@ pub struct Analysis {
     pub multipliers: Vec<f64>,
     pub momenta: Vec<f64>,
     pub energy: f64,
-    /// Cyclic coordinates with their (conserved) momenta.
-    pub cyclic: Vec<(String, f64)>,
+    /// Coordinates L does not depend on.
+    pub cyclic: Vec<Cyclic>,
     /// The equilibrium near the guess or the state, or why there is none.
     pub equilibrium: Result<EquilibriumReport, String>,
     /// H at the state's (q, p), by a numeric Legendre transform.
@@ -236,6 +236,15 @@ pub struct Analysis {
 
 fn rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
     (0..m.nrows()).map(|i| m.row(i).iter().copied().collect()).collect()
+}
+
+/// A coordinate L does not depend on, with its momentum and, when a constraint or
+/// friction acts along it, why that momentum is not conserved after all.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cyclic {
+    pub coord: String,
+    pub momentum: f64,
+    pub leak: Option<&'static str>,
 }
 
 /// Analyses the prepared system at its state.
@@ -253,7 +262,7 @@ pub fn analyse(lab: Lab, req: &Request) -> Result<Analysis, LabError> {
                         <= 1e-12 * (1.0 + b.value(&st.q, &st.qd, st.t).abs())
                 })
             })
-            .map(|i| (sys.coords[i].clone(), s.qd[i]))
+            .map(|i| Cyclic { coord: sys.coords[i].clone(), momentum: s.qd[i], leak: None })
             .collect();
         let energy = b.value(&s.q, &s.qd, s.t);
         let evolution = req.evolve.map(|t| evolve_phase(&b, &s.q, &s.qd, s.t, t)).transpose()?;
@@ -276,7 +285,11 @@ pub fn analyse(lab: Lab, req: &Request) -> Result<Analysis, LabError> {
         .into_iter()
         .enumerate()
         .filter(|(_, c)| *c)
-        .map(|(i, _)| (sys.coords[i].clone(), momenta[i]))
+        .map(|(i, _)| Cyclic {
+            coord: sys.coords[i].clone(),
+            momentum: momenta[i],
+            leak: lag::momentum_leak(&b, &s, &probes, i),
+        })
         .collect();
     let guess: Vec<f64> = match &req.equilibrium {
         Some(g) => {
@@ -291,7 +304,15 @@ pub fn analyse(lab: Lab, req: &Request) -> Result<Analysis, LabError> {
         }
         None => s.q.clone(),
     };
-    let equilibrium = lag::equilibrium(&b, &guess, s.t).and_then(|q| {
+    let equilibrium = if lag::Lagrangian::constraint_count(&b) > 0 {
+        Err(CoreError::Domain(
+            "not searched for constrained systems; describe the system in coordinates that solve the constraints"
+                .into(),
+        ))
+    } else {
+        lag::equilibrium(&b, &guess, s.t)
+    };
+    let equilibrium = equilibrium.and_then(|q| {
         let osc = lag::oscillations(&b, &q, s.t)?;
         Ok(EquilibriumReport {
             m: rows(&osc.m),
@@ -393,8 +414,14 @@ impl Analysis {
         out.push(if self.cyclic.is_empty() {
             "cyclic coordinates: none".into()
         } else {
-            let c: Vec<String> =
-                self.cyclic.iter().map(|(q, p)| format!("{q} (p_{q} = {} is conserved)", short(*p))).collect();
+            let c: Vec<String> = self
+                .cyclic
+                .iter()
+                .map(|c| match c.leak {
+                    None => format!("{q} (p_{q} = {} is conserved)", short(c.momentum), q = c.coord),
+                    Some(why) => format!("{q} (p_{q} = {} is not conserved: {why})", short(c.momentum), q = c.coord),
+                })
+                .collect();
             format!("cyclic coordinates: {}", c.join(", "))
         });
         if !sys.is_hamiltonian() {
@@ -498,7 +525,7 @@ impl Analysis {
             "params": keyed(&sys.params.iter().map(|p| p.name.clone()).collect::<Vec<_>>(), &self.lab.params),
             "state": keyed(&sys.coords.iter().chain(&second).cloned().collect::<Vec<_>>(), &self.lab.state.q.iter().chain(&self.lab.state.qd).copied().collect::<Vec<_>>()),
             "energy": Num(self.energy),
-            "cyclic": self.cyclic.iter().map(|(q, p)| (q.clone(), Num(*p))).collect::<BTreeMap<_, _>>(),
+            "cyclic": self.cyclic.iter().map(|c| (c.coord.clone(), serde_json::json!({"momentum": Num(c.momentum), "conserved": c.leak.is_none(), "why_not": c.leak}))).collect::<BTreeMap<_, _>>(),
         });
         if sys.is_hamiltonian() {
             let names: Vec<String> =

@@ -55,6 +55,14 @@ fn hand_written() -> Vec<(&'static str, Hand)> {
             let gamma = 1.0 / (1.0 - s.qd[0] * s.qd[0] / (c * c)).sqrt();
             vec![-k * s.q[0] / (m * gamma.powi(3))]
         }),
+        ("bead-on-sphere", |p, s| {
+            // m a = −m g ẑ + λ x, with λ fixed by d²g/dt² = |v|² + x·a = 0.
+            let (m, r, g) = (p[0], p[1], p[2]);
+            let v2: f64 = s.qd.iter().map(|v| v * v).sum();
+            let lambda = m * (g * s.q[2] - v2) / (r * r);
+            (0..3).map(|i| lambda * s.q[i] / m - if i == 2 { g } else { 0.0 }).collect()
+        }),
+        ("damped-oscillator", |p, s| vec![(-p[1] * s.q[0] - p[2] * s.qd[0]) / p[0]]),
         ("bead-on-hoop", |p, s| {
             let (r, g, om) = (p[1], p[2], p[3]);
             let th = s.q[0];
@@ -86,9 +94,22 @@ fn every_preset_accelerates_as_the_hand_derived_equations_say() {
             if name == "relativistic-particle" {
                 s.qd[0] = r.uniform(-0.9, 0.9) * p[1];
             }
+            if name == "bead-on-sphere" {
+                // On the sphere, moving along it.
+                let norm = s.q.iter().map(|x| x * x).sum::<f64>().sqrt();
+                s.q.iter_mut().for_each(|x| *x *= p[1] / norm);
+                let radial = s.q.iter().zip(&s.qd).map(|(x, v)| x * v).sum::<f64>() / (p[1] * p[1]);
+                let q = s.q.clone();
+                s.qd.iter_mut().zip(&q).for_each(|(v, x)| *v -= radial * x);
+            }
             let b = sys.bind(&p);
-            let got = accelerations(&b, &s).unwrap().qdd;
-            let want = f(&p, &s);
+            let motion = accelerations(&b, &s).unwrap();
+            let (got, want) = (motion.qdd, f(&p, &s));
+            if name == "bead-on-sphere" {
+                let v2: f64 = s.qd.iter().map(|v| v * v).sum();
+                let lambda = p[0] * (p[2] * s.q[2] - v2) / (p[1] * p[1]);
+                assert!((motion.multipliers[0] - lambda).abs() <= 1e-12 * (1.0 + lambda.abs()));
+            }
             for i in 0..n {
                 let scale = 1.0 + want[i].abs();
                 assert!((got[i] - want[i]).abs() <= 1e-12 * scale, "{name} {p:?} {s:?}: {got:?} vs {want:?}");

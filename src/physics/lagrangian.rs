@@ -153,6 +153,12 @@ fn dissipative_force(l: &impl Lagrangian, s: &State, i: usize) -> f64 {
     l.dissipation(&q, &qd, Dual64::from_re(s.t)).map_or(0.0, |f| f.eps)
 }
 
+/// `∂g_c/∂q_i` at `s`.
+fn constraint_gradient(l: &impl Lagrangian, s: &State, c: usize, i: usize) -> f64 {
+    let q: Vec<Dual64> = s.q.iter().enumerate().map(|(j, &x)| Dual64::new(x, if i == j { 1.0 } else { 0.0 })).collect();
+    l.constraint(c, &q, Dual64::from_re(s.t)).eps
+}
+
 /// Accelerations, with the constraint multipliers when the system has constraints.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Motion {
@@ -198,9 +204,7 @@ pub fn accelerations(l: &impl Lagrangian, s: &State) -> Result<Motion, CoreError
     b.rows_mut(0, n).copy_from(&f);
     for c in 0..k {
         for i in 0..n {
-            let q: Vec<Dual64> =
-                s.q.iter().enumerate().map(|(j, &x)| Dual64::new(x, if i == j { 1.0 } else { 0.0 })).collect();
-            let g = l.constraint(c, &q, Dual64::from_re(s.t)).eps;
+            let g = constraint_gradient(l, s, c, i);
             a[(n + c, i)] = g;
             a[(i, n + c)] = -g;
         }
@@ -235,6 +239,20 @@ pub fn cyclic(l: &impl Lagrangian, s: &State, probes: &[State]) -> Vec<bool> {
     (0..l.dof())
         .map(|i| std::iter::once(s).chain(probes).all(|st| first(l, st, Dir::Q(i)).abs() <= 1e-12 * scale(st)))
         .collect()
+}
+
+/// Why the momentum of a cyclic coordinate may still change: `None` when `p_i` is
+/// conserved, else the constraint force or friction that acts along `q_i` (tested at `s`
+/// and at `probes`, like [`cyclic`]).
+pub fn momentum_leak(l: &impl Lagrangian, s: &State, probes: &[State], i: usize) -> Option<&'static str> {
+    let states = || std::iter::once(s).chain(probes);
+    if states().any(|st| (0..l.constraint_count()).any(|c| constraint_gradient(l, st, c, i).abs() > 1e-12)) {
+        return Some("a constraint depends on it");
+    }
+    if states().any(|st| dissipative_force(l, st, i).abs() > 1e-12 * (1.0 + momenta(l, st)[i].abs())) {
+        return Some("friction acts on it");
+    }
+    None
 }
 
 fn solve(a: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
@@ -874,6 +892,36 @@ mod tests {
         let s = State { q: vec![0.5], qd: vec![2.0], t: 0.0 };
         let a = accelerations(&Damped { gamma: 0.3 }, &s).unwrap().qdd[0];
         assert!((a - (-0.5 - 0.3 * 2.0)).abs() < 1e-14);
+    }
+
+    #[test]
+    fn momenta_of_cyclic_coordinates_leak_through_constraints_and_friction() {
+        // On the sphere L has no q at all, yet the constraint force changes every p_i.
+        let s = State { q: vec![1.0, 0.0, 0.0], qd: vec![0.0, 1.0, 0.0], t: 0.0 };
+        let sphere = Sphere { m: 1.0, r: 1.0 };
+        assert_eq!(cyclic(&sphere, &s, &[]), vec![true, true, true]);
+        // At (1, 0, 0) the constraint's gradient has no y or z part: the probe finds them.
+        assert_eq!(momentum_leak(&sphere, &s, &[], 0), Some("a constraint depends on it"));
+        assert_eq!(momentum_leak(&sphere, &s, &[], 1), None);
+        let probe = State { q: vec![0.6, 0.48, 0.64], qd: vec![0.0, 0.8, -0.6], t: 0.0 };
+        let probes = [probe];
+        assert!((0..3).all(|i| momentum_leak(&sphere, &s, &probes, i) == Some("a constraint depends on it")));
+        // A free particle with friction along x only: p_y is conserved, p_x is not.
+        struct Sliding;
+        impl Lagrangian for Sliding {
+            fn dof(&self) -> usize {
+                2
+            }
+            fn value<S: Scalar>(&self, _q: &[S], qd: &[S], _t: S) -> S {
+                (qd[0] * qd[0] + qd[1] * qd[1]) * 0.5
+            }
+            fn dissipation<S: Scalar>(&self, _q: &[S], qd: &[S], _t: S) -> Option<S> {
+                Some(qd[0] * qd[0] * 0.2)
+            }
+        }
+        let s = State { q: vec![0.0, 0.0], qd: vec![1.0, 1.0], t: 0.0 };
+        assert_eq!(momentum_leak(&Sliding, &s, &[], 0), Some("friction acts on it"));
+        assert_eq!(momentum_leak(&Sliding, &s, &[], 1), None);
     }
 
     struct Degenerate;

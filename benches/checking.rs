@@ -22,7 +22,7 @@ fn formula_and_index(c: &mut Criterion) {
     g.bench_function("baseline: eval parsed formula at 12 points", |b| {
         b.iter(|| points.iter().map(|p| parsed.eval(black_box(p))).sum::<f64>())
     });
-    g.bench_function("formula 13.2-growth-rate, cold (12 points, eigenvalues)", |b| {
+    g.bench_function("formula 13.2-growth-rate, cold (coupled constraints: 24 points, eigenvalues)", |b| {
         b.iter(|| {
             growth.clear_cache();
             check(growth, &params, black_box(answer))

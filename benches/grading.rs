@@ -20,6 +20,10 @@ fn answer(ex: &lagrange::course::Exercise, student: &str, k: usize) -> String {
         "8.5-ring-of-three" => "0, 3k/m, 3k/m".into(),
         "9.2-legendre-power" => format!("abs(p)^({a}) / {a}", a = p[0] / (p[0] - 1.0)),
         "9.2-legendre-exp" => "p ln(p) - p".into(),
+        "8.2-bead-on-hoop" => "Omega^2 - g^2/(R^2 Omega^2)".into(),
+        "9.1-legendre-quadratic" => {
+            format!("({c} p1^2 - 2 ({b}) p1 p2 + {a} p2^2) / (2 ({a}*{c} - ({b})^2))", a = p[0], b = p[1], c = p[2])
+        }
         "9.3-legendre-abs" => "inf".into(),
         "9.3-legendre-abs-inside" => "0".into(),
         "12.7-euler-omega" => "dtheta cos(psi) + dphi sin(theta) sin(psi), -dtheta sin(psi) + dphi sin(theta) cos(psi), dpsi + dphi cos(theta)".into(),
@@ -34,14 +38,20 @@ fn answer(ex: &lagrange::course::Exercise, student: &str, k: usize) -> String {
     }
 }
 
-fn class(dir: &std::path::Path, n: usize) -> usize {
+/// Writes `n` submissions; `correct_formulas` keeps only the formula exercises, each
+/// answered right (the realistic best case the throughput goal is stated for).
+fn class(dir: &std::path::Path, n: usize, correct_formulas: bool) -> usize {
     let course = lagrange::course::bundled().course;
     let mut answers = 0;
     for s in 0..n {
         let student = format!("student-{s:04}");
         let mut map = serde_json::Map::new();
         for (k, ex) in course.exercises().enumerate() {
-            map.insert(ex.id().to_string(), serde_json::Value::String(answer(ex, &student, s + k)));
+            if correct_formulas && ex.kind().name() != "formula" {
+                continue;
+            }
+            let k = if correct_formulas { 0 } else { s + k };
+            map.insert(ex.id().to_string(), serde_json::Value::String(answer(ex, &student, k)));
             answers += 1;
         }
         let doc = serde_json::json!({ "student": student, "answers": map });
@@ -52,7 +62,7 @@ fn class(dir: &std::path::Path, n: usize) -> usize {
 
 fn grading(c: &mut Criterion) {
     let dir = tempfile::tempdir().unwrap();
-    let answers = class(dir.path(), 1000);
+    let answers = class(dir.path(), 1000, false);
     let course = lagrange::course::bundled().course;
     let files = lagrange::grade::submission_files(dir.path()).unwrap();
     let mut g = c.benchmark_group(format!("grade 1000 students ({answers} answers)"));
@@ -75,6 +85,27 @@ fn grading(c: &mut Criterion) {
             lagrange::grade::report::render(&r, lagrange::grade::report::Format::Json).len()
         })
     });
+    g.finish();
+
+    let dir = tempfile::tempdir().unwrap();
+    let answers = class(dir.path(), 1000, true);
+    let files = lagrange::grade::submission_files(dir.path()).unwrap();
+    let report = lagrange::grade::grade_files(&course, &files, 1);
+    let wrong: Vec<String> = report
+        .students
+        .iter()
+        .flat_map(|s| s.entries.iter().filter(|e| e.answer.is_some() && e.score < e.max_score))
+        .map(|e| format!("{} {:?}: {}", e.id, e.answer, e.message))
+        .collect();
+    assert!(
+        wrong.is_empty(),
+        "the correct-formula class must score full marks: {} wrong, e.g. {:?}",
+        wrong.len(),
+        wrong.first()
+    );
+    let mut g = c.benchmark_group(format!("grade 1000 students, correct formulas ({answers} answers)"));
+    g.sample_size(10);
+    g.bench_function("grade, 1 thread", |b| b.iter(|| lagrange::grade::grade_files(&course, black_box(&files), 1)));
     g.finish();
 }
 

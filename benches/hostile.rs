@@ -8,7 +8,8 @@ use lagrange::course::check;
 use std::hint::black_box;
 
 fn answers(c: &mut Criterion) {
-    let course = lagrange::course::bundled().course;
+    // ε answers must be expanded, not refused by 2.10-eps-delta's ban on ε.
+    let course = lagrange::course::bundled_without_forbid().course;
     let power = course.find("9.2-legendre-power").unwrap();
     let pp = power.default_params();
     let mut g = c.benchmark_group("hostile formula (4 KiB)");

@@ -64,14 +64,45 @@ pub struct Tolerance {
     pub rel: f64,
     /// Absolute tolerance, for values near zero.
     pub abs: f64,
+    /// Significant figures the answer must agree to (an exercise's `significant_figures`):
+    /// when set, values agree within one unit in that digit, in place of `rel`.
+    #[serde(default, skip_deserializing, skip_serializing_if = "Option::is_none")]
+    pub digits: Option<u8>,
 }
 
-/// Whether two values agree: equal infinities, or within `abs + rel·max(|a|,|b|)`.
+impl Tolerance {
+    pub const fn new(rel: f64, abs: f64) -> Self {
+        Self { rel, abs, digits: None }
+    }
+
+    /// Agreement to `d` significant figures: one unit in the d-th digit.
+    pub const fn digits(d: u8) -> Self {
+        Self { rel: 0.0, abs: 0.0, digits: Some(d) }
+    }
+}
+
+/// One unit in the `d`-th significant digit of `x` (`unit(4.862, 4) = 0.001`).
+pub fn unit_in_digit(x: f64, d: u8) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return 0.0;
+    }
+    10f64.powi(x.abs().log10().floor() as i32 - i32::from(d) + 1)
+}
+
+/// Whether two values agree: equal infinities, or within `abs + rel·max(|a|,|b|)`, or
+/// with `digits` set within one unit in that significant digit of the larger.
 pub fn close(a: f64, b: f64, tol: Tolerance) -> bool {
     if a.is_infinite() || b.is_infinite() {
         return a == b;
     }
-    (a - b).abs() <= tol.abs + tol.rel * a.abs().max(b.abs())
+    let m = a.abs().max(b.abs());
+    let allowed = match tol.digits {
+        // A hair over one unit, so that a value typed with exactly d digits is never
+        // refused for the rounding of its decimal representation.
+        Some(d) => unit_in_digit(m, d) * (1.0 + 1e-9),
+        None => tol.rel * m,
+    };
+    (a - b).abs() <= tol.abs + allowed
 }
 
 #[cfg(test)]
@@ -87,11 +118,18 @@ mod tests {
         assert_eq!(short(9.8123456), "9.812");
         assert_eq!(short(1234.5678), "1235");
         assert_eq!(short(1e-7), "1.000e-7");
-        let t = Tolerance { rel: 1e-6, abs: 1e-9 };
+        let t = Tolerance::new(1e-6, 1e-9);
         assert!(close(1.0, 1.0 + 1e-7, t));
         assert!(!close(1.0, 1.001, t));
         assert!(!close(f64::NAN, f64::NAN, t), "NaN never compares equal");
         assert!(close(f64::INFINITY, f64::INFINITY, t));
         assert!(!close(1.7e308, -1.7e308, t));
+        // Four significant figures: one unit in the fourth digit.
+        let t = Tolerance::digits(4);
+        assert_eq!(unit_in_digit(4.862, 4), 0.001);
+        assert_eq!(unit_in_digit(16.03, 4), 0.01);
+        assert_eq!(unit_in_digit(-0.0123, 2), 0.001);
+        assert!(close(4.862, 4.86237, t) && close(4.863, 4.86237, t) && close(16.03, 16.0289, t));
+        assert!(!close(4.86, 4.86237 + 0.001, t) && !close(4.9, 4.86237, t) && !close(16.0, 16.0289, t));
     }
 }

@@ -47,7 +47,6 @@ fn levi_civita_family() {
             "δ(j,l)δ(k,m) − δ(j,m)δ(k,l)",
             "δ_jl δ_km - δ_jm δ_kl",
             "delta(l,j)*delta(m,k) - delta(k,l)*delta(m,j)",
-            "eps(i,j,k) eps(i,l,m)",
             "delta(j,l) delta(k,m) - delta(j,m) delta(k,l) + 0 delta(j,k) delta(l,m)",
         ],
     );
@@ -55,10 +54,11 @@ fn levi_civita_family() {
         &c,
         "2.10-eps-delta",
         &[
-            ("delta(j,m) delta(k,l) - delta(j,l) delta(k,m)", "sign is wrong"),
+            ("eps(i,j,k) eps(i,l,m)", "without ε (eps)"),
+            ("delta(j,m) delta(k,l) - delta(j,l) delta(k,m)", "overall sign is wrong"),
             ("2 delta(j,l) delta(k,m) - 2 delta(j,m) delta(k,l)", "2 times"),
             ("delta(j,l) delta(k,m)", "Wrong on 9 of 81"),
-            ("delta(j,l) delta(k,m) + delta(j,m) delta(k,l)", "Wrong on"),
+            ("delta(j,l) delta(k,m) + delta(j,m) delta(k,l)", "delta(j,m)*delta(k,l) has the wrong sign"),
             ("delta(j,l)", "free indices j,l"),
             ("delta(j,k) delta(l,m) - delta(j,m) delta(k,l)", "Wrong on"),
         ],
@@ -231,7 +231,7 @@ fn principal_axis_family() {
             ("2 omega0 sqrt((I3-I2)(I2-I1)/(I1 I3))", "2 times"),
             ("omega0 sqrt((I3-I1)(I2-I1)/(I2 I3))", "differs"),
             ("omega0 sqrt((I1 I3)/((I3-I2)(I2-I1)))", "differs"),
-            ("omega0^2 (I3-I2)(I2-I1)/(I1 I3)", "differs"),
+            ("omega0^2 (I3-I2)(I2-I1)/(I1 I3)", "square of the correct one"),
         ],
     );
     accepts(&c, "13.2-stable-wobble", &["omega0 sqrt((I3-I1)(I3-I2)/(I1 I2))"]);
@@ -258,7 +258,9 @@ fn verdicts_are_deterministic_and_report_samples() {
     let a = verdict(&c, "13.2-growth-rate", "omega0 sqrt((I3-I2)/I1)");
     let b = verdict(&c, "13.2-growth-rate", "omega0 sqrt((I3-I2)/I1)");
     assert_eq!(a, b);
-    assert_eq!(a.samples.len(), 12);
+    // Coupled constraints (I1 < I2 < I3): the design adds points until every variable's
+    // feasible range is covered, up to twice the 12 asked for.
+    assert!((12..=24).contains(&a.samples.len()), "{} samples", a.samples.len());
     for s in &a.samples {
         let v = &s.at.values;
         assert!(v[0] < v[1] && v[1] < v[2] && v[2] < v[0] + v[1], "sampled moments obey the constraints: {v:?}");

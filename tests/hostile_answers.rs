@@ -49,8 +49,13 @@ fn peak_bytes<T>(f: impl FnOnce() -> T) -> (T, usize) {
 /// What one answer may take at most, whatever it is (README, "Limits").
 const ANSWER_MEMORY: usize = 4 << 20;
 
+/// The bundled course with 2.10-eps-delta's ban on ε lifted, so that ε answers are
+/// expanded and evaluated in full.
 fn course() -> Course {
-    common::bundled()
+    let loaded = lagrange::course::bundled_without_forbid();
+    assert!(loaded.problems.is_empty(), "{:?}", loaded.problems);
+    assert!(loaded.course.find("2.10-eps-delta").is_some_and(|e| e.forbidden().is_empty()));
+    loaded.course
 }
 
 fn verdict(course: &Course, id: &str, answer: &str, params: &[(&str, f64)]) -> lagrange::answer::Verdict {

@@ -41,6 +41,10 @@ fn formula_text() -> impl Strategy<Value = String> {
         Just("abs(".to_string()),
         Just("ln(".to_string()),
         Just("delta(j,k)".to_string()),
+        Just("|".to_string()),
+        Just("½".to_string()),
+        Just("⅔".to_string()),
+        Just("1,5".to_string()),
     ];
     prop::collection::vec(token, 0..40).prop_map(|v| v.concat())
 }
@@ -56,13 +60,24 @@ proptest! {
         if let Ok(e) = parse_index(&s) {
             let _ = IndexForm::new(&e);
         }
+        // The helpers feedback reads typed text with.
+        for n in lagrange::expr::bare_numbers(&s) {
+            prop_assert!(lagrange::expr::significant_digits(&n) >= 1);
+        }
+        let _ = lagrange::expr::decimal_comma(&s);
+        let _ = lagrange::expr::builtins_used(&s);
     }
 
     #[test]
     fn formula_like_text_never_panics_and_evaluates(s in formula_text(), x in prop::array::uniform5(-10.0f64..10.0)) {
         let sc = scope();
         if let Ok(e) = parse_formula(&s, &sc) {
-            let _ = e.eval(&x);
+            let v = e.eval(&x);
+            // A finite value has no cause to name; a non-finite one names one unless a typed
+            // `inf` explains it.
+            let cause = e.non_finite_cause(&x);
+            prop_assert!(!v.is_finite() || cause.is_none(), "{s}: {v} with cause {cause:?}");
+            prop_assert!(v.is_finite() || cause.is_some() || s.contains("inf"), "{s}: {v} with no cause");
         }
         let _ = parse_list(&s, &sc);
     }

@@ -9,10 +9,14 @@ use crate::numbers::{Tolerance, close, short};
 #[derive(Debug, Clone, PartialEq)]
 pub enum Diagnosis {
     Correct,
-    /// The student's value is NaN or infinite at this point while the reference is finite.
+    /// The student's value is NaN at this point, or infinite while the reference is finite.
     Undefined(usize),
     Sign,
     Reciprocal,
+    /// Student = √reference (ω typed where ω² is asked).
+    SquareRoot,
+    /// Student = reference² (ω² typed where ω is asked).
+    Square,
     /// Student = factor × reference at every point.
     Factor(f64),
     /// Within this relative error everywhere, but outside the tolerance.
@@ -21,6 +25,10 @@ pub enum Diagnosis {
     Differs(usize),
 }
 
+/// Relative errors below this are near misses (decimals for exact values), never "a
+/// factor of 1.0002".
+pub const CLOSE_BAND: f64 = 1e-2;
+
 /// Compares the student's values with the reference values at the same points.
 pub fn diagnose(got: &[f64], want: &[f64], tol: Tolerance) -> Diagnosis {
     let n = got.len().min(want.len());
@@ -28,7 +36,7 @@ pub fn diagnose(got: &[f64], want: &[f64], tol: Tolerance) -> Diagnosis {
     if all(&|g, w| close(g, w, tol)) {
         return Diagnosis::Correct;
     }
-    if let Some(i) = (0..n).find(|&i| !got[i].is_finite() && want[i].is_finite()) {
+    if let Some(i) = (0..n).find(|&i| got[i].is_nan() || (got[i].is_infinite() && want[i].is_finite())) {
         return Diagnosis::Undefined(i);
     }
     let first_bad = (0..n).find(|&i| !close(got[i], want[i], tol)).unwrap_or(0);
@@ -44,22 +52,30 @@ pub fn diagnose(got: &[f64], want: &[f64], tol: Tolerance) -> Diagnosis {
     {
         return Diagnosis::Reciprocal;
     }
+    // Squares and roots, unless the values are all 0 or 1 (where both read the same).
+    let trivial = (0..n).all(|i| want[i].abs() < 1e-9 || (want[i].abs() - 1.0).abs() < 1e-9);
+    if !trivial && (0..n).all(|i| want[i] >= 0.0) && all(&|g, w| close(g * g, w, tol)) {
+        return Diagnosis::SquareRoot;
+    }
+    if !trivial && all(&|g, w| g >= 0.0 && close(g, w * w, tol)) {
+        return Diagnosis::Square;
+    }
     let ratio_points: Vec<usize> = (0..n).filter(|&i| want[i].abs() > 1e-9).collect();
     if let Some(&i0) = ratio_points.first() {
         let c = got[i0] / want[i0];
-        let loose = Tolerance { rel: 1e-6, abs: 1e-12 };
+        let loose = Tolerance::new(1e-6, 1e-12);
         let consistent = ratio_points.iter().all(|&i| close(got[i] / want[i], c, loose))
             && (0..n).filter(|i| !ratio_points.contains(i)).all(|i| got[i].abs() <= 1e-9);
         // With one point every value is "a constant times" the answer: only name the small
         // factors a slip produces (2, 1/2, 3/2, π, 2π, √2 …).
         let believable = ratio_points.len() >= 2 || is_slip_factor(c);
-        if consistent && believable && c.is_finite() && c != 0.0 && !close(c, 1.0, tol) {
+        if consistent && believable && c.is_finite() && c != 0.0 && (c - 1.0).abs() >= CLOSE_BAND {
             return Diagnosis::Factor(c);
         }
     }
     let rel =
         (0..n).map(|i| (got[i] - want[i]).abs() / want[i].abs().max(got[i].abs()).max(1e-300)).fold(0.0, f64::max);
-    if rel < 1e-2 {
+    if rel < CLOSE_BAND {
         return Diagnosis::Close(rel);
     }
     Diagnosis::Differs(first_bad)
@@ -135,7 +151,7 @@ pub fn factor_message(c: f64) -> String {
 mod tests {
     use super::*;
 
-    const T: Tolerance = Tolerance { rel: 1e-6, abs: 1e-9 };
+    const T: Tolerance = Tolerance::new(1e-6, 1e-9);
 
     #[test]
     fn patterns_are_recognized() {
@@ -144,6 +160,12 @@ mod tests {
         assert_eq!(diagnose(&[-1.0, -2.5, 3.0], &want, T), Diagnosis::Sign);
         assert_eq!(diagnose(&[2.0, 5.0, -6.0], &want, T), Diagnosis::Factor(2.0));
         assert_eq!(diagnose(&[1.0, 0.4, -1.0 / 3.0], &want, T), Diagnosis::Reciprocal);
+        let squares = [4.0, 9.0, 0.25];
+        assert_eq!(diagnose(&[2.0, 3.0, 0.5], &squares, T), Diagnosis::SquareRoot);
+        assert_eq!(diagnose(&[-2.0, 3.0, 0.5], &squares, T), Diagnosis::SquareRoot, "either root");
+        assert_eq!(diagnose(&[16.0, 81.0, 0.0625], &squares, T), Diagnosis::Square);
+        // A factor within the closeness band of 1 is a near miss, not "1.0002 times".
+        assert!(matches!(diagnose(&[1.0002, 2.5005, -3.0006], &want, T), Diagnosis::Close(_)));
         assert!(matches!(diagnose(&[1.0001, 2.5, -3.0], &want, T), Diagnosis::Close(_)));
         assert_eq!(diagnose(&[1.0, f64::NAN, -3.0], &want, T), Diagnosis::Undefined(1));
         assert_eq!(diagnose(&[1.0, 7.0, -3.0], &want, T), Diagnosis::Differs(1));

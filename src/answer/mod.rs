@@ -196,7 +196,7 @@ pub trait Kind {
     fn reference_len(&self) -> Option<usize>;
     /// The tolerance when the exercise sets none.
     fn default_tolerance(&self) -> Tolerance {
-        Tolerance { rel: 1e-6, abs: 1e-9 }
+        Tolerance::new(1e-6, 1e-9)
     }
     /// How to type an answer of this kind.
     fn describe(&self) -> String;

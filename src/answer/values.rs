@@ -3,14 +3,51 @@
 
 use super::Judging;
 use super::feedback::{Diagnosis, diagnose, factor_message};
-use crate::expr::Expr;
+use crate::expr::{Expr, NonFinite};
 use crate::models::Value;
 use crate::numbers::{close, short};
 
-/// `got[c][i]`: formula `c` at point `i`.
+/// `got[c][i]`: formula `c` at point `i`. A value that is infinite only because finite
+/// numbers overflowed or were divided by zero becomes NaN: only a typed `inf` may match an
+/// infinite reference.
 pub fn evaluate(exprs: &[Expr], points: &[Vec<f64>]) -> Vec<Vec<f64>> {
     let mut scratch = Vec::new();
-    exprs.iter().map(|e| points.iter().map(|p| e.eval_with(p, &mut scratch)).collect()).collect()
+    exprs
+        .iter()
+        .map(|e| {
+            points
+                .iter()
+                .map(|p| {
+                    let x = e.eval_with(p, &mut scratch);
+                    if x.is_infinite() && e.non_finite_cause(p).is_some() { f64::NAN } else { x }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Why formula `e` has no value at point `i`, in words, for a NaN or infinite value there.
+fn undefined_why(cx: &Judging, e: &Expr, i: usize, want: f64) -> String {
+    let at = at_point(cx, &cx.points[i]);
+    let correct = short(want);
+    match e.non_finite_cause(&cx.points[i]) {
+        Some(NonFinite::Overflow) => format!(
+            "your answer overflows{at}: it exceeds about 1.8e308, the largest number the checker can hold; if you mean infinity, write inf (the correct value is {correct})"
+        ),
+        Some(NonFinite::DivisionByZero) => format!(
+            "your answer divides by zero{at}, which is undefined, not infinite (if you mean infinity, write inf); the correct value is {correct}"
+        ),
+        Some(NonFinite::Domain(what)) => {
+            format!("your answer is undefined{at}: it takes {what}; the correct value is {correct}")
+        }
+        Some(NonFinite::Indeterminate) => format!(
+            "your answer is undefined{at}: it combines infinities into something with no value (inf - inf, 0·inf, inf/inf); the correct value is {correct}"
+        ),
+        None if want.is_finite() => {
+            format!("your answer is infinite{at} but the correct value is finite ({correct})")
+        }
+        None => format!("your answer is undefined{at} where the correct value is {correct}"),
+    }
 }
 
 /// `want[c][i]`: component `c` of the reference at point `i` (NaN where missing).
@@ -32,28 +69,29 @@ pub fn at_point(cx: &Judging, point: &[f64]) -> String {
     if point.is_empty() { String::new() } else { format!(" at {}", point_text(cx, point)) }
 }
 
-/// Explains a wrong component given its diagnosis.
-pub fn explain(d: &Diagnosis, cx: &Judging, got: &[f64], want: &[f64]) -> String {
+/// A near miss: decimals typed where an exact value is wanted, or too few figures.
+pub fn close_message(cx: &Judging) -> String {
+    match cx.tolerance.digits {
+        Some(d) => format!(
+            "close, but it does not agree with the correct value to {d} significant figures (within one unit in the last)"
+        ),
+        None => "close, but not exact: write the exact value (sqrt(2), not 1.414)".to_string(),
+    }
+}
+
+/// Explains a wrong component (formula `e`) given its diagnosis.
+pub fn explain(d: &Diagnosis, cx: &Judging, e: &Expr, got: &[f64], want: &[f64]) -> String {
     match *d {
         Diagnosis::Correct => "correct".into(),
-        Diagnosis::Undefined(i) if got[i].is_infinite() => format!(
-            "your answer is infinite{} but the correct value is finite ({})",
-            at_point(cx, &cx.points[i]),
-            short(want[i])
-        ),
-        Diagnosis::Undefined(i) => format!(
-            "your answer is undefined{} (a square root or logarithm of a negative number, or a division by zero?) where the correct value is {}",
-            at_point(cx, &cx.points[i]),
-            short(want[i])
-        ),
+        Diagnosis::Undefined(i) => undefined_why(cx, e, i, want[i]),
         Diagnosis::Sign => "the sign is wrong".into(),
         Diagnosis::Reciprocal => "your answer is the reciprocal of the correct one".into(),
+        Diagnosis::SquareRoot => {
+            "your answer is the square root of the correct one (ω given where ω² is asked?)".into()
+        }
+        Diagnosis::Square => "your answer is the square of the correct one (ω² given where ω is asked?)".into(),
         Diagnosis::Factor(c) => factor_message(c),
-        Diagnosis::Close(rel) => format!(
-            "close, but off by a relative {} (the tolerance is {}): use exact values such as sqrt(2) or pi instead of decimals",
-            short(rel),
-            short(cx.tolerance.rel)
-        ),
+        Diagnosis::Close(_) => close_message(cx),
         Diagnosis::Differs(i) => format!(
             "it differs from the correct value{}: yours is {}, the correct one {}",
             at_point(cx, &cx.points[i]),
@@ -114,7 +152,7 @@ pub fn dependency_note(cx: &Judging, expr: &Expr, component: usize) -> Option<St
 /// values alone do not tell the story.
 pub fn explain_component(cx: &Judging, e: &Expr, c: usize, got: &[f64], want: &[f64]) -> String {
     let d = diagnose(got, want, cx.tolerance);
-    let base = explain(&d, cx, got, want);
+    let base = explain(&d, cx, e, got, want);
     match d {
         Diagnosis::Differs(_) | Diagnosis::Factor(_) => match dependency_note(cx, e, c) {
             Some(note) => format!("{note}; {base}"),

@@ -29,6 +29,13 @@ pub fn check(ex: &Exercise, params: &[f64], input: &str) -> Verdict {
             return v;
         }
     };
+    if let Some(used) = forbidden_use(ex, input) {
+        v.verdict = Outcome::Incorrect;
+        v.feedback = format!(
+            "This exercise asks for an answer without {used}, and yours uses it: write it in the other symbols."
+        );
+        return v;
+    }
     let reference_at = |p: &[f64]| ex.reference(params, p).ok();
     let admissible = |p: &[f64]| ex.constraints_hold(params, p);
     let names = ex.point_names();
@@ -57,9 +64,34 @@ pub fn check(ex: &Exercise, params: &[f64], input: &str) -> Verdict {
             .collect();
     }
     v.verdict = j.outcome;
-    v.feedback = j.feedback;
+    v.feedback = match too_few_digits(ex, input) {
+        Some(note) if j.outcome == Outcome::Incorrect => format!("{note} {}", j.feedback),
+        _ => j.feedback,
+    };
     v.parsed = j.parsed;
     v.error = j.error;
     v.score = j.score;
     v
+}
+
+/// The first forbidden symbol the answer uses, as students see it written.
+fn forbidden_use(ex: &Exercise, input: &str) -> Option<String> {
+    if ex.forbidden().is_empty() {
+        return None;
+    }
+    let used = crate::expr::builtins_used(input).ok()?;
+    ex.forbidden().iter().find(|f| used.contains(f)).map(|f| super::exercise::shown_symbol(f))
+}
+
+/// For an exercise that asks for significant figures, the numbers typed with fewer.
+fn too_few_digits(ex: &Exercise, input: &str) -> Option<String> {
+    let d = usize::from(ex.tolerance.digits?);
+    let short: Vec<String> = crate::expr::bare_numbers(input)
+        .into_iter()
+        .filter_map(|n| {
+            let k = crate::expr::significant_digits(&n);
+            (k < d).then(|| format!("{} has {k}", crate::text::clean(&n)))
+        })
+        .collect();
+    (!short.is_empty()).then(|| format!("Give {d} significant figures: {}.", short.join(", ")))
 }

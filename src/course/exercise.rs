@@ -38,8 +38,12 @@ pub struct Exercise {
     pub scope: Scope,
     /// The names of a point's coordinates: the variables, or the free indices.
     pub(super) point_names: Arc<[String]>,
-    /// `require_positive` formulas, in the scope params ++ variables.
-    pub(super) constraints: Vec<Expr>,
+    /// `require_positive` formulas on the parameters alone, in the scope params ++ variables.
+    pub(super) param_rules: Vec<Expr>,
+    /// `require_positive` formulas that involve a variable: they hold at every sample point.
+    pub(super) point_rules: Vec<Expr>,
+    /// Built-in symbols the answer may not use (canonical names).
+    pub(super) forbid: Vec<&'static str>,
     pub tolerance: Tolerance,
     pub samples: usize,
     /// The sample points and references for the last parameter values checked: the same
@@ -147,10 +151,7 @@ impl Exercise {
         let mut scratch = Vec::new();
         let mut all = vec![f64::NAN; np + self.spec.variables.len()];
         all[..np].copy_from_slice(&params[..np.min(params.len())]);
-        self.constraints
-            .iter()
-            .filter(|c| c.used_vars().iter().all(|&v| v < np))
-            .all(|c| c.eval_with(&all, &mut scratch) > 0.0)
+        self.param_rules.iter().all(|c| c.eval_with(&all, &mut scratch) > 0.0)
     }
 
     /// Points for a fully correct answer.
@@ -163,8 +164,7 @@ impl Exercise {
     /// [`Exercise::param_rules_hold`]; a check with parameters given by hand is judged on
     /// whatever the core can compute for them.)
     pub fn constraints_hold(&self, params: &[f64], vars: &[f64]) -> bool {
-        let np = self.spec.params.len();
-        if self.constraints.is_empty() {
+        if self.point_rules.is_empty() {
             return true;
         }
         let mut all = [f64::NAN; 2 * MAX_SYMBOLS];
@@ -172,11 +172,14 @@ impl Exercise {
         for (a, v) in all.iter_mut().zip(params.iter().chain(vars)) {
             *a = *v;
         }
-        let mut scratch = Vec::new();
-        self.constraints
-            .iter()
-            .filter(|c| c.used_vars().iter().any(|&v| v >= np))
-            .all(|c| c.eval_with(&all[..n], &mut scratch) > 0.0)
+        // The sampler calls this thousands of times per variant: one buffer per thread.
+        thread_local! {
+            static SCRATCH: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+        }
+        SCRATCH.with(|s| {
+            let mut scratch = s.borrow_mut();
+            self.point_rules.iter().all(|c| c.eval_with(&all[..n], &mut scratch) > 0.0)
+        })
     }
 
     /// `text` with `{param}` placeholders replaced by the parameter values.
@@ -190,7 +193,13 @@ impl Exercise {
 
     /// The prompt with the parameter values filled in.
     pub fn prompt_text(&self, params: &[f64]) -> String {
-        self.fill(&self.spec.prompt, params)
+        let text = self.fill(&self.spec.prompt, params);
+        match self.tolerance.digits {
+            Some(d) if !text.contains("significant figure") => {
+                format!("{text} Give the answer to {d} significant figures.")
+            }
+            _ => text,
+        }
     }
 
     pub fn hint_text(&self, i: usize, params: &[f64]) -> Option<String> {
@@ -201,9 +210,20 @@ impl Exercise {
         self.fill(&self.spec.solution, params)
     }
 
-    /// How to type the answer.
+    /// How to type the answer, with the symbols it may not use and the significant figures
+    /// it needs.
     pub fn format_text(&self) -> String {
-        self.spec.format.clone().unwrap_or_else(|| self.kind().describe())
+        let mut out = self.spec.format.clone().unwrap_or_else(|| self.kind().describe());
+        if !self.forbid.is_empty() {
+            let shown: Vec<String> = self.forbid.iter().map(|f| shown_symbol(f)).collect();
+            out.push_str(&format!("; not allowed: {}", shown.join(", ")));
+        }
+        out
+    }
+
+    /// The built-in symbols the answer may not use.
+    pub fn forbidden(&self) -> &[&'static str] {
+        &self.forbid
     }
 
     /// One line per variable: names with their Unicode spelling and meaning.
@@ -218,5 +238,15 @@ impl Exercise {
                 format!("{}{meaning}", spell.join(" or "))
             })
             .collect()
+    }
+}
+
+/// A built-in symbol as students see it written: `ε (eps)`, `δ (delta)`, `π (pi)`, `sin`.
+pub fn shown_symbol(name: &str) -> String {
+    match name {
+        "eps" => "ε (eps)".to_string(),
+        "delta" => "δ (delta)".to_string(),
+        "pi" => "π (pi)".to_string(),
+        other => other.to_string(),
     }
 }

@@ -9,12 +9,13 @@
 //! `lagrange validate` and by one test over the bundled course, not at every start.
 
 use super::exercise::{Binding, Exercise, MAX_SYMBOLS};
+use super::sampling::MIN_SAMPLES;
 use super::schema::{AnswerSpec, ChapterFile, ExerciseSpec, Scale, SystemsFile};
 use super::{Chapter, Course};
 use crate::answer::SpecContext;
 use crate::expr::{Expr, Scope, parse_formula};
 use crate::models::{Model, Shape, Systems};
-use crate::numbers::format_number;
+use crate::numbers::{Tolerance, format_number};
 use std::collections::{BTreeSet, HashMap};
 use std::path::Path;
 use std::sync::Arc;
@@ -217,13 +218,38 @@ fn check_numbers(spec: &ExerciseSpec, errs: &mut Vec<String>) {
     {
         errs.push(format!("tolerance rel {} abs {} must be finite, non-negative, rel < 1", t.rel, t.abs));
     }
-    let samples = spec.samples.unwrap_or(12);
-    if samples == 0 || samples > MAX_SAMPLES {
-        errs.push(format!("samples must be between 1 and {MAX_SAMPLES}"));
+    match spec.significant_figures {
+        Some(d) if !(1..=15).contains(&d) => errs.push(format!("significant_figures {d} must be from 1 to 15")),
+        Some(_) if spec.tolerance.is_some() => {
+            errs.push("give either tolerance or significant_figures, not both".to_string())
+        }
+        _ => {}
+    }
+    let samples = spec.samples.unwrap_or(MIN_SAMPLES);
+    if !(MIN_SAMPLES..=MAX_SAMPLES).contains(&samples) {
+        errs.push(format!(
+            "samples must be between {MIN_SAMPLES} and {MAX_SAMPLES} (fewer points would leave a tenth of some range untested)"
+        ));
     }
     if spec.points.is_some_and(|p| !(0.0..=MAX_POINTS).contains(&p)) {
         errs.push(format!("points must be a number from 0 to {MAX_POINTS}"));
     }
+}
+
+/// `forbid` entries, each a built-in symbol, under its one name.
+fn forbidden_symbols(spec: &ExerciseSpec, errs: &mut Vec<String>) -> Vec<&'static str> {
+    let mut out = Vec::new();
+    for f in &spec.forbid {
+        match crate::expr::names::builtin(f) {
+            Some(b) if !out.contains(&b) => out.push(b),
+            Some(_) => {}
+            None => errs.push(format!(
+                "forbid: '{}' is not a built-in function, constant, delta or eps",
+                crate::text::clean(f)
+            )),
+        }
+    }
+    out
 }
 
 /// `require_positive` formulas, parsed in the scope parameters ++ variables.
@@ -317,6 +343,7 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str, systems: &Systems) -> R
     check_placeholders(spec, &mut errs);
     check_numbers(spec, &mut errs);
     let constraints = parse_constraints(spec, &mut errs);
+    let forbid = forbidden_symbols(spec, &mut errs);
     let variables: Vec<String> = spec.variables.iter().map(|v| v.name.clone()).collect();
     errs.extend(spec.answer.kind().check_spec(&SpecContext { variables: &variables }));
     let bound = bind_model(spec, systems, &mut errs);
@@ -330,11 +357,24 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str, systems: &Systems) -> R
         source: file.to_string(),
         model,
         bindings,
-        scope: Scope::new(spec.variables.iter().map(|v| (v.name.as_str(), v.aliases.as_slice()))),
+        scope: Scope::new(spec.variables.iter().map(|v| (v.name.as_str(), v.aliases.as_slice())))
+            .with_fixed(spec.params.iter().map(|p| (p.name.as_str(), p.label.as_deref()))),
         point_names: point_names(spec).into(),
-        constraints,
-        tolerance: spec.tolerance.unwrap_or_else(|| kind.default_tolerance()),
-        samples: spec.samples.unwrap_or(12),
+        param_rules: constraints
+            .iter()
+            .filter(|c| c.used_vars().iter().all(|&v| v < spec.params.len()))
+            .cloned()
+            .collect(),
+        point_rules: constraints
+            .into_iter()
+            .filter(|c| c.used_vars().iter().any(|&v| v >= spec.params.len()))
+            .collect(),
+        forbid,
+        tolerance: match spec.significant_figures {
+            Some(d) => Tolerance::digits(d),
+            None => spec.tolerance.unwrap_or_else(|| kind.default_tolerance()),
+        },
+        samples: spec.samples.unwrap_or(MIN_SAMPLES),
         cache: Default::default(),
     })
 }

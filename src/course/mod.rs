@@ -62,6 +62,17 @@ impl Course {
     }
 }
 
+/// The bundled exercises with every `forbid` list dropped: for the hostile-input tests and
+/// benchmarks, which must see ε answers expanded and evaluated in full rather than refused
+/// up front by 2.10-eps-delta's rule.
+pub fn bundled_without_forbid() -> Loaded {
+    let sources: Vec<(String, String)> = BUNDLED
+        .iter()
+        .map(|(name, text)| (format!("exercises/{name}"), text.replace(r#""forbid": ["eps"],"#, "")))
+        .collect();
+    load::load_sources(&sources)
+}
+
 /// The exercises bundled with the binary.
 pub fn bundled() -> Loaded {
     let sources: Vec<(String, String)> =

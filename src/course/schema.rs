@@ -78,8 +78,17 @@ pub struct ExerciseSpec {
     /// (e.g. `I2 - I1` to keep moments ordered).
     #[serde(default)]
     pub require_positive: Vec<String>,
+    /// Built-in symbols the answer may not use (`["eps"]` when the question is to rewrite ε
+    /// in deltas): an answer that uses one is wrong, whatever its value.
+    #[serde(default)]
+    pub forbid: Vec<String>,
     #[serde(default)]
     pub tolerance: Option<Tolerance>,
+    /// For answers in decimals (a number in units): the significant figures expected. An
+    /// answer agrees within one unit in the last of them; the prompt says how many, and an
+    /// answer typed with fewer is told so. Replaces `tolerance`.
+    #[serde(default)]
+    pub significant_figures: Option<u8>,
     /// How many sample points a formula is compared at (default 12).
     #[serde(default)]
     pub samples: Option<usize>,

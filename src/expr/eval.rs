@@ -4,6 +4,7 @@
 use super::{Expr, Func, Node};
 use crate::numbers::format_number;
 use num_dual::DualNum;
+use smallvec::SmallVec;
 use std::fmt;
 
 /// `|x|` for any dual scalar (derivative `sign x`, 0 at the kink).
@@ -45,16 +46,62 @@ fn pow<T: DualNum<Primitive = f64> + Copy>(base: T, exponent: T, exponent_is_con
     if exponent_is_constant { base.powf(y) } else { base.powd(exponent) }
 }
 
+/// Why a formula has no finite value at a point (see [`Expr::non_finite_cause`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NonFinite {
+    /// Finite numbers gave a result too large for a double (`exp(1000)`, `10^400`).
+    Overflow,
+    /// `x/0` or `0^−1`: undefined, not infinite.
+    DivisionByZero,
+    /// Outside a function's domain: `sqrt(−1)`, `ln(0)`, `asin(2)`.
+    Domain(&'static str),
+    /// `inf − inf`, `0·inf`, `sin(inf)`.
+    Indeterminate,
+}
+
+/// Nodes evaluated in an inline buffer by [`Expr::eval`] before it spills to the heap.
+const INLINE_NODES: usize = 48;
+
+/// The value stack of an evaluation: a `Vec` the caller reuses, or an inline buffer.
+trait Scratch<T>: std::ops::Deref<Target = [T]> {
+    fn clear(&mut self);
+    fn push(&mut self, x: T);
+}
+
+impl<T> Scratch<T> for Vec<T> {
+    fn clear(&mut self) {
+        Vec::clear(self)
+    }
+    fn push(&mut self, x: T) {
+        Vec::push(self, x)
+    }
+}
+
+impl<T, const N: usize> Scratch<T> for SmallVec<[T; N]> {
+    fn clear(&mut self) {
+        SmallVec::clear(self)
+    }
+    fn push(&mut self, x: T) {
+        SmallVec::push(self, x)
+    }
+}
+
 impl Expr {
     /// Evaluates the formula with `vars[slot]` for each variable. Index symbols (δ, ε) have
     /// no value here and give NaN; they are evaluated by `answer::index`.
     pub fn eval<T: DualNum<Primitive = f64> + Copy>(&self, vars: &[T]) -> T {
-        let mut scratch = Vec::with_capacity(self.nodes.len());
-        self.eval_with(vars, &mut scratch)
+        // Most formulas fit the inline buffer, so the core's many small evaluations on dual
+        // numbers allocate nothing.
+        let mut scratch: SmallVec<[T; INLINE_NODES]> = SmallVec::new();
+        self.eval_in(vars, &mut scratch)
     }
 
     /// As [`Expr::eval`], reusing a buffer across calls (the checker's hot loop).
     pub fn eval_with<T: DualNum<Primitive = f64> + Copy>(&self, vars: &[T], v: &mut Vec<T>) -> T {
+        self.eval_in(vars, v)
+    }
+
+    fn eval_in<T: DualNum<Primitive = f64> + Copy, B: Scratch<T>>(&self, vars: &[T], v: &mut B) -> T {
         v.clear();
         for (i, node) in self.nodes.iter().enumerate() {
             let x = match *node {
@@ -74,6 +121,54 @@ impl Expr {
             v.push(x);
         }
         v.last().copied().unwrap_or(T::from(f64::NAN))
+    }
+
+    /// Why the formula is not finite at `vars`, found by evaluating it again node by node:
+    /// the first operation that turned finite operands into an infinity or NaN. `None`
+    /// when every infinity comes from a typed `inf` (the formula means infinity) or the
+    /// value is finite. Called only for the rare non-finite value, so the hot path stays
+    /// one plain pass.
+    pub fn non_finite_cause(&self, vars: &[f64]) -> Option<NonFinite> {
+        let mut v: Vec<f64> = Vec::with_capacity(self.nodes.len());
+        let mut first = None;
+        for node in &self.nodes {
+            let (x, a, b) = match *node {
+                Node::Num(n) => (n, None, None),
+                Node::Const(c) => (c.value(), None, None),
+                Node::Var(s) => (vars.get(s).copied().unwrap_or(f64::NAN), None, None),
+                Node::Neg(a) => (-v[a], Some(v[a]), None),
+                Node::Add(a, b) => (v[a] + v[b], Some(v[a]), Some(v[b])),
+                Node::Sub(a, b) => (v[a] - v[b], Some(v[a]), Some(v[b])),
+                Node::Mul(a, b) => (v[a] * v[b], Some(v[a]), Some(v[b])),
+                Node::Div(a, b) => (v[a] / v[b], Some(v[a]), Some(v[b])),
+                Node::Pow(a, b) => (pow(v[a], v[b], self.constant[b]), Some(v[a]), Some(v[b])),
+                Node::Call(f, a) => (call(f, v[a]), Some(v[a]), None),
+                Node::Delta(..) | Node::Eps(..) => return None,
+            };
+            if !x.is_finite() {
+                let operands = [a, b];
+                let finite_in = operands.iter().flatten().all(|o| o.is_finite());
+                let nan_in = operands.iter().flatten().any(|o| o.is_nan());
+                let (a, b) = (a.unwrap_or(f64::NAN), b.unwrap_or(f64::NAN));
+                let cause = match *node {
+                    // Leaves: a typed `inf` means infinity.
+                    Node::Num(_) | Node::Const(_) | Node::Var(_) => None,
+                    _ if finite_in => Some(match *node {
+                        Node::Div(..) if b == 0.0 => NonFinite::DivisionByZero,
+                        Node::Pow(..) if a == 0.0 && b < 0.0 => NonFinite::DivisionByZero,
+                        Node::Call(Func::Ln | Func::Log10, _) if a == 0.0 => NonFinite::Domain("the logarithm of 0"),
+                        Node::Call(f, _) if x.is_nan() => NonFinite::Domain(f.domain_note()),
+                        Node::Pow(..) if x.is_nan() => NonFinite::Domain("a fractional power of a negative number"),
+                        _ => NonFinite::Overflow,
+                    }),
+                    _ if x.is_nan() && !nan_in => Some(NonFinite::Indeterminate),
+                    _ => None,
+                };
+                first = first.or(cause);
+            }
+            v.push(x);
+        }
+        if v.last().is_some_and(|x| x.is_finite()) { None } else { first }
     }
 
     /// The formula with some variables fixed (`fixed[slot]`): each replaced by its value,

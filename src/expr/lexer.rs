@@ -22,9 +22,36 @@ impl Span {
     }
 }
 
+/// The Unicode vulgar fractions as (numerator, denominator).
+fn vulgar_fraction(c: char) -> Option<(u8, u8)> {
+    Some(match c {
+        '½' => (1, 2),
+        '⅓' => (1, 3),
+        '⅔' => (2, 3),
+        '¼' => (1, 4),
+        '¾' => (3, 4),
+        '⅕' => (1, 5),
+        '⅖' => (2, 5),
+        '⅗' => (3, 5),
+        '⅘' => (4, 5),
+        '⅙' => (1, 6),
+        '⅚' => (5, 6),
+        '⅐' => (1, 7),
+        '⅛' => (1, 8),
+        '⅜' => (3, 8),
+        '⅝' => (5, 8),
+        '⅞' => (7, 8),
+        '⅑' => (1, 9),
+        '⅒' => (1, 10),
+        _ => return None,
+    })
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub enum Tok {
     Num(f64),
+    /// `|`, opening or closing an absolute value `|x|`.
+    Bar,
     Ident(String),
     Plus,
     Minus,
@@ -142,6 +169,21 @@ pub fn lex(src: &str) -> Result<Vec<Token>, ParseError> {
                 continue;
             }
             '∞' => out.push(single(Tok::Ident("inf".into()))),
+            '|' => out.push(single(Tok::Bar)),
+            c if vulgar_fraction(c).is_some() => {
+                let (p, q) = vulgar_fraction(c).unwrap_or((1, 1));
+                if i > 0 && chars[i - 1].is_ascii_digit() {
+                    return Err(ParseError::new(
+                        format!("a mixed number is ambiguous here: write 2 + 1/2 (or 5/2) rather than 2{c}"),
+                        Span::new(i, i + 1),
+                    ));
+                }
+                // `½` reads as `(1/2)`, so `x^½` is a square root and `½ m v²` a product.
+                for tok in [Tok::Open('('), Tok::Num(f64::from(p)), Tok::Slash, Tok::Num(f64::from(q)), Tok::Close(')')]
+                {
+                    out.push(single(tok));
+                }
+            }
             '+' => out.push(single(Tok::Plus)),
             '-' | '−' | '–' => out.push(single(Tok::Minus)),
             '*' if chars.get(i + 1) == Some(&'*') => {
@@ -212,6 +254,15 @@ mod tests {
         assert_eq!(toks("p⁻¹"), vec![Tok::Ident("p".into()), Tok::Sup(-1)]);
         assert_eq!(toks("a**b"), vec![Tok::Ident("a".into()), Tok::Caret, Tok::Ident("b".into())]);
         assert_eq!(toks("−1×2·3"), vec![Tok::Minus, Tok::Num(1.0), Tok::Star, Tok::Num(2.0), Tok::Star, Tok::Num(3.0)]);
+    }
+
+    #[test]
+    fn vulgar_fractions_and_bars() {
+        let half = [Tok::Open('('), Tok::Num(1.0), Tok::Slash, Tok::Num(2.0), Tok::Close(')')];
+        assert_eq!(toks("½"), half.to_vec());
+        assert_eq!(toks("⅔")[1], Tok::Num(2.0));
+        assert_eq!(toks("|p|"), vec![Tok::Bar, Tok::Ident("p".into()), Tok::Bar]);
+        assert!(lex("2½").unwrap_err().message.contains("mixed number"));
     }
 
     #[test]

@@ -11,6 +11,7 @@ mod lexer;
 pub mod names;
 mod parser;
 
+pub use eval::NonFinite;
 pub use lexer::Span;
 pub use names::{Constant, Func};
 pub use parser::{parse_formula, parse_index, parse_list};
@@ -33,6 +34,79 @@ pub fn identifiers(src: &str) -> Result<Vec<String>, ParseError> {
         }
     }
     Ok(out)
+}
+
+/// The built-in symbols a formula mentions (see [`names::builtin`]: functions, constants,
+/// δ and ε under one name each), in order of first use.
+pub fn builtins_used(src: &str) -> Result<Vec<&'static str>, ParseError> {
+    let mut out: Vec<&'static str> = Vec::new();
+    for t in lexer::lex(src)? {
+        if let lexer::Tok::Ident(name) = &t.tok
+            && let Some(b) = names::builtin(name)
+            && !out.contains(&b)
+        {
+            out.push(b);
+        }
+    }
+    Ok(out)
+}
+
+/// The components of a comma-separated answer that are one plain number (with an
+/// optional sign), as typed: what the significant-figure feedback counts digits in.
+pub fn bare_numbers(src: &str) -> Vec<String> {
+    let Ok(toks) = lexer::lex(src) else { return Vec::new() };
+    let chars: Vec<char> = src.chars().collect();
+    let mut out = Vec::new();
+    let mut depth = 0usize;
+    let mut component: Vec<&lexer::Token> = Vec::new();
+    let mut flush = |component: &mut Vec<&lexer::Token>| {
+        let number = match component.as_slice() {
+            [n] | [lexer::Token { tok: lexer::Tok::Plus | lexer::Tok::Minus, .. }, n] => Some(n),
+            _ => None,
+        };
+        if let Some(n) = number
+            && matches!(n.tok, lexer::Tok::Num(_))
+        {
+            out.push(chars[n.span.start..n.span.end].iter().collect());
+        }
+        component.clear();
+    };
+    for t in &toks {
+        match t.tok {
+            lexer::Tok::Open(_) => depth += 1,
+            lexer::Tok::Close(_) => depth = depth.saturating_sub(1),
+            lexer::Tok::Comma if depth <= 1 => {
+                flush(&mut component);
+                continue;
+            }
+            _ => {}
+        }
+        if !matches!(t.tok, lexer::Tok::Open(_) | lexer::Tok::Close(_)) || depth > 1 {
+            component.push(t);
+        }
+    }
+    flush(&mut component);
+    out
+}
+
+/// A decimal comma such as `1,5` (digits on both sides, no space), as the fix to show:
+/// "write 1.5, not 1,5".
+pub fn decimal_comma(src: &str) -> Option<String> {
+    let chars: Vec<char> = src.chars().collect();
+    let i = (1..chars.len().saturating_sub(1))
+        .find(|&i| chars[i] == ',' && chars[i - 1].is_ascii_digit() && chars[i + 1].is_ascii_digit())?;
+    let start = (0..i).rev().take_while(|&k| chars[k].is_ascii_digit()).last().unwrap_or(i);
+    let end = (i + 1..chars.len()).take_while(|&k| chars[k].is_ascii_digit()).last().map_or(i + 1, |k| k + 1);
+    let typed: String = chars[start..end].iter().collect();
+    Some(format!("write {}, not {typed}", typed.replace(',', ".")))
+}
+
+/// Significant digits of a decimal as typed: `4.9` has 2, `0.0120` has 3, `16.03` has 4,
+/// `1.5e3` has 2. Trailing zeros of an integer count (`1200` has 4).
+pub fn significant_digits(literal: &str) -> usize {
+    let mantissa = literal.split(['e', 'E']).next().unwrap_or("");
+    let digits: String = mantissa.chars().filter(char::is_ascii_digit).collect();
+    digits.trim_start_matches('0').len().max(1)
 }
 
 use std::collections::HashMap;
@@ -188,6 +262,62 @@ impl Expr {
         v
     }
 
+    /// The terms of the top-level sum, each with its sign: `a − (b − c)` gives
+    /// `[(+1, a), (−1, b), (+1, c)]`.
+    pub fn top_level_terms(&self) -> Vec<(f64, NodeId)> {
+        let mut out = Vec::new();
+        let mut stack = vec![(1.0, self.root())];
+        while let Some((sign, id)) = stack.pop() {
+            match self.nodes[id] {
+                // Pushed right first so that terms come out in typed order.
+                Node::Add(a, b) => stack.extend([(sign, b), (sign, a)]),
+                Node::Sub(a, b) => stack.extend([(-sign, b), (sign, a)]),
+                Node::Neg(a) => stack.push((-sign, a)),
+                _ => out.push((sign, id)),
+            }
+        }
+        out
+    }
+
+    /// The sub-formula rooted at node `id`, as a formula of its own.
+    pub fn subtree(&self, id: NodeId) -> Expr {
+        let mut keep = vec![false; id + 1];
+        keep[id] = true;
+        for i in (0..=id).rev() {
+            if !keep[i] {
+                continue;
+            }
+            match self.nodes[i] {
+                Node::Neg(a) | Node::Call(_, a) => keep[a] = true,
+                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Pow(a, b) => {
+                    keep[a] = true;
+                    keep[b] = true;
+                }
+                _ => {}
+            }
+        }
+        let mut new_id = vec![usize::MAX; id + 1];
+        let mut nodes = Vec::new();
+        for i in 0..=id {
+            if !keep[i] {
+                continue;
+            }
+            let m = |x: NodeId| new_id[x];
+            nodes.push(match self.nodes[i] {
+                Node::Neg(a) => Node::Neg(m(a)),
+                Node::Call(f, a) => Node::Call(f, m(a)),
+                Node::Add(a, b) => Node::Add(m(a), m(b)),
+                Node::Sub(a, b) => Node::Sub(m(a), m(b)),
+                Node::Mul(a, b) => Node::Mul(m(a), m(b)),
+                Node::Div(a, b) => Node::Div(m(a), m(b)),
+                Node::Pow(a, b) => Node::Pow(m(a), m(b)),
+                ref leaf => leaf.clone(),
+            });
+            new_id[i] = nodes.len() - 1;
+        }
+        Expr::new(nodes, self.var_names.clone())
+    }
+
     pub fn has_index_symbols(&self) -> bool {
         self.nodes.iter().any(|n| matches!(n, Node::Delta(..) | Node::Eps(..)))
     }
@@ -198,6 +328,9 @@ impl Expr {
 pub struct Scope {
     names: Vec<String>,
     lookup: HashMap<String, usize>,
+    /// Folded spellings of the exercise's fixed parameters (not variables here), so that
+    /// typing one gets "write its value".
+    fixed: std::collections::HashSet<String>,
 }
 
 impl Scope {
@@ -214,6 +347,24 @@ impl Scope {
             }
         }
         s
+    }
+
+    /// The same scope, knowing the exercise's fixed parameters by name and label.
+    pub fn with_fixed<'a>(mut self, params: impl IntoIterator<Item = (&'a str, Option<&'a str>)>) -> Self {
+        for (name, label) in params {
+            for spelling in std::iter::once(name).chain(label) {
+                let folded = names::fold(spelling);
+                if !self.lookup.contains_key(&folded) {
+                    self.fixed.insert(folded);
+                }
+            }
+        }
+        self
+    }
+
+    /// Whether a folded spelling names one of the exercise's fixed parameters.
+    pub fn is_fixed(&self, folded: &str) -> bool {
+        self.fixed.contains(folded)
     }
 
     pub fn names(&self) -> &[String] {

@@ -147,6 +147,17 @@ impl Func {
         }
     }
 
+    /// Where the function has no real value, for feedback.
+    pub fn domain_note(self) -> &'static str {
+        match self {
+            Func::Sqrt => "the square root of a negative number",
+            Func::Ln | Func::Log10 => "the logarithm of a negative number",
+            Func::Asin => "asin of a number outside [-1, 1]",
+            Func::Acos => "acos of a number outside [-1, 1]",
+            _ => "a function outside its domain",
+        }
+    }
+
     pub const ALL_NAMES: &'static [&'static str] = &[
         "sqrt", "exp", "ln", "log", "log10", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "abs",
     ];
@@ -182,6 +193,25 @@ impl Constant {
             Constant::E => "e",
             Constant::Inf => "inf",
         }
+    }
+}
+
+/// The one name the formula language knows a built-in symbol by, for any of its spellings:
+/// `ln` for `log`, `eps` for `ε`, `epsilon`, `levi` and the subscript form `eps_ijk`,
+/// `delta` for `δ_jl`, `pi` for `π`. `None` for names that are not built in.
+pub fn builtin(s: &str) -> Option<&'static str> {
+    let folded = fold(s);
+    if let Some(f) = Func::lookup(&folded) {
+        return Some(f.name());
+    }
+    if let Some(c) = Constant::lookup(&folded) {
+        return Some(c.name());
+    }
+    let head = folded.split('_').next().unwrap_or("");
+    match head {
+        "eps" | "epsilon" | "levi" => Some("eps"),
+        "delta" | "kronecker" => Some("delta"),
+        _ => None,
     }
 }
 

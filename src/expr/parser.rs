@@ -19,6 +19,8 @@ struct Parser<'a> {
     mode: Mode<'a>,
     depth: usize,
     end: usize,
+    /// How many `|` bars are open: inside one, a `|` closes it instead of starting a factor.
+    bars: usize,
 }
 
 fn check_size(src: &str) -> Result<(), ParseError> {
@@ -117,12 +119,16 @@ fn closing(open: char) -> char {
 
 fn parse_one(toks: Vec<Token>, mode: Mode, src: &str, scope: &Scope) -> Result<Expr, ParseError> {
     let end = src.chars().count();
-    let mut p = Parser { toks, pos: 0, nodes: Vec::new(), mode, depth: 0, end };
+    let mut p = Parser { toks, pos: 0, nodes: Vec::new(), mode, depth: 0, end, bars: 0 };
     p.expr(0)?;
     if let Some(t) = p.peek() {
         let msg = match t.tok {
             Tok::Close(c) => format!("unmatched '{c}'"),
-            Tok::Comma => "a list is not expected here: give a single formula".to_string(),
+            Tok::Comma => match super::decimal_comma(src) {
+                Some(fix) => format!("use a point for decimals: {fix}"),
+                None => "a list is not expected here: give a single formula".to_string(),
+            },
+            Tok::Bar => "a '|' with no opening '|' before it".to_string(),
             _ => "unexpected text after the formula".to_string(),
         };
         return Err(ParseError::new(msg, t.span));
@@ -181,6 +187,8 @@ impl Parser<'_> {
                     continue;
                 }
                 ref k if k.starts_factor() => (3, 4, false),
+                // Outside bars, `2|p|` multiplies; inside, a bar closes the absolute value.
+                Tok::Bar if self.bars == 0 => (3, 4, false),
                 _ => break,
             };
             if lbp < min_bp {
@@ -240,6 +248,16 @@ impl Parser<'_> {
                 }
             }
             Tok::Open(c) => Err(ParseError::new(format!("'{c}' may only wrap a whole list; group with ( )"), t.span)),
+            Tok::Bar => {
+                self.bars += 1;
+                let inner = self.expr(0);
+                self.bars -= 1;
+                let inner = inner?;
+                match self.next() {
+                    Some(Token { tok: Tok::Bar, .. }) => self.push(Node::Call(Func::Abs, inner), t.span),
+                    _ => Err(ParseError::new("this '|' is never closed: write |x| for the absolute value", t.span)),
+                }
+            }
             Tok::Ident(name) => self.name(name, t.span),
             Tok::Close(c) => Err(ParseError::new(format!("unexpected '{c}'"), t.span)),
             Tok::Comma => Err(ParseError::new("unexpected ','", t.span)),
@@ -255,6 +273,22 @@ impl Parser<'_> {
         match self.peek() {
             Some(Token { tok: Tok::Open('('), .. }) => {
                 self.pos += 1;
+            }
+            Some(Token { tok: Tok::Ident(arg), .. }) => {
+                let arg = arg.clone();
+                return Err(ParseError::new(
+                    format!("write {fname}({arg}): a function's argument goes in parentheses"),
+                    span,
+                )
+                .with_suggestion(format!("{fname}({arg})")));
+            }
+            Some(Token { tok: Tok::Num(v), .. }) => {
+                let arg = crate::numbers::format_number(*v);
+                return Err(ParseError::new(
+                    format!("write {fname}({arg}): a function's argument goes in parentheses"),
+                    span,
+                )
+                .with_suggestion(format!("{fname}({arg})")));
             }
             _ => {
                 return Err(ParseError::new(format!("{fname} needs its argument in parentheses: {fname}(…)"), span));
@@ -379,6 +413,14 @@ impl Parser<'_> {
         } else {
             format!("this answer may use {}", scope.names().join(", "))
         };
+        if scope.is_fixed(folded) {
+            return ParseError::new(
+                format!(
+                    "'{typed}' is a fixed parameter of this exercise, not a variable: write its value, which the prompt gives ({allowed})"
+                ),
+                span,
+            );
+        }
         let spellings = scope.spellings();
         if let Some(parts) = names::segment(folded, &spellings)
             .or_else(|| names::segment(folded, &[spellings.as_slice(), &["pi", "e"]].concat()))
@@ -394,16 +436,20 @@ impl Parser<'_> {
             return ParseError::new(format!("unknown name '{typed}': names are case-sensitive"), span)
                 .with_suggestion(c.to_string());
         }
-        let mut candidates: Vec<&str> = spellings.clone();
-        candidates.extend(Func::ALL_NAMES);
-        candidates.extend(["pi", "inf"]);
-        let best = candidates
+        // The exercise's own names first, then functions and constants; a suggestion must be
+        // near: one edit for names of up to three letters (so `g` does not become `log`,
+        // nor `t` `tan`), two for longer ones.
+        let cut = if folded.chars().count() <= 3 { 1 } else { 2 };
+        let builtins = Func::ALL_NAMES.iter().chain(&["pi", "inf"]).copied();
+        let best = spellings
             .iter()
-            .filter_map(|c| names::edit_distance_within(folded, c, 2).map(|d| (d, *c)))
-            .filter(|(d, c)| *d < c.chars().count())
+            .map(|c| (0, *c))
+            .chain(builtins.map(|c| (1, c)))
+            .filter_map(|(rank, c)| names::edit_distance_within(folded, c, cut).map(|d| (d, rank, c)))
+            .filter(|(d, _, c)| *d < c.chars().count())
             .min();
         let mut err = ParseError::new(format!("unknown name '{typed}': {allowed}"), span);
-        if let Some((_, c)) = best {
+        if let Some((_, _, c)) = best {
             err = err.with_suggestion(scope.canonical(c).unwrap_or(c).to_string());
         }
         err

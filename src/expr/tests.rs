@@ -178,3 +178,24 @@ fn specializing_fixes_variables_and_folds_what_is_left_constant() {
     }
     assert_eq!(e.specialize(&[Some(1.0), Some(2.0), Some(3.0)]).nodes.len(), 1);
 }
+
+#[test]
+fn non_finite_values_name_their_cause() {
+    use super::NonFinite::*;
+    let scope = Scope::new([("x", &[][..])]);
+    let cause = |src: &str, x: f64| parse_formula(src, &scope).unwrap().non_finite_cause(&[x]);
+    assert_eq!(cause("exp(1000)", 0.0), Some(Overflow));
+    assert_eq!(cause("10^400", 0.0), Some(Overflow));
+    assert_eq!(cause("x*1e308*10", 1.0), Some(Overflow));
+    assert_eq!(cause("1/x", 0.0), Some(DivisionByZero));
+    assert_eq!(cause("x^(-2)", 0.0), Some(DivisionByZero));
+    assert_eq!(cause("ln(x)", 0.0), Some(Domain("the logarithm of 0")));
+    assert_eq!(cause("sqrt(x)", -1.0), Some(Domain("the square root of a negative number")));
+    assert_eq!(cause("inf - inf", 0.0), Some(Indeterminate));
+    assert_eq!(cause("x inf", 0.0), Some(Indeterminate));
+    // A typed infinity is meant, and finite values have no cause.
+    assert_eq!(cause("inf", 0.0), None);
+    assert_eq!(cause("2 inf + x", 3.0), None);
+    assert_eq!(cause("1/(1/x)", 0.0), None, "1/0 = inf inside, but 1/inf = 0 is finite");
+    assert_eq!(cause("x + 1", 2.0), None);
+}

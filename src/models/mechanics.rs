@@ -8,6 +8,7 @@ use super::{BuildError, LibrationOutput, Model, ModelError, ModesOutput, Shape, 
 use crate::expr::{Expr, Scope, parse_formula};
 use crate::physics::lagrangian::{self as lag, Lagrangian, State};
 use crate::physics::{CoreError, hamiltonian, legendre, ode};
+use smallvec::SmallVec;
 use std::sync::Arc;
 
 /// What a [`SystemModel`] computes.
@@ -503,17 +504,20 @@ impl Model for LegendreModel {
     }
     fn compute(&self, x: &[f64]) -> Result<Value, ModelError> {
         let (p, params) = x.split_at(self.dim);
+        // The solvers evaluate f many times at one set of parameters: fold them in first.
+        let fixed: Vec<Option<f64>> = (0..self.dim).map(|_| None).chain(params.iter().map(|&c| Some(c))).collect();
+        let f = self.f.specialize(&fixed);
         let value = match self.dim {
             1 => {
                 let f = |v: num_dual::Dual64| {
-                    let mut vars = vec![v];
+                    let mut vars: SmallVec<[num_dual::Dual64; 8]> = SmallVec::from_elem(v, 1);
                     vars.extend(params.iter().map(|&c| num_dual::Dual64::from_re(c)));
-                    self.f.eval(&vars)
+                    f.eval(&vars)
                 };
                 legendre::conjugate_1d(f, p[0], legendre::Interval::REAL_LINE, 0.0)?
             }
-            2 => nd::<2>(&self.f, p, params)?,
-            _ => nd::<3>(&self.f, p, params)?,
+            2 => nd::<2>(&f, p, params)?,
+            _ => nd::<3>(&f, p, params)?,
         };
         Ok(Value::Numbers(vec![value]))
     }
@@ -523,7 +527,7 @@ fn nd<const N: usize>(f: &Expr, p: &[f64], params: &[f64]) -> Result<f64, CoreEr
     use num_dual::Dual2Vec;
     type D<const N: usize> = Dual2Vec<f64, nalgebra::Const<N>>;
     let g = |v: nalgebra::SVector<D<N>, N>| -> D<N> {
-        let mut vars: Vec<D<N>> = v.iter().copied().collect();
+        let mut vars: SmallVec<[D<N>; 8]> = v.iter().copied().collect();
         vars.extend(params.iter().map(|&c| D::<N>::from_re(c)));
         f.eval(&vars)
     };

@@ -15,6 +15,7 @@ use crate::physics::hamiltonian::PhaseFunction;
 use crate::physics::lagrangian::{Lagrangian, Scalar};
 use num_dual::Dual;
 use serde::Deserialize;
+use smallvec::SmallVec;
 use std::collections::BTreeMap;
 
 /// Most coordinates a system may have.
@@ -393,8 +394,8 @@ impl Bound<'_> {
 
 impl Bound<'_> {
     /// `[q, second, t, params]` lifted to the scalar `S`.
-    fn layout<S: Scalar>(&self, q: &[S], second: &[S], t: S) -> Vec<S> {
-        let mut v = Vec::with_capacity(2 * q.len() + 1 + self.params.len());
+    fn layout<S: Scalar>(&self, q: &[S], second: &[S], t: S) -> SmallVec<[S; 24]> {
+        let mut v = SmallVec::with_capacity(2 * q.len() + 1 + self.params.len());
         v.extend_from_slice(q);
         v.extend_from_slice(second);
         v.push(t);
@@ -414,7 +415,7 @@ impl Lagrangian for Bound<'_> {
             Form::Lagrangian(l) => l.eval(&vars),
             Form::Particles { particles, potential } => {
                 // ṙ is the derivative of r(q(τ), τ) along q̇: one pass of Dual<S> per component.
-                let lifted: Vec<Dual<S>> = q
+                let lifted: SmallVec<[Dual<S>; 24]> = q
                     .iter()
                     .zip(qd)
                     .map(|(&x, &v)| Dual::new(x, v))
@@ -423,12 +424,11 @@ impl Lagrangian for Bound<'_> {
                     .chain(self.params.iter().map(|&p| Dual::from_re(S::from(p))))
                     .collect();
                 let mut kinetic = S::from(0.0);
-                let mut scratch = Vec::new();
                 for (mass, position) in particles {
                     let m = mass.eval(&vars);
                     let mut v2 = S::from(0.0);
                     for x in position {
-                        let rd = x.eval_with(&lifted, &mut scratch).eps;
+                        let rd = x.eval(&lifted).eps;
                         v2 += rd * rd;
                     }
                     kinetic += m * v2 * 0.5;
@@ -449,7 +449,7 @@ impl Lagrangian for Bound<'_> {
     }
 
     fn constraint<S: Scalar>(&self, k: usize, q: &[S], t: S) -> S {
-        let zero = vec![S::from(0.0); q.len()];
+        let zero: SmallVec<[S; 12]> = smallvec::smallvec![S::from(0.0); q.len()];
         self.constraints.get(k).map_or(S::from(0.0), |g| g.eval(&self.layout(q, &zero, t)))
     }
 }

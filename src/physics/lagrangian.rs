@@ -16,6 +16,7 @@
 use super::CoreError;
 use nalgebra::{DMatrix, DVector};
 use num_dual::{Dual64, DualNum, HyperDual64};
+use smallvec::SmallVec;
 
 /// The scalars a Lagrangian is evaluated on: `f64`, `Dual64`, `HyperDual64` and nestings.
 pub trait Scalar: DualNum<Primitive = f64> + Copy {}
@@ -59,10 +60,13 @@ enum Dir<'a> {
     None,
 }
 
-fn seed_h(s: &State, d1: Dir, d2: Dir) -> (Vec<HyperDual64>, Vec<HyperDual64>, HyperDual64) {
+/// Seeded coordinates, inline for up to 12 degrees of freedom (one pass allocates nothing).
+type Seeded = SmallVec<[HyperDual64; 12]>;
+
+fn seed_h(s: &State, d1: Dir, d2: Dir) -> (Seeded, Seeded, HyperDual64) {
     let n = s.q.len();
-    let mut q: Vec<HyperDual64> = s.q.iter().map(|&x| HyperDual64::from_re(x)).collect();
-    let mut qd: Vec<HyperDual64> = s.qd.iter().map(|&x| HyperDual64::from_re(x)).collect();
+    let mut q: Seeded = s.q.iter().map(|&x| HyperDual64::from_re(x)).collect();
+    let mut qd: Seeded = s.qd.iter().map(|&x| HyperDual64::from_re(x)).collect();
     let mut t = HyperDual64::from_re(s.t);
     for (which, d) in [(1, d1), (2, d2)] {
         let set = |x: &mut HyperDual64, v: f64| {

@@ -137,7 +137,8 @@ pub fn conjugate_nd<const N: usize>(
     for _ in 0..100 {
         let (_, grad_f, hess_f): (f64, SVector<f64, N>, SMatrix<f64, N, N>) = num_dual::hessian(&f, &v);
         let grad_g = p - grad_f;
-        let scale = 1.0 + p.norm() + grad_f.norm();
+        // ∇f = H v rounds to about ε‖H‖‖v‖ when its terms cancel (large v, small p).
+        let scale = 1.0 + p.norm() + grad_f.norm() + hess_f.norm() * v.norm();
         if grad_g.norm() <= 1e-14 * scale {
             return Ok(g);
         }
@@ -145,6 +146,11 @@ pub fn conjugate_nd<const N: usize>(
             .cholesky()
             .ok_or_else(|| CoreError::Domain(format!("f is not strictly convex at v = {:?}", v.as_slice())))?;
         let dv = chol.solve(&grad_g);
+        // A step below rounding of v: converged. (The gradient test alone fails when the
+        // Hessian is ill-conditioned, where the gradient's rounding floor is cond(H)·ε.)
+        if dv.norm() <= 1e-13 * (1.0 + v.norm()) {
+            return Ok(g.max(value(&(v + dv))));
+        }
         // Backtracking keeps every step an ascent of g = p·v − f.
         let mut t = 1.0;
         loop {
@@ -302,12 +308,15 @@ mod tests {
         let mut r = SplitMix64::from_text("legendre-quadratic");
         for _ in 0..500 {
             let (a, d) = (r.uniform(0.2, 5.0), r.uniform(0.2, 5.0));
-            let b = r.uniform(-0.95, 0.95) * (a * d).sqrt();
-            let p = [r.uniform(-4.0, 4.0), r.uniform(-4.0, 4.0)];
+            // Up to det/(a d) = 1e-6: the nearly singular forms an exercise's ranges allow.
+            let b = r.uniform(-0.999_999_5, 0.999_999_5) * (a * d).sqrt();
+            let p = [r.uniform(-5.0, 5.0), r.uniform(-5.0, 5.0)];
             let det = a * d - b * b;
             let closed = (d * p[0] * p[0] - 2.0 * b * p[0] * p[1] + a * p[1] * p[1]) / (2.0 * det);
             let got = quadratic_form_2d([[a, b], [b, d]], p).unwrap();
-            assert!(close(got, closed, 1e-12), "{got} vs {closed}");
+            // Rounding grows with the condition number (a d)/det of M.
+            let cond = a * d / det;
+            assert!(close(got, closed, 1e-13 * cond.max(10.0)), "{got} vs {closed} (cond {cond:.1e})");
         }
         assert!(quadratic_form_2d([[1.0, 2.0], [2.0, 1.0]], [1.0, 0.0]).is_err());
         assert!(quadratic_form_2d([[1.0, 0.5], [0.0, 1.0]], [1.0, 0.0]).is_err());

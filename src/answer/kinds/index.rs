@@ -31,7 +31,7 @@ impl Kind for Spec {
     }
     /// Index values are small integers.
     fn default_tolerance(&self) -> Tolerance {
-        Tolerance { rel: 0.0, abs: 1e-9 }
+        Tolerance::new(0.0, 1e-9)
     }
     fn describe(&self) -> String {
         format!(
@@ -88,17 +88,19 @@ impl Kind for Spec {
         }
         // The form orders its free indices alphabetically; the exercise declares an order.
         let order: Vec<usize> = form.free.iter().map(|c| declared.iter().position(|d| d == c).unwrap_or(0)).collect();
-        let mut values = vec![0usize; order.len()];
-        let got: Vec<f64> = cx
-            .points
-            .iter()
-            .map(|a| {
-                for (v, &k) in values.iter_mut().zip(&order) {
-                    *v = a.get(k).map_or(0, |x| *x as usize);
-                }
-                form.eval(&values)
-            })
-            .collect();
+        let values_of = |form: &IndexForm| -> Vec<f64> {
+            let mut values = vec![0usize; order.len()];
+            cx.points
+                .iter()
+                .map(|a| {
+                    for (v, &k) in values.iter_mut().zip(&order) {
+                        *v = a.get(k).map_or(0, |x| *x as usize);
+                    }
+                    form.eval(&values)
+                })
+                .collect()
+        };
+        let got = values_of(&form);
         let want: Vec<f64> = cx.references.iter().map(|r| r.numbers().first().copied().unwrap_or(f64::NAN)).collect();
         let per_point = got.iter().map(|g| vec![*g]).collect();
         let msg = match diagnose(&got, &want, cx.tolerance) {
@@ -107,8 +109,14 @@ impl Kind for Spec {
                     .with_parsed(parsed)
                     .with_got(per_point);
             }
-            Diagnosis::Sign => "The sign is wrong (check the order of the indices in each δ pair)".to_string(),
+            Diagnosis::Sign if expr.top_level_terms().len() > 1 => {
+                "The overall sign is wrong: every term has the opposite sign".to_string()
+            }
+            Diagnosis::Sign => "The sign is wrong".to_string(),
             Diagnosis::Factor(c) => capitalize(&factor_message(c)),
+            _ if let Some(term) = wrong_sign_term(&expr, &got, &want, cx, &values_of) => {
+                format!("The term {term} has the wrong sign; the other terms are right")
+            }
             _ => {
                 let bad: Vec<usize> = (0..got.len()).filter(|&i| !close(got[i], want[i], cx.tolerance)).collect();
                 let i = bad.first().copied().unwrap_or(0);
@@ -126,4 +134,30 @@ impl Kind for Spec {
         };
         Judged::scored(0.0, msg).with_parsed(parsed).with_got(per_point)
     }
+}
+
+/// The one typed term whose sign, flipped, makes the answer right (as printed with its
+/// sign), if there is one: `δ(j,m) δ(k,l)` in `δ(j,l) δ(k,m) + δ(j,m) δ(k,l)`.
+fn wrong_sign_term(
+    expr: &crate::expr::Expr,
+    got: &[f64],
+    want: &[f64],
+    cx: &Judging,
+    values_of: &dyn Fn(&IndexForm) -> Vec<f64>,
+) -> Option<String> {
+    let terms = expr.top_level_terms();
+    if terms.len() < 2 {
+        return None;
+    }
+    terms.iter().find_map(|&(sign, id)| {
+        let sub = expr.subtree(id);
+        let t = values_of(&IndexForm::new(&sub).ok()?);
+        let fixed = (0..got.len()).all(|i| close(got[i] - 2.0 * sign * t[i], want[i], cx.tolerance));
+        let text = sub.to_string();
+        fixed.then(|| match (sign < 0.0, text.strip_prefix('-')) {
+            (true, Some(positive)) => positive.to_string(),
+            (true, None) => format!("-{text}"),
+            (false, _) => text,
+        })
+    })
 }

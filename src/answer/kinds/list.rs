@@ -38,11 +38,13 @@ impl Kind for Spec {
 pub(crate) fn read_list(input: &str, cx: &Judging, length: usize, format: &str) -> Result<Vec<Expr>, Box<Judged>> {
     let exprs = parse_list(input, cx.scope).map_err(|e| Box::new(Judged::parse_failed(input, &e)))?;
     if exprs.len() != length {
+        let comma = crate::expr::decimal_comma(input).map(|fix| format!(" (use a point for decimals: {fix})"));
         return Err(Box::new(
             Judged::invalid(format!(
-                "expected {length} {}, got {}: {format}",
+                "expected {length} {}, got {}: {format}{}",
                 if length == 1 { "value" } else { "values separated by commas" },
-                exprs.len()
+                exprs.len(),
+                comma.unwrap_or_default()
             ))
             .with_parsed(printed_list(&exprs)),
         ));
@@ -66,14 +68,26 @@ pub(crate) fn judge_components(exprs: &[Expr], cx: &Judging) -> Judged {
             wrong.push(c + 1);
         }
     }
+    // Two components in each other's place.
+    let fits = |c: usize, d: usize| diagnose(&got[c], &want[d], cx.tolerance) == Diagnosis::Correct;
+    let swapped = wrong
+        .iter()
+        .flat_map(|&c| wrong.iter().map(move |&d| (c - 1, d - 1)))
+        .find(|&(c, d)| c < d && fits(c, d) && fits(d, c));
+    let right = n - wrong.len();
+    // The components explained in the first message; the rest are listed after it.
+    let mut explained = wrong.first().map(|&c| vec![c]).unwrap_or_default();
+    if let Some((c, d)) = swapped {
+        first_message = Some(format!("Components {} and {} are swapped: each is the other's value.", c + 1, d + 1));
+        explained = vec![c + 1, d + 1];
+    }
     let per_point = (0..cx.points.len()).map(|i| (0..n).map(|c| got[c][i]).collect()).collect();
     let judged = match first_message {
         None => Judged::scored(1.0, "Correct."),
         Some(first) => {
-            let right = n - wrong.len();
             let mut msg = format!("{right} of {n} components are right. {first}");
-            if wrong.len() > 1 {
-                let rest: Vec<String> = wrong[1..].iter().map(|c| c.to_string()).collect();
+            let rest: Vec<String> = wrong.iter().filter(|c| !explained.contains(c)).map(|c| c.to_string()).collect();
+            if !rest.is_empty() {
                 msg.push_str(&format!(" Also wrong: component {}.", rest.join(", ")));
             }
             Judged::scored(right as f64 / n as f64, msg)

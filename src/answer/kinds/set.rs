@@ -72,15 +72,28 @@ impl Kind for Spec {
             let good: Vec<String> = (0..n).filter(|&c| matched_answer[c]).map(|c| exprs[c].to_string()).collect();
             parts.push(format!("right: {}", good.join(", ")));
         }
-        // Explain the first unmatched element against the nearest missing reference element.
+        // The same value twice: a double root listed twice, or one root found twice.
+        let same = |c: usize, d: usize| (0..points).all(|i| close(got[c][i], got[d][i], cx.tolerance));
+        let twice = (0..n).flat_map(|c| (c + 1..n).map(move |d| (c, d))).find(|&(c, d)| same(c, d));
+        if let Some((c, _)) = twice {
+            parts.push(format!(
+                "{} is listed twice, but the {n} values of the set are different: one of them is missing",
+                exprs[c]
+            ));
+        }
+        // Explain the first unmatched element: against a missing value it is a named slip of
+        // (a sign, a reciprocal, a root, a factor, decimals), else against the nearest one.
         let misfit = |c: usize, r: usize| {
             (0..points).map(|i| (got[c][i] - want[r][i]).abs() / want[r][i].abs().max(1e-300)).sum::<f64>()
         };
-        if let Some(c) = (0..n).find(|&c| !matched_answer[c]) {
-            let missing = (0..n).filter(|&r| owner[r].is_none());
-            if let Some(r) = missing.min_by(|&a, &b| misfit(c, a).total_cmp(&misfit(c, b))) {
+        let named = |d: &Diagnosis| !matches!(d, Diagnosis::Differs(_) | Diagnosis::Undefined(_) | Diagnosis::Correct);
+        if let Some(c) = (0..n).find(|&c| !matched_answer[c]).filter(|_| twice.is_none()) {
+            let missing: Vec<usize> = (0..n).filter(|&r| owner[r].is_none()).collect();
+            let slip = missing.iter().copied().find(|&r| named(&diagnose(&got[c], &want[r], cx.tolerance)));
+            let nearest = missing.iter().copied().min_by(|&a, &b| misfit(c, a).total_cmp(&misfit(c, b)));
+            if let Some(r) = slip.or(nearest) {
                 let d = diagnose(&got[c], &want[r], cx.tolerance);
-                let base = explain(&d, cx, &got[c], &want[r]);
+                let base = explain(&d, cx, &exprs[c], &got[c], &want[r]);
                 let why = match d {
                     Diagnosis::Differs(_) | Diagnosis::Factor(_) => match dependency_note(cx, &exprs[c], r) {
                         Some(note) => format!("{note}; {base}"),
@@ -88,7 +101,8 @@ impl Kind for Spec {
                     },
                     _ => base,
                 };
-                parts.push(format!("for {}, compared with the nearest missing value: {why}", exprs[c]));
+                let against = if slip.is_some() { "a missing value" } else { "the nearest missing value" };
+                parts.push(format!("for {}, compared with {against}: {why}", exprs[c]));
             }
         }
         done(Judged::scored(right as f64 / n as f64, capitalize(&parts.join("; "))))

@@ -11,6 +11,16 @@ use crate::numbers::Num;
 
 /// Checks `input` against exercise `ex` with parameter values `params`.
 pub fn check(ex: &Exercise, params: &[f64], input: &str) -> Verdict {
+    judge(ex, params, input, true)
+}
+
+/// [`check`] without the per-point values (`Verdict::samples` left empty): what grading a
+/// class needs, at a dozen fewer allocations per answer.
+pub fn check_summary(ex: &Exercise, params: &[f64], input: &str) -> Verdict {
+    judge(ex, params, input, false)
+}
+
+fn judge(ex: &Exercise, params: &[f64], input: &str, with_samples: bool) -> Verdict {
     let mut v = Verdict {
         id: ex.id().to_string(),
         verdict: Outcome::Invalid,
@@ -50,7 +60,7 @@ pub fn check(ex: &Exercise, params: &[f64], input: &str) -> Verdict {
         system: ex.model().system(),
     };
     let j = ex.kind().judge(input, &cx);
-    if !j.got.is_empty() {
+    if with_samples && !j.got.is_empty() {
         v.samples = samples
             .points
             .iter()

@@ -11,7 +11,7 @@ pub mod sampling;
 pub mod schema;
 pub mod variant;
 
-pub use check::check;
+pub use check::{check, check_summary};
 pub use exercise::Exercise;
 pub use load::{Loaded, Problem};
 

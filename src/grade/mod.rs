@@ -11,7 +11,7 @@ pub mod report;
 
 use crate::answer::Outcome;
 use crate::course::Course;
-use crate::course::check;
+use crate::course::check_summary;
 use crate::course::variant;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -337,7 +337,7 @@ fn finish(course: &Course, mut r: StudentReport, answers: Option<Vec<(String, se
             }
         };
         let params = variant::params_for(ex, &r.course_version, &student);
-        let v = check(ex, &params, &text);
+        let v = check_summary(ex, &params, &text);
         let status = match v.verdict {
             Outcome::Correct => Status::Correct,
             Outcome::Incorrect => Status::Incorrect,

@@ -504,9 +504,7 @@ impl Model for LegendreModel {
     }
     fn compute(&self, x: &[f64]) -> Result<Value, ModelError> {
         let (p, params) = x.split_at(self.dim);
-        // The solvers evaluate f many times at one set of parameters: fold them in first.
-        let fixed: Vec<Option<f64>> = (0..self.dim).map(|_| None).chain(params.iter().map(|&c| Some(c))).collect();
-        let f = self.f.specialize(&fixed);
+        let f = &self.f;
         let value = match self.dim {
             1 => {
                 let f = |v: num_dual::Dual64| {
@@ -516,8 +514,8 @@ impl Model for LegendreModel {
                 };
                 legendre::conjugate_1d(f, p[0], legendre::Interval::REAL_LINE, 0.0)?
             }
-            2 => nd::<2>(&f, p, params)?,
-            _ => nd::<3>(&f, p, params)?,
+            2 => nd::<2>(f, p, params)?,
+            _ => nd::<3>(f, p, params)?,
         };
         Ok(Value::Numbers(vec![value]))
     }

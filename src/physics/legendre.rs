@@ -70,7 +70,11 @@ pub fn conjugate_1d(f: impl Fn(Dual64) -> Dual64, p: f64, domain: Interval, star
         if !gb.is_finite() || !sb.is_finite() {
             break None;
         }
-        if sb * dir <= 0.0 {
+        if sb == 0.0 {
+            // The stationary point itself (regula falsi would stall on a zero end).
+            return Ok(gb);
+        }
+        if sb * dir < 0.0 {
             break Some((a, sa, b, sb));
         }
         (a, ga, sa) = (b, gb, sb);
@@ -334,6 +338,15 @@ mod tests {
             assert!(close(got, closed, 1e-12), "β={beta} p={p}: {got} vs {closed}");
         }
         assert_eq!(power_over_exponent(3.0, 0.0).unwrap(), 0.0);
+        // A slope whose stationary point the bracket search lands on exactly (v = 1 for
+        // β = 3, p = 1): found at once, not by fifty bisections against a zero end.
+        let calls = std::cell::Cell::new(0);
+        let f = |v: Dual64| {
+            calls.set(calls.get() + 1);
+            abs(v).powf(3.0) / 3.0
+        };
+        assert!(close(conjugate_1d(f, 1.0, Interval::REAL_LINE, 0.0).unwrap(), 2.0 / 3.0, 1e-15));
+        assert!(calls.get() <= 4, "{} evaluations", calls.get());
         assert!(power_over_exponent(1.0, 0.5).is_err());
     }
 

@@ -244,6 +244,9 @@ pub enum AnswerSpec {
     Equations(kinds::equations::Spec),
     /// A Hamiltonian, accepted when Hamilton's equations are the reference's.
     Hamiltonian(kinds::hamiltonian::Spec),
+    /// Hamilton's principal function, accepted when its derivatives are the true motion's
+    /// momenta and energy.
+    HamiltonJacobi(kinds::hamilton_jacobi::Spec),
 }
 
 impl AnswerSpec {
@@ -262,6 +265,7 @@ impl AnswerSpec {
             AnswerSpec::Lagrangian(k) => k,
             AnswerSpec::Equations(k) => k,
             AnswerSpec::Hamiltonian(k) => k,
+            AnswerSpec::HamiltonJacobi(k) => k,
         }
     }
 }

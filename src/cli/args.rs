@@ -169,6 +169,26 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The answer key: the core's reference for an exercise and a variant (or the course).
+    #[command(
+        after_help = "Examples:\n  lagrange key 8.4-double-pendulum-frequencies\n  lagrange key 9.2-legendre-power --param beta=4\n  lagrange key 13.2-flip-interval --student ada --json\n  lagrange key --student ada            the whole course, ada's variants\n\nNumbers, lists, sets, directions, matrices and choices print their value. Formula, index\nand other exercises with variables print the reference at the sample points the checker\nuses, with the worked solution's last line. Every value is computed now, by the core."
+    )]
+    Key {
+        /// Exercise id; omit for the whole course.
+        id: Option<String>,
+        /// Override a parameter, e.g. --param beta=4 (repeatable).
+        #[arg(long = "param", value_name = "NAME=VALUE")]
+        params: Vec<String>,
+        /// The student whose variant to key (default: the exercise's default numbers).
+        #[arg(long)]
+        student: Option<String>,
+        /// Course version the variant belongs to.
+        #[arg(long, default_value = crate::course::variant::COURSE_VERSION)]
+        course_version: String,
+        /// Print JSON: {"id", "params", "kind", "reference"} per exercise.
+        #[arg(long)]
+        json: bool,
+    },
     /// Draw a plot in plain characters: phase portraits, orbits, modes, transforms.
     #[command(
         after_help = "Examples:\n  lagrange plot                                  list the plots and their parameters\n  lagrange plot pendulum\n  lagrange plot pendulum --param theta0=3 --param p0=0 --width 120 --height 40\n  lagrange plot rigid-body --unicode\n\n--width and --height bound the whole output, title and legend included."

@@ -56,6 +56,9 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
             variant(&loaded.course, &id, &student, &course_version, json, out, err)
         }
         Command::Lab(a) => lab(&loaded.course, &a, out, err),
+        Command::Key { id, params, student, course_version, json } => {
+            key(&loaded.course, id.as_deref(), &params, student.as_deref(), &course_version, json, out, err)
+        }
         Command::Validate { .. } | Command::Plot { .. } => unreachable!("handled above"),
     }
 }
@@ -610,4 +613,176 @@ fn lab(course: &Course, a: &LabArgs, out: Out, err: Out) -> i32 {
         }
     }
     OK
+}
+
+/// One exercise's key: the reference for its parameters.
+#[derive(Serialize)]
+struct KeyEntry<'a> {
+    id: &'a str,
+    params: crate::answer::Named,
+    kind: &'static str,
+    reference: KeyReference,
+    #[serde(skip)]
+    solution_end: String,
+}
+
+/// A value, a choice key, or the reference at the sample points.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum KeyReference {
+    Numbers(Vec<crate::numbers::Num>),
+    Choice(String),
+    Samples { samples: Vec<KeySample> },
+    Unavailable { error: String },
+}
+
+#[derive(Serialize)]
+struct KeySample {
+    point: crate::answer::Named,
+    value: Vec<crate::numbers::Num>,
+}
+
+fn key_entry<'a>(ex: &'a Exercise, params: Vec<f64>) -> KeyEntry<'a> {
+    use crate::models::Value;
+    use crate::numbers::Num;
+    let reference = match crate::course::sampling::samples(ex, &params) {
+        Err(e) => KeyReference::Unavailable { error: e.to_string() },
+        Ok(s) if ex.spec.variables.is_empty() && !matches!(ex.kind().plan(), crate::answer::Plan::Assignments(_)) => {
+            match s.references.first() {
+                Some(Value::Choice(k)) => KeyReference::Choice(k.clone()),
+                Some(Value::Numbers(v)) => KeyReference::Numbers(v.iter().map(|x| Num(*x)).collect()),
+                None => KeyReference::Unavailable { error: "no reference".into() },
+            }
+        }
+        Ok(s) => KeyReference::Samples {
+            samples: s
+                .points
+                .iter()
+                .zip(&s.references)
+                .map(|(p, r)| KeySample {
+                    point: crate::answer::Named { names: ex.point_names(), values: p.clone() },
+                    value: r.numbers().iter().map(|x| Num(*x)).collect(),
+                })
+                .collect(),
+        },
+    };
+    let solution = ex.solution_text(&params);
+    let solution_end = solution.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("").trim().to_string();
+    KeyEntry {
+        id: ex.id(),
+        params: crate::answer::Named { names: ex.param_names(), values: params },
+        kind: ex.kind().name(),
+        reference,
+        solution_end,
+    }
+}
+
+/// A key value to 10 significant figures (the JSON keeps every digit).
+fn key_number(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || !(1e-4..1e9).contains(&x.abs()) {
+        return crate::numbers::format_number(if x.is_finite() && x != 0.0 { (x * 1e10).round() / 1e10 } else { x });
+    }
+    let decimals = (9 - x.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{x:.decimals$}");
+    if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+}
+
+fn key_text(e: &KeyEntry, title: &str) -> String {
+    let format_number = key_number;
+    let mut s = format!("{} · {}\n", e.id, clean(title));
+    let named = |n: &crate::answer::Named| {
+        n.names
+            .iter()
+            .zip(&n.values)
+            .map(|(k, v)| format!("{k} = {}", format_number(*v)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if !e.params.values.is_empty() {
+        s.push_str(&format!("  parameters: {}\n", named(&e.params)));
+    }
+    let values = |v: &[crate::numbers::Num]| v.iter().map(|x| format_number(x.0)).collect::<Vec<_>>().join(", ");
+    match &e.reference {
+        KeyReference::Numbers(v) => s.push_str(&format!("  {}: {}\n", e.kind, values(v))),
+        KeyReference::Choice(k) => s.push_str(&format!("  choice: {k}\n")),
+        KeyReference::Unavailable { error } => s.push_str(&format!("  no reference: {}\n", clean(error))),
+        KeyReference::Samples { samples } => {
+            s.push_str(&format!("  {} at the {} sample points:\n", e.kind, samples.len()));
+            for p in samples {
+                s.push_str(&format!("    {}  →  {}\n", named(&p.point), values(&p.value)));
+            }
+        }
+    }
+    if matches!(e.reference, KeyReference::Samples { .. }) && !e.solution_end.is_empty() {
+        for line in wrap(&format!("solution: {}", e.solution_end), 76) {
+            s.push_str(&format!("  {}\n", clean(&line)));
+        }
+    }
+    s
+}
+
+#[allow(clippy::too_many_arguments)]
+fn key(
+    course: &Course,
+    id: Option<&str>,
+    overrides: &[String],
+    student: Option<&str>,
+    version: &str,
+    json: bool,
+    out: Out,
+    err: Out,
+) -> i32 {
+    if student.is_some_and(|s| s.trim().is_empty()) {
+        let _ = writeln!(err, "lagrange: --student must not be empty");
+        return USAGE;
+    }
+    let exercises: Vec<&Exercise> = match id {
+        Some(id) => match course.find(id) {
+            Some(ex) => vec![ex],
+            None => return unknown_id(course, id, err),
+        },
+        None if !overrides.is_empty() => {
+            let _ = writeln!(err, "lagrange: --param needs an exercise id (parameters differ between exercises)");
+            return USAGE;
+        }
+        None => course.exercises().collect(),
+    };
+    let mut entries = Vec::new();
+    for ex in exercises {
+        let base = match student {
+            Some(s) => crate::course::variant::params_for(ex, version, s.trim()),
+            None => ex.default_params(),
+        };
+        let params = if overrides.is_empty() {
+            base
+        } else {
+            match apply_params(ex, overrides) {
+                Ok(mut p) => {
+                    // Overrides on top of the student's variant.
+                    for (i, spec) in ex.spec.params.iter().enumerate() {
+                        if !overrides.iter().any(|o| o.split_once('=').is_some_and(|(n, _)| n.trim() == spec.name)) {
+                            p[i] = base[i];
+                        }
+                    }
+                    p
+                }
+                Err(e) => {
+                    let _ = writeln!(err, "lagrange: {e}");
+                    return USAGE;
+                }
+            }
+        };
+        entries.push((key_entry(ex, params), ex.spec.title.as_str()));
+    }
+    if json {
+        let list: Vec<&KeyEntry> = entries.iter().map(|(e, _)| e).collect();
+        let text =
+            if id.is_some() { serde_json::to_string_pretty(list[0]) } else { serde_json::to_string_pretty(&list) };
+        let _ = writeln!(out, "{}", text.unwrap_or_default());
+    } else {
+        let blocks: Vec<String> = entries.iter().map(|(e, t)| key_text(e, t)).collect();
+        let _ = write!(out, "{}", blocks.join("\n"));
+    }
+    let failed = entries.iter().any(|(e, _)| matches!(e.reference, KeyReference::Unavailable { .. }));
+    if failed { FAILED } else { OK }
 }

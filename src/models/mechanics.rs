@@ -4,7 +4,7 @@
 //! reads the system's formulas.
 
 use super::system::{Bound, System};
-use super::{BuildError, LibrationOutput, Model, ModelError, ModesOutput, Shape, Slot, Value};
+use super::{BuildError, DampedOutput, LibrationOutput, Model, ModelError, ModesOutput, Shape, Slot, Value};
 use crate::expr::{Expr, Scope, parse_formula};
 use crate::physics::lagrangian::{self as lag, Lagrangian, State};
 use crate::physics::{CoreError, hamiltonian, legendre, ode};
@@ -26,6 +26,48 @@ pub enum Op {
     Poisson(Box<(Expr, Expr)>),
     Libration { at: String, output: LibrationOutput },
     Trajectory,
+    Damped { at: String, output: DampedOutput },
+    Response(String),
+    Principal,
+    LevelDensity,
+    Lyapunov,
+    Action(Box<Path>),
+}
+
+/// A path `q(t)` as formulas in `t`, the system's parameters and the path's own parameters.
+#[derive(Debug, Clone)]
+pub struct Path {
+    /// One formula per coordinate, in the scope `[t, system params, path params]`.
+    coords: Vec<Expr>,
+    params: Vec<String>,
+}
+
+impl Path {
+    pub fn parse(
+        sys: &System,
+        path: &std::collections::BTreeMap<String, String>,
+        params: &[String],
+    ) -> Result<Self, BuildError> {
+        let empty: Vec<String> = Vec::new();
+        let names: Vec<&str> = std::iter::once("t")
+            .chain(sys.params.iter().map(|p| p.name.as_str()))
+            .chain(params.iter().map(String::as_str))
+            .collect();
+        let scope = Scope::new(names.iter().map(|n| (*n, &empty[..])));
+        if let Some(extra) = path.keys().find(|k| !sys.coords.contains(k)) {
+            return Err(BuildError::Spec(format!("path: '{extra}' is not a coordinate of {}", sys.name)));
+        }
+        let coords = sys
+            .coords
+            .iter()
+            .map(|c| {
+                let text =
+                    path.get(c).ok_or_else(|| BuildError::Spec(format!("path: no formula for coordinate {c}")))?;
+                parse_formula(text, &scope).map_err(|e| BuildError::Spec(format!("path {c} '{text}': {e}")))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self { coords, params: params.to_vec() })
+    }
 }
 
 /// Which extra slots an operator takes after the system's parameters.
@@ -41,6 +83,14 @@ enum Layout {
     Energy,
     /// The initial coordinates and velocities, the time `duration`, the start time `t`.
     Evolution,
+    /// `force`, `drive`, then `t`.
+    Drive,
+    /// The final coordinates `<q>`, the initial ones `<q>0`, the elapsed time `t`.
+    Boundary,
+    /// The coordinates, the energy `E`, then `t`.
+    Level,
+    /// The path's parameters, the end time `T`, then `t`.
+    Path,
 }
 
 #[derive(Debug)]
@@ -55,7 +105,20 @@ pub struct SystemModel {
 impl SystemModel {
     pub fn new(sys: Arc<System>, op: Op) -> Result<Self, BuildError> {
         let n = sys.dof();
-        let needs_lagrangian = !matches!(op, Op::Hamiltonian | Op::Hamilton | Op::Poisson(_));
+        let needs_lagrangian = !matches!(op, Op::Hamiltonian | Op::Hamilton | Op::Poisson(_) | Op::Lyapunov);
+        if matches!(op, Op::Lyapunov) && !sys.is_hamiltonian() {
+            return Err(BuildError::Spec(format!(
+                "lyapunov needs a system given by its Hamiltonian; {} is not",
+                sys.name
+            )));
+        }
+        let one_coordinate = |what: &str| -> Result<(), BuildError> {
+            if n == 1 {
+                Ok(())
+            } else {
+                Err(BuildError::Spec(format!("{what} needs one coordinate; {} has {n}", sys.name)))
+            }
+        };
         if needs_lagrangian && sys.is_hamiltonian() {
             return Err(BuildError::Spec(format!(
                 "system {} is given by its Hamiltonian; this operator needs a Lagrangian (use hamilton or poisson)",
@@ -94,7 +157,9 @@ impl SystemModel {
                     return Err(BuildError::Spec(format!("mode {mode}: the system has modes 1 to {n}")));
                 }
                 let shape = match output {
-                    ModesOutput::Omega2 | ModesOutput::Omega | ModesOutput::Shape => Shape::Numbers(n),
+                    ModesOutput::Omega2 | ModesOutput::Omega | ModesOutput::Period | ModesOutput::Shape => {
+                        Shape::Numbers(n)
+                    }
                     ModesOutput::MassMatrix | ModesOutput::StiffnessMatrix => Shape::Numbers(n * n),
                     ModesOutput::Stability => Shape::Choice,
                 };
@@ -110,6 +175,24 @@ impl SystemModel {
                 (Layout::Energy, Shape::Numbers(1))
             }
             Op::Trajectory => (Layout::Evolution, Shape::Numbers(2 * n)),
+            Op::Damped { at, .. } => {
+                named(at)?;
+                (Layout::Time, Shape::Numbers(n))
+            }
+            Op::Response(at) => {
+                named(at)?;
+                (Layout::Drive, Shape::Numbers(n))
+            }
+            Op::Principal => {
+                one_coordinate("principal")?;
+                (Layout::Boundary, Shape::Numbers(3))
+            }
+            Op::LevelDensity => {
+                one_coordinate("level_density")?;
+                (Layout::Level, Shape::Numbers(1))
+            }
+            Op::Lyapunov => (Layout::Phase, Shape::Numbers(1)),
+            Op::Action(_) => (Layout::Path, Shape::Numbers(1)),
         };
         let mut slots: Vec<Slot> = sys
             .params
@@ -132,11 +215,30 @@ impl SystemModel {
             }
             Layout::Energy => slots.push(Slot::new("E")),
             Layout::Time => {}
+            Layout::Drive => {
+                slots.push(Slot::new("force"));
+                slots.push(Slot::positive("drive"));
+            }
+            Layout::Boundary => {
+                slots.extend(coords.clone().map(Slot::new));
+                slots.extend(coords.map(|c| Slot::new(format!("{c}0"))));
+            }
+            Layout::Level => {
+                slots.extend(coords.map(Slot::new));
+                slots.push(Slot::new("E"));
+            }
+            Layout::Path => {
+                if let Op::Action(path) = &op {
+                    slots.extend(path.params.iter().cloned().map(Slot::new));
+                }
+                slots.push(Slot::positive("T"));
+            }
         }
         if layout == Layout::Evolution {
             slots.push(Slot::new("duration"));
         }
-        slots.push(Slot::with_default("t", 0.0));
+        // For the boundary problem t is the elapsed time, which an exercise must bind.
+        slots.push(if layout == Layout::Boundary { Slot::positive("t") } else { Slot::with_default("t", 0.0) });
         Ok(Self { sys, op, layout, slots, output })
     }
 
@@ -150,6 +252,10 @@ impl SystemModel {
             Layout::Evolution => (params, &x[np..np + n], &x[np + n..np + 2 * n], Some(x[np + 2 * n]), t),
             Layout::Energy => (params, &[], &[], Some(x[np]), t),
             Layout::Time => (params, &[], &[], None, t),
+            Layout::Drive => (params, &x[np..np + 2], &[], None, t),
+            Layout::Boundary => (params, &x[np..np + n], &x[np + n..np + 2 * n], None, t),
+            Layout::Level => (params, &x[np..np + n], &[], Some(x[np + n]), t),
+            Layout::Path => (params, &x[np..x.len() - 2], &[], Some(x[x.len() - 2]), t),
         }
     }
 
@@ -180,6 +286,12 @@ impl Model for SystemModel {
             Op::Poisson(_) => "poisson",
             Op::Libration { .. } => "libration",
             Op::Trajectory => "trajectory",
+            Op::Damped { .. } => "damped",
+            Op::Response(_) => "response",
+            Op::Principal => "principal",
+            Op::LevelDensity => "level_density",
+            Op::Lyapunov => "lyapunov",
+            Op::Action(_) => "action",
         }
     }
 
@@ -218,6 +330,9 @@ impl Model for SystemModel {
                 match output {
                     ModesOutput::Omega2 => numbers(osc.omega_squared),
                     ModesOutput::Omega => numbers(osc.omega_squared.iter().map(|w| w.max(0.0).sqrt()).collect()),
+                    ModesOutput::Period => numbers(
+                        osc.omega_squared.iter().map(|w| 2.0 * std::f64::consts::PI / w.max(0.0).sqrt()).collect(),
+                    ),
                     ModesOutput::Shape => match osc.shapes.get(mode - 1) {
                         Some(s) => numbers(s.clone()),
                         None => Err(ModelError::Unsupported("gyroscopic modes have no real shapes".into())),
@@ -255,11 +370,57 @@ impl Model for SystemModel {
                     LibrationOutput::Period => lib.period,
                     LibrationOutput::Action => lib.action,
                     LibrationOutput::Frequency => lib.omega,
+                    LibrationOutput::PeriodRatio => {
+                        let w2 = lag::oscillations(&b, &q, t)?.omega_squared[0];
+                        if w2 <= 0.0 {
+                            return Err(CoreError::Domain("the well has no small oscillations (ω0² ≤ 0)".into()).into());
+                        }
+                        lib.period * w2.sqrt() / (2.0 * std::f64::consts::PI)
+                    }
                 }])
             }
             Op::Trajectory => {
                 let ev = evolve(&b, &state(), extra.unwrap_or(0.0))?;
                 numbers(ev.last.q.into_iter().chain(ev.last.qd).collect())
+            }
+            Op::Damped { at, output } => {
+                let q = self.equilibrium(&b, at, t)?;
+                let n = self.sys.dof();
+                // One exponent per mode: drop the conjugate partner (Im λ < 0) of each pair.
+                let mut kept: Vec<_> = lag::damped_exponents(&b, &q, t)?.into_iter().filter(|z| z.im >= 0.0).collect();
+                kept.truncate(n);
+                numbers(
+                    kept.iter()
+                        .map(|z| match output {
+                            DampedOutput::Decay => -z.re,
+                            DampedOutput::Frequency => z.im,
+                        })
+                        .collect(),
+                )
+            }
+            Op::Response(at) => {
+                let q = self.equilibrium(&b, at, t)?;
+                numbers(lag::driven_amplitudes(&b, &q, t, a[0], a[1])?)
+            }
+            Op::Principal => {
+                let (start, end) = lag::two_point_motion(&b, bb[0], a[0], t)?;
+                let p_end = lag::momenta(&b, &end)[0];
+                let p_start = lag::momenta(&b, &start)[0];
+                numbers(vec![p_end, lag::energy(&b, &end), p_start])
+            }
+            Op::LevelDensity => numbers(vec![lag::level_density(&b, a[0], extra.unwrap_or(f64::NAN), t)?]),
+            Op::Lyapunov => numbers(vec![hamiltonian::largest_growth_rate(&b, a, bb, t)?]),
+            Op::Action(path) => {
+                let duration = extra.unwrap_or(f64::NAN);
+                let at = |time: f64| -> (Vec<f64>, Vec<f64>) {
+                    let tt = num_dual::Dual64::new(time, 1.0);
+                    let mut vars: SmallVec<[num_dual::Dual64; 16]> = SmallVec::new();
+                    vars.push(tt);
+                    vars.extend(params.iter().chain(a).map(|&c| num_dual::Dual64::from_re(c)));
+                    let values: Vec<num_dual::Dual64> = path.coords.iter().map(|e| e.eval(&vars)).collect();
+                    (values.iter().map(|v| v.re).collect(), values.iter().map(|v| v.eps).collect())
+                };
+                numbers(vec![lag::path_action(&b, at, duration)?])
             }
         }
     }

@@ -130,6 +130,8 @@ pub enum ModesOutput {
     Omega2,
     /// ω of every mode, ascending.
     Omega,
+    /// The period 2π/ω of every mode, longest first.
+    Period,
     /// The shape of mode `mode` (1 = slowest), M-orthonormal.
     Shape,
     /// M, row by row.
@@ -146,6 +148,18 @@ pub enum ModesOutput {
 pub enum LibrationOutput {
     Period,
     Action,
+    Frequency,
+    /// The period over the small-oscillation period 2π/ω0 of the same well.
+    PeriodRatio,
+}
+
+/// What the `damped` operator reports, one value per mode (slowest-decaying first).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DampedOutput {
+    /// The decay rate −Re λ.
+    Decay,
+    /// The angular frequency |Im λ| (0 when overdamped).
     Frequency,
 }
 
@@ -198,6 +212,31 @@ pub enum ModelSpec {
     /// The state `(q, q̇)` after time `duration` from the state given.
     #[serde(rename = "trajectory")]
     Trajectory { system: SystemRef },
+    /// The exponents of the motions about a named equilibrium with friction.
+    #[serde(rename = "damped")]
+    Damped { system: SystemRef, at: String, output: DampedOutput },
+    /// Steady-state amplitudes under a force `force·cos(drive·t)` on the first coordinate.
+    #[serde(rename = "response")]
+    Response { system: SystemRef, at: String },
+    /// The true motion from `<q>0` at time 0 to `<q>` at time `t` (one coordinate):
+    /// `[p at the end, energy, p at the start]`, what Hamilton's principal function obeys.
+    #[serde(rename = "principal")]
+    Principal { system: SystemRef },
+    /// `∫ δ(H − E) dp` at a coordinate value (one coordinate).
+    #[serde(rename = "level_density")]
+    LevelDensity { system: SystemRef },
+    /// The largest real part of the eigenvalues of the Hamiltonian flow's Jacobian.
+    #[serde(rename = "lyapunov")]
+    Lyapunov { system: SystemRef },
+    /// The action along a given path `q(t)` from time 0 to `T`.
+    #[serde(rename = "action")]
+    Action {
+        system: SystemRef,
+        /// A formula in `t`, the system's parameters and `path_params` per coordinate.
+        path: BTreeMap<String, String>,
+        #[serde(default)]
+        path_params: Vec<String>,
+    },
     /// `sup_v (p·v − f(v))` of a formula `f` in `variables` (and `params`), at slopes `slopes`.
     #[serde(rename = "legendre")]
     Legendre {
@@ -325,6 +364,16 @@ pub fn build(spec: &ModelSpec, systems: &Systems) -> Result<Arc<dyn Model>, Buil
         }
         ModelSpec::Libration { system, at, output } => on(system, Op::Libration { at: at.clone(), output: *output }),
         ModelSpec::Trajectory { system } => on(system, Op::Trajectory),
+        ModelSpec::Damped { system, at, output } => on(system, Op::Damped { at: at.clone(), output: *output }),
+        ModelSpec::Response { system, at } => on(system, Op::Response(at.clone())),
+        ModelSpec::Principal { system } => on(system, Op::Principal),
+        ModelSpec::LevelDensity { system } => on(system, Op::LevelDensity),
+        ModelSpec::Lyapunov { system } => on(system, Op::Lyapunov),
+        ModelSpec::Action { system, path, path_params } => {
+            let sys = resolve(system, systems)?;
+            let path = mechanics::Path::parse(&sys, path, path_params)?;
+            Ok(Arc::new(SystemModel::new(sys, Op::Action(Box::new(path)))?))
+        }
         ModelSpec::Legendre { f, variables, slopes, params } => {
             Ok(Arc::new(mechanics::LegendreModel::new(f, variables, slopes, params)?))
         }
@@ -352,7 +401,7 @@ pub const OPERATORS: &[(&str, &str)] = &[
     ("equilibrium", "the coordinates of the equilibrium \"at\" (Newton from its guess); slots: parameters, t"),
     (
         "modes",
-        "small oscillations about \"at\": output omega2 | omega | shape (with mode) | mass_matrix | stiffness_matrix | stability",
+        "small oscillations about \"at\": output omega2 | omega | period | shape (with mode) | mass_matrix | stiffness_matrix | stability",
     ),
     (
         "hamiltonian",
@@ -362,9 +411,15 @@ pub const OPERATORS: &[(&str, &str)] = &[
     ("poisson", "{f, g} = Σ ∂f/∂p ∂g/∂q − ∂g/∂p ∂f/∂q of formulas f, g in q, p_<q>, t and parameters"),
     (
         "libration",
-        "one coordinate: output period | action | frequency at energy E in the well of \"at\"; slots: parameters, E",
+        "one coordinate: output period | action | frequency | period_ratio at energy E in the well of \"at\"; slots: parameters, E",
     ),
     ("trajectory", "the state (q..., q̇...) after time duration from the given state"),
+    ("damped", "motions e^{λt} about \"at\" with friction: output decay (−Re λ) | frequency (|Im λ|), one per mode"),
+    ("response", "steady amplitudes |X| under force·cos(drive·t) on the first coordinate about \"at\""),
+    ("principal", "one coordinate: the true motion from <q>0 at time 0 to <q> at time t: [p(t), E, p(0)]"),
+    ("level_density", "one coordinate: ∫ δ(H − E) dp at <q>, the sum of 1/|∂H/∂p| over the momenta with H = E"),
+    ("lyapunov", "the largest Re λ of the Hamiltonian flow's Jacobian at a phase-space point (a Hamiltonian system)"),
+    ("action", "∫ L dt along the path q(t) given as formulas, from 0 to T; slots: parameters, path_params, T"),
     ("legendre", "sup_v (p·v − f(v)) of the formula f in variables, at slopes; slots: slopes, params"),
     ("kronecker.trace", "δ_ii summed: the dimension of space"),
     ("levi_civita.contract_one", "Σ_i ε_ijk ε_ilm at the free indices j, k, l, m"),

@@ -32,6 +32,41 @@ pub fn flow(h: &impl PhaseFunction, q: &[f64], p: &[f64], t: f64) -> (Vec<f64>, 
     (dp, dq.into_iter().map(|x| -x).collect())
 }
 
+/// The Jacobian of Hamilton's flow `∂(q̇, ṗ)/∂(q, p) = Ω ∇²H` at `(q, p, t)`, by exact second
+/// derivatives (hyper-dual numbers).
+pub fn flow_jacobian(h: &impl PhaseFunction, q: &[f64], p: &[f64], t: f64) -> nalgebra::DMatrix<f64> {
+    use num_dual::HyperDual64;
+    let n = h.dof();
+    // Coordinate k of z = (q, p): seeds ε1 on i and ε2 on j.
+    let hess = |i: usize, j: usize| {
+        let lift = |x: &[f64], off: usize| -> Vec<HyperDual64> {
+            x.iter()
+                .enumerate()
+                .map(|(k, &v)| {
+                    let k = k + off;
+                    HyperDual64::new(v, if k == i { 1.0 } else { 0.0 }, if k == j { 1.0 } else { 0.0 }, 0.0)
+                })
+                .collect()
+        };
+        h.value(&lift(q, 0), &lift(p, n), HyperDual64::from_re(t)).eps1eps2
+    };
+    let d2 = nalgebra::DMatrix::from_fn(2 * n, 2 * n, hess);
+    // q̇ = ∂H/∂p, ṗ = −∂H/∂q.
+    nalgebra::DMatrix::from_fn(2 * n, 2 * n, |i, j| if i < n { d2[(i + n, j)] } else { -d2[(i - n, j)] })
+}
+
+/// The largest real part of the eigenvalues of the flow's Jacobian at a point: for a linear
+/// flow (quadratic H) the largest Lyapunov exponent, the rate at which nearby orbits part.
+pub fn largest_growth_rate(h: &impl PhaseFunction, q: &[f64], p: &[f64], t: f64) -> Result<f64, super::CoreError> {
+    let jac = flow_jacobian(h, q, p, t);
+    if jac.iter().any(|x| !x.is_finite()) {
+        return Err(super::CoreError::Domain("the flow's Jacobian is not finite here".into()));
+    }
+    let schur = nalgebra::linalg::Schur::try_new(jac, f64::EPSILON, 10_000)
+        .ok_or_else(|| super::CoreError::NoConvergence("eigenvalues of the flow's Jacobian".into()))?;
+    Ok(schur.complex_eigenvalues().iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max))
+}
+
 /// The Poisson bracket `{f, g}` at `(q, p, t)`, in the notes' sign.
 pub fn poisson(f: &impl PhaseFunction, g: &impl PhaseFunction, q: &[f64], p: &[f64], t: f64) -> f64 {
     let (fq, fp) = gradient(f, q, p, t);

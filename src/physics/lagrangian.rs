@@ -393,6 +393,179 @@ pub fn oscillations(l: &impl Lagrangian, q: &[f64], t: f64) -> Result<Oscillatio
     Ok(Oscillations { m, k, g, omega_squared: w2, shapes: Vec::new(), stable, gyroscopic: true })
 }
 
+/// The damping matrix `C_ij = ∂²F/∂q̇_i∂q̇_j` of Rayleigh's dissipation function at `s`
+/// (zero without one).
+pub fn damping_matrix(l: &impl Lagrangian, s: &State) -> DMatrix<f64> {
+    let n = l.dof();
+    DMatrix::from_fn(n, n, |i, j| {
+        let (q, qd, t) = seed_h(s, Dir::Qd(i), Dir::Qd(j));
+        l.dissipation(&q, &qd, t).map_or(0.0, |f| f.eps1eps2)
+    })
+}
+
+/// `(M, C + G, K)` of a linearization `M q̈ + (C + G) q̇ + K q = 0`.
+type Linearized = (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>);
+
+/// The linearization about the equilibrium `q` with friction: `M q̈ + (C + G) q̇ + K q = 0`.
+fn linear_friction(l: &impl Lagrangian, q: &[f64], t: f64) -> Result<Linearized, CoreError> {
+    let n = l.dof();
+    let s = State { q: q.to_vec(), qd: vec![0.0; n], t };
+    let m = mass_matrix(l, &s);
+    let cond = condition_number(&m);
+    if cond.is_nan() || cond > MAX_CONDITION {
+        return Err(CoreError::Singular { what: "the mass matrix ∂²L/∂q̇²".into(), condition: cond });
+    }
+    let c = coupling(l, &s);
+    let friction = damping_matrix(l, &s) + (&c - c.transpose());
+    Ok((m, friction, stiffness(l, &s)))
+}
+
+/// The exponents λ of the motions `e^{λt}` about the equilibrium `q`, friction included
+/// (eigenvalues of the first-order form), sorted by decay rate `−Re λ`, slowest first.
+pub fn damped_exponents(l: &impl Lagrangian, q: &[f64], t: f64) -> Result<Vec<nalgebra::Complex<f64>>, CoreError> {
+    let n = l.dof();
+    let (m, c, k) = linear_friction(l, q, t)?;
+    let minv = m.try_inverse().ok_or_else(|| CoreError::Singular { what: "M".into(), condition: f64::INFINITY })?;
+    let mut a = DMatrix::zeros(2 * n, 2 * n);
+    a.view_mut((0, n), (n, n)).fill_with_identity();
+    a.view_mut((n, 0), (n, n)).copy_from(&(-&minv * &k));
+    a.view_mut((n, n), (n, n)).copy_from(&(-&minv * &c));
+    if a.iter().any(|x| !x.is_finite()) {
+        return Err(CoreError::Domain("the linearized equations are not finite".into()));
+    }
+    let schur = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 10_000)
+        .ok_or_else(|| CoreError::NoConvergence("eigenvalues of the damped linearization".into()))?;
+    let mut lambdas: Vec<nalgebra::Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
+    lambdas.sort_by(|x, y| (-x.re).total_cmp(&-y.re).then(y.im.total_cmp(&x.im)));
+    Ok(lambdas)
+}
+
+/// Steady-state amplitudes `|X_i|` of the response to a force `F cos(Ωt)` on the first
+/// coordinate about the equilibrium `q`: `(K − Ω²M + iΩ(C + G)) X = F e₁`.
+pub fn driven_amplitudes(
+    l: &impl Lagrangian,
+    q: &[f64],
+    t: f64,
+    force: f64,
+    drive: f64,
+) -> Result<Vec<f64>, CoreError> {
+    use nalgebra::Complex;
+    let n = l.dof();
+    let (m, c, k) = linear_friction(l, q, t)?;
+    let z = DMatrix::from_fn(n, n, |i, j| Complex::new(k[(i, j)] - drive * drive * m[(i, j)], drive * c[(i, j)]));
+    let mut f = nalgebra::DVector::from_element(n, Complex::new(0.0, 0.0));
+    f[0] = Complex::new(force, 0.0);
+    let x = z.lu().solve(&f).filter(|x| x.iter().all(|v| v.re.is_finite() && v.im.is_finite())).ok_or_else(|| {
+        CoreError::Domain(format!("the response diverges at the drive frequency {drive} (undamped resonance)"))
+    })?;
+    Ok(x.iter().map(|v| v.norm()).collect())
+}
+
+/// The motion from `q0` with velocity `v0` at time `t0`, `duration` later, by DOPRI5 on the
+/// Euler-Lagrange equations of one coordinate: `(q, q̇)` at the end.
+pub fn flow_1d(l: &impl Lagrangian, q0: f64, v0: f64, t0: f64, duration: f64) -> Result<(f64, f64), CoreError> {
+    if l.dof() != 1 {
+        return Err(CoreError::Domain(format!("this needs one coordinate, not {}", l.dof())));
+    }
+    let failure = std::cell::RefCell::new(None);
+    let rhs = |t: f64, y: &[f64; 2]| -> [f64; 2] {
+        match accelerations(l, &State { q: vec![y[0]], qd: vec![y[1]], t }) {
+            Ok(m) => [y[1], m.qdd[0]],
+            Err(e) => {
+                failure.borrow_mut().get_or_insert(e);
+                [f64::NAN; 2]
+            }
+        }
+    };
+    let tol = super::ode::Tolerances { rtol: 1e-13, atol: 1e-15, ..Default::default() };
+    let traj = super::ode::dopri5(rhs, t0, [q0, v0], t0 + duration, tol).map_err(|e| failure.take().unwrap_or(e))?;
+    let end = traj.y.last().copied().unwrap_or([q0, v0]);
+    Ok((end[0], end[1]))
+}
+
+/// The true motion of one coordinate from `q0` at time 0 to `q1` at time `duration`,
+/// found by shooting on the initial velocity (secant steps from the straight-line guess):
+/// the initial and final states `((q0, v0), (q1, v1))`. Hamilton's principal function
+/// `S(q1, t; q0)` has `∂S/∂q1 = p(v1)`, `∂S/∂q0 = −p(v0)` and `∂S/∂t = −E`.
+pub fn two_point_motion(l: &impl Lagrangian, q0: f64, q1: f64, duration: f64) -> Result<(State, State), CoreError> {
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(CoreError::Domain(format!("the time t = {duration} must be positive")));
+    }
+    let miss = |v: f64| flow_1d(l, q0, v, 0.0, duration).map(|(q, _)| q - q1);
+    let scale = 1.0 + q0.abs().max(q1.abs());
+    let (mut va, mut vb) = ((q1 - q0) / duration, (q1 - q0) / duration + 0.1 * scale / duration);
+    let (mut fa, mut fb) = (miss(va)?, miss(vb)?);
+    for _ in 0..60 {
+        if fb.abs() <= 1e-13 * scale {
+            let (q, v) = flow_1d(l, q0, vb, 0.0, duration)?;
+            return Ok((State { q: vec![q0], qd: vec![vb], t: 0.0 }, State { q: vec![q], qd: vec![v], t: duration }));
+        }
+        if fb == fa || !fb.is_finite() {
+            break;
+        }
+        let vc = vb - fb * (vb - va) / (fb - fa);
+        (va, fa) = (vb, fb);
+        vb = vc;
+        fb = miss(vb)?;
+    }
+    Err(CoreError::NoConvergence(format!(
+        "no motion from q = {q0} to q = {q1} in time {duration} was found (past a focal point the two-point problem has no unique solution)"
+    )))
+}
+
+/// `∫ δ(H(q, p) − E) dp` at `q`: the sum over the momenta with `H = E` of `1/|∂H/∂p|`, which
+/// is `1/|q̇|` at each velocity with energy `E` (found by bracketing outward from rest).
+pub fn level_density(l: &impl Lagrangian, q: f64, e: f64, t: f64) -> Result<f64, CoreError> {
+    if l.dof() != 1 {
+        return Err(CoreError::Domain(format!("this needs one coordinate, not {}", l.dof())));
+    }
+    let energy_at = |v: f64| energy(l, &State { q: vec![q], qd: vec![v], t });
+    if energy_at(0.0) >= e {
+        return Err(CoreError::Domain(format!("E = {e} is below the potential at q = {q}: no momentum reaches it")));
+    }
+    let mut total = 0.0;
+    for dir in [-1.0, 1.0] {
+        let (mut a, mut step) = (0.0, 1e-3);
+        let root = loop {
+            let b = a + dir * step;
+            let eb = energy_at(b);
+            if !eb.is_finite() || step > 1e12 {
+                return Err(CoreError::Domain("the energy does not reach E at any velocity".into()));
+            }
+            if eb >= e {
+                break bisect(|v| energy_at(v) - e, a, b);
+            }
+            a = b;
+            step *= 2.0;
+        };
+        // ∂H/∂p = q̇ at the root.
+        total += 1.0 / root.abs();
+    }
+    Ok(total)
+}
+
+/// The action `∫ L(q(t), q̇(t), t) dt` from 0 to `duration` along a given path `path(t) =
+/// (q, q̇)`, by composite Gauss-Legendre quadrature.
+pub fn path_action(
+    l: &impl Lagrangian,
+    path: impl Fn(f64) -> (Vec<f64>, Vec<f64>),
+    duration: f64,
+) -> Result<f64, CoreError> {
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(CoreError::Domain(format!("the duration {duration} must be positive")));
+    }
+    let s = gauss_legendre(
+        |t| {
+            let (q, qd) = path(t);
+            l.value(&q, &qd, t)
+        },
+        0.0,
+        duration,
+        64,
+    );
+    if s.is_finite() { Ok(s) } else { Err(CoreError::Domain("the action along the path is not finite".into())) }
+}
+
 /// The velocities with momenta `p` at `(q, t)`: Newton on `∂L/∂q̇ = p`.
 pub fn velocities(l: &impl Lagrangian, q: &[f64], p: &[f64], t: f64) -> Result<Vec<f64>, CoreError> {
     let n = l.dof();

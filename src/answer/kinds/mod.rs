@@ -5,6 +5,7 @@ pub mod choice;
 pub mod direction;
 pub mod equations;
 pub mod formula;
+pub mod hamilton_jacobi;
 pub mod hamiltonian;
 pub mod index;
 pub mod lagrangian;

@@ -100,6 +100,48 @@ pub trait Model: Send + Sync + std::fmt::Debug {
     }
 }
 
+/// Some components of an inner model's numbers.
+#[derive(Debug)]
+struct Pick {
+    inner: Arc<dyn Model>,
+    components: Vec<usize>,
+}
+
+impl Pick {
+    fn new(inner: Arc<dyn Model>, components: &[usize]) -> Result<Self, BuildError> {
+        let Shape::Numbers(n) = inner.output() else {
+            return Err(BuildError::Spec(format!("pick: {} gives a choice, not numbers", inner.op())));
+        };
+        if components.is_empty() || components.iter().any(|&c| c == 0 || c > n) {
+            return Err(BuildError::Spec(format!(
+                "pick: components {components:?} must be between 1 and {n} ({} gives {n} numbers)",
+                inner.op()
+            )));
+        }
+        Ok(Self { inner, components: components.to_vec() })
+    }
+}
+
+impl Model for Pick {
+    fn op(&self) -> &str {
+        self.inner.op()
+    }
+    fn slots(&self) -> &[Slot] {
+        self.inner.slots()
+    }
+    fn output(&self) -> Shape {
+        Shape::Numbers(self.components.len())
+    }
+    fn compute(&self, inputs: &[f64]) -> Result<Value, ModelError> {
+        let all = self.inner.compute(inputs)?;
+        let v = all.numbers();
+        Ok(Value::Numbers(self.components.iter().map(|&c| v.get(c - 1).copied().unwrap_or(f64::NAN)).collect()))
+    }
+    fn system(&self) -> Option<&Arc<System>> {
+        self.inner.system()
+    }
+}
+
 /// Checks the inputs against the slots, then computes.
 pub fn compute_checked(model: &dyn Model, inputs: &[f64]) -> Result<Value, ModelError> {
     for (slot, &v) in model.slots().iter().zip(inputs) {
@@ -228,6 +270,10 @@ pub enum ModelSpec {
     /// The largest real part of the eigenvalues of the Hamiltonian flow's Jacobian.
     #[serde(rename = "lyapunov")]
     Lyapunov { system: SystemRef },
+    /// Some components of another model's output (1-based), in the order given: the final
+    /// momentum of `principal`, one coordinate's acceleration.
+    #[serde(rename = "pick")]
+    Pick { of: Box<ModelSpec>, components: Vec<usize> },
     /// The action along a given path `q(t)` from time 0 to `T`.
     #[serde(rename = "action")]
     Action {
@@ -369,6 +415,7 @@ pub fn build(spec: &ModelSpec, systems: &Systems) -> Result<Arc<dyn Model>, Buil
         ModelSpec::Principal { system } => on(system, Op::Principal),
         ModelSpec::LevelDensity { system } => on(system, Op::LevelDensity),
         ModelSpec::Lyapunov { system } => on(system, Op::Lyapunov),
+        ModelSpec::Pick { of, components } => Ok(Arc::new(Pick::new(build(of, systems)?, components)?)),
         ModelSpec::Action { system, path, path_params } => {
             let sys = resolve(system, systems)?;
             let path = mechanics::Path::parse(&sys, path, path_params)?;
@@ -420,6 +467,7 @@ pub const OPERATORS: &[(&str, &str)] = &[
     ("level_density", "one coordinate: ∫ δ(H − E) dp at <q>, the sum of 1/|∂H/∂p| over the momenta with H = E"),
     ("lyapunov", "the largest Re λ of the Hamiltonian flow's Jacobian at a phase-space point (a Hamiltonian system)"),
     ("action", "∫ L dt along the path q(t) given as formulas, from 0 to T; slots: parameters, path_params, T"),
+    ("pick", "components (1-based) of another model's output: {\"op\": \"pick\", \"of\": {…}, \"components\": [1]}"),
     ("legendre", "sup_v (p·v − f(v)) of the formula f in variables, at slopes; slots: slopes, params"),
     ("kronecker.trace", "δ_ii summed: the dimension of space"),
     ("levi_civita.contract_one", "Σ_i ε_ijk ε_ilm at the free indices j, k, l, m"),

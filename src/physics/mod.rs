@@ -4,13 +4,19 @@
 //! closed forms and invariants in its own module; the closed forms never leak back into the
 //! routines themselves (the core does not grade against the formula it is checking).
 
+pub mod catenary;
 pub mod hamiltonian;
 pub mod lagrangian;
 pub mod legendre;
+pub mod loop_ride;
 pub mod ode;
+pub mod optics;
 pub mod oscillations;
+pub mod quadrature;
 pub mod rigid_body;
+pub mod roots;
 pub mod rotation;
+pub mod shape_cycle;
 pub mod systems;
 pub mod tensor;
 

@@ -4,8 +4,12 @@
 //! closed forms and invariants in its own module; the closed forms never leak back into the
 //! routines themselves (the core does not grade against the formula it is checking).
 
+pub mod adiabatic;
 pub mod catenary;
+pub mod events;
+pub mod floquet;
 pub mod hamiltonian;
+pub mod kepler;
 pub mod lagrangian;
 pub mod legendre;
 pub mod loop_ride;
@@ -19,6 +23,7 @@ pub mod rotation;
 pub mod shape_cycle;
 pub mod systems;
 pub mod tensor;
+pub mod virial;
 
 /// Errors the core reports for parameters outside a routine's domain.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -5,10 +5,14 @@
 //! routines themselves (the core does not grade against the formula it is checking).
 
 pub mod adiabatic;
+pub mod attitude;
 pub mod catenary;
+pub mod crossing;
 pub mod events;
+pub mod flip;
 pub mod floquet;
 pub mod hamiltonian;
+pub mod inertia;
 pub mod kepler;
 pub mod lagrangian;
 pub mod legendre;
@@ -17,12 +21,14 @@ pub mod ode;
 pub mod optics;
 pub mod oscillations;
 pub mod quadrature;
+pub mod quaternion;
 pub mod rigid_body;
 pub mod roots;
 pub mod rotation;
 pub mod shape_cycle;
 pub mod systems;
 pub mod tensor;
+pub mod top;
 pub mod virial;
 
 /// Errors the core reports for parameters outside a routine's domain.

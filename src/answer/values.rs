@@ -92,13 +92,25 @@ pub fn explain(d: &Diagnosis, cx: &Judging, e: &Expr, got: &[f64], want: &[f64])
         Diagnosis::Square => "your answer is the square of the correct one (ω² given where ω is asked?)".into(),
         Diagnosis::Factor(c) => factor_message(c),
         Diagnosis::Close(_) => close_message(cx),
-        Diagnosis::Differs(i) => format!(
-            "it differs from the correct value{}: yours is {}, the correct one {}",
-            at_point(cx, &cx.points[i]),
-            short(got[i]),
-            short(want[i])
-        ),
+        Diagnosis::Differs(i) => {
+            let (yours, correct) = distinct_pair(got[i], want[i]);
+            format!(
+                "it differs from the correct value{}: yours is {yours}, the correct one {correct}",
+                at_point(cx, &cx.points[i])
+            )
+        }
     }
+}
+
+/// Two values in the short display, with more digits when the short forms would read alike
+/// ("yours is 12.77, the correct one 12.77" tells a student nothing).
+pub(crate) fn distinct_pair(a: f64, b: f64) -> (String, String) {
+    let (sa, sb) = (short(a), short(b));
+    if sa != sb || a == b {
+        return (sa, sb);
+    }
+    let exact = |x: f64| crate::numbers::format_number(x);
+    (exact(a), exact(b))
 }
 
 /// Which point coordinates change `f` (values at the base points vs. with one swapped).
@@ -167,5 +179,15 @@ pub fn capitalize(s: &str) -> String {
     match c.next() {
         Some(f) => f.to_uppercase().collect::<String>() + c.as_str(),
         None => String::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn values_that_differ_never_read_alike() {
+        let (a, b) = super::distinct_pair(12.7701, 12.7712);
+        assert_ne!(a, b, "{a} vs {b}");
+        assert_eq!(super::distinct_pair(2.0, 3.0), ("2".to_string(), "3".to_string()));
     }
 }

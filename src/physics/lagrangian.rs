@@ -718,39 +718,7 @@ fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     0.5 * (a + b)
 }
 
-/// Composite Gauss-Legendre quadrature of `f` on `[a, b]` with `panels` panels of 16 nodes.
-pub fn gauss_legendre(f: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
-    // Nodes and weights of the 16-point rule on [−1, 1] (Abramowitz & Stegun 25.4.30).
-    const X: [f64; 8] = [
-        0.095_012_509_837_637_44,
-        0.281_603_550_779_258_9,
-        0.458_016_777_657_227_4,
-        0.617_876_244_402_643_7,
-        0.755_404_408_355_003,
-        0.865_631_202_387_831_7,
-        0.944_575_023_073_232_6,
-        0.989_400_934_991_649_9,
-    ];
-    const W: [f64; 8] = [
-        0.189_450_610_455_068_5,
-        0.182_603_415_044_923_6,
-        0.169_156_519_395_002_5,
-        0.149_595_988_816_576_7,
-        0.124_628_971_255_533_9,
-        0.095_158_511_682_492_78,
-        0.062_253_523_938_647_89,
-        0.027_152_459_411_754_1,
-    ];
-    let h = (b - a) / panels as f64;
-    let mut sum = 0.0;
-    for k in 0..panels {
-        let (mid, half) = (a + (k as f64 + 0.5) * h, 0.5 * h);
-        for (x, w) in X.iter().zip(&W) {
-            sum += w * half * (f(mid - half * x) + f(mid + half * x));
-        }
-    }
-    sum
-}
+pub use super::quadrature::gauss_legendre;
 
 #[cfg(test)]
 mod tests {

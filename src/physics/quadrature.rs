@@ -13,7 +13,7 @@
 use super::CoreError;
 
 /// Nodes (positive half) and weights of the 16-point rule on [−1, 1] (Abramowitz & Stegun
-/// 25.4.30), the same table as `lagrangian::gauss_legendre`.
+/// 25.4.30), shared by the fixed composite rule and the adaptive one.
 const X: [f64; 8] = [
     0.095_012_509_837_637_44,
     0.281_603_550_779_258_9,
@@ -34,6 +34,13 @@ const W: [f64; 8] = [
     0.062_253_523_938_647_89,
     0.027_152_459_411_754_1,
 ];
+
+/// Composite Gauss-Legendre quadrature of `f` on `[a, b]` with `panels` equal panels of 16
+/// nodes: for integrands already made smooth (the libration integrals, actions along paths).
+pub fn gauss_legendre(f: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
+    let h = (b - a) / panels as f64;
+    (0..panels).map(|k| rule(&f, a + k as f64 * h, a + (k + 1) as f64 * h).0).sum()
+}
 
 /// Panels the interval starts with, and the most it may be cut into.
 const INITIAL_PANELS: usize = 8;

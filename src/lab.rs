@@ -570,11 +570,12 @@ impl Analysis {
 
 /// The presets, one line each: name, title, coordinates.
 pub fn preset_lines(presets: &Systems) -> Vec<String> {
+    let w = presets.names().map(|n| n.chars().count()).max().unwrap_or(0);
     presets
         .names()
         .map(|n| match presets.get(n) {
-            Ok(s) => format!("{:<22} {} ({})", s.name, s.title, s.coords.join(", ")),
-            Err(e) => format!("{n:<22} (cannot be used: {e})"),
+            Ok(s) => format!("{:<w$}  {} ({})", s.name, s.title, s.coords.join(", ")),
+            Err(e) => format!("{n:<w$}  (cannot be used: {e})"),
         })
         .collect()
 }

@@ -171,7 +171,9 @@ mod bump {
                     return;
                 }
                 let want: Vec<f64> = s.references.iter().map(|r| r.numbers()[0]).collect();
-                let scale = want.iter().filter(|w| w.is_finite()).fold(0.0f64, |m, w| m.max(w.abs())).max(1e-300);
+                // A reference that vanishes everywhere ({J_z, x·p} = 0) is bumped by 0.01 outright.
+                let scale = want.iter().filter(|w| w.is_finite()).fold(0.0f64, |m, w| m.max(w.abs()));
+                let scale = if scale > 0.0 { scale } else { 1.0 };
                 let got: Vec<f64> = s
                     .points
                     .iter()

@@ -206,6 +206,7 @@ fn progress_survives_a_restart() {
 fn broken_exercise_files_are_announced_not_fatal() {
     let loaded = lagrange::course::load::load_sources(&[
         ("good.json".into(), common::bundled_file("02-euler-lagrange.json")),
+        ("systems.json".into(), common::bundled_file("systems.json")),
         ("bad.json".into(), "{".into()),
     ]);
     assert_eq!(loaded.problems.len(), 1);
@@ -248,7 +249,10 @@ fn the_plot_pane_opens_with_p_on_exercises_that_have_one() {
         // An exercise without a plot says so.
         let plain =
             common::bundled_file("02-euler-lagrange.json").replace("\"plot\": { \"name\": \"levi-civita\" },", "");
-        let loaded = lagrange::course::load::load_sources(&[("plain.json".into(), plain)]);
+        let loaded = lagrange::course::load::load_sources(&[
+            ("plain.json".into(), plain),
+            ("systems.json".into(), common::bundled_file("systems.json")),
+        ]);
         assert!(loaded.problems.is_empty());
         let mut a = lagrange::tui::app::App::new(loaded.course, vec![], Default::default());
         a.viewport = (80, 24);

@@ -139,7 +139,13 @@ fn list(course: &Course, progress_path: Option<&Path>, json: bool, out: Out) -> 
     }
     for ch in &course.chapters {
         let solved = ch.exercises.iter().filter(|e| progress.status(e.id()) == Status::Solved).count();
-        let _ = writeln!(out, "Chapter {} · {} ({solved}/{} solved)", ch.number, ch.title, ch.exercises.len());
+        let _ = writeln!(
+            out,
+            "{} · {} ({solved}/{} solved)",
+            crate::course::chapter_label(&ch.number),
+            ch.title,
+            ch.exercises.len()
+        );
         for e in &ch.exercises {
             let _ = writeln!(
                 out,
@@ -198,7 +204,13 @@ pub fn show_text(course: &Course, ex: &Exercise) -> String {
 pub fn show_text_with(course: &Course, ex: &Exercise, params: &[f64]) -> String {
     let params = params.to_vec();
     let chapter_title = course.chapters.iter().find(|c| c.number == ex.chapter).map(|c| c.title.as_str()).unwrap_or("");
-    let mut s = format!("{} · {}\nChapter {} · {}\n\n", ex.id(), ex.spec.title, ex.chapter, chapter_title);
+    let mut s = format!(
+        "{} · {}\n{} · {}\n\n",
+        ex.id(),
+        ex.spec.title,
+        crate::course::chapter_label(&ex.chapter),
+        chapter_title
+    );
     for line in wrap(&ex.prompt_text(&params), 78) {
         s.push_str(&line);
         s.push('\n');

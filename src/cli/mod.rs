@@ -7,4 +7,4 @@ mod args;
 mod commands;
 
 pub use args::{Cli, Command};
-pub use commands::{run, validated, verdict_text};
+pub use commands::{run, show_text, validated, verdict_text};

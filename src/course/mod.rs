@@ -25,6 +25,15 @@ pub struct Chapter {
     pub exercises: Vec<Exercise>,
 }
 
+/// "Chapter 5", or "Appendix A" for a lettered chapter, as headings name it.
+pub fn chapter_label(number: &str) -> String {
+    if number.chars().next().is_some_and(|c| c.is_ascii_alphabetic()) {
+        format!("Appendix {number}")
+    } else {
+        format!("Chapter {number}")
+    }
+}
+
 #[derive(Debug, Clone, Default)]
 pub struct Course {
     pub chapters: Vec<Chapter>,

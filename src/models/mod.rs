@@ -17,6 +17,7 @@
 
 pub mod builtin;
 pub mod mechanics;
+pub mod routines;
 pub mod system;
 
 use crate::physics::CoreError;
@@ -308,6 +309,54 @@ pub enum ModelSpec {
     GrowthRate {},
     #[serde(rename = "rigid_body.largest_axis_wobble")]
     Wobble {},
+    #[serde(rename = "optics.snell_ratio")]
+    SnellRatio {},
+    #[serde(rename = "optics.fermat_crossing")]
+    FermatCrossing {},
+    #[serde(rename = "optics.reflection_point")]
+    ReflectionPoint {},
+    #[serde(rename = "catenary")]
+    Catenary { output: routines::CatenaryOutput },
+    #[serde(rename = "loop.high_g_time")]
+    LoopHighG {},
+    #[serde(rename = "cat.net_rotation")]
+    ShapeCycle {},
+    #[serde(rename = "virial")]
+    Virial { output: routines::VirialOutput },
+    #[serde(rename = "kepler")]
+    Kepler { output: routines::KeplerOutput },
+    #[serde(rename = "adiabatic")]
+    Adiabatic { output: routines::AdiabaticOutput },
+    #[serde(rename = "kapitza.inverted")]
+    KapitzaInverted {},
+    #[serde(rename = "quaternion.product")]
+    QuaternionProduct {},
+    #[serde(rename = "quaternion.conjugate")]
+    QuaternionConjugate {},
+    #[serde(rename = "quaternion.inverse")]
+    QuaternionInverse {},
+    #[serde(rename = "quaternion.rotate")]
+    QuaternionRotate {},
+    #[serde(rename = "quaternion.matrix")]
+    QuaternionMatrix {},
+    #[serde(rename = "inertia")]
+    Inertia { points: usize, output: routines::InertiaOutput },
+    #[serde(rename = "top.free")]
+    FreeTop { output: routines::TopOutput },
+    #[serde(rename = "top.sleeping")]
+    SleepingTop {},
+    #[serde(rename = "rigid_body.flip_interval")]
+    FlipInterval {},
+    #[serde(rename = "rigid_body.euler_rhs")]
+    EulerRhs {},
+    #[serde(rename = "rotation.axis_angle")]
+    AxisAngle {},
+    #[serde(rename = "rotation.product")]
+    RotationProduct {
+        axes: Vec<routines::Axis>,
+        #[serde(default)]
+        output: routines::ProductOutput,
+    },
 }
 
 /// Why a model spec could not be built.
@@ -432,7 +481,39 @@ pub fn build(spec: &ModelSpec, systems: &Systems) -> Result<Arc<dyn Model>, Buil
         ModelSpec::UnstableAxis {} => Ok(Arc::new(builtin::Builtin::new(builtin::Kind::UnstableAxis))),
         ModelSpec::GrowthRate {} => Ok(Arc::new(builtin::Builtin::new(builtin::Kind::GrowthRate))),
         ModelSpec::Wobble {} => Ok(Arc::new(builtin::Builtin::new(builtin::Kind::Wobble))),
+        _ => routine(spec),
     }
+}
+
+/// The model of an operator that calls one core routine (see [`routines`]).
+fn routine(spec: &ModelSpec) -> Result<Arc<dyn Model>, BuildError> {
+    use routines::Routine as R;
+    let r = match spec {
+        ModelSpec::SnellRatio {} => R::SnellRatio,
+        ModelSpec::FermatCrossing {} => R::FermatCrossing,
+        ModelSpec::ReflectionPoint {} => R::ReflectionPoint,
+        ModelSpec::Catenary { output } => R::Catenary(*output),
+        ModelSpec::LoopHighG {} => R::LoopHighG,
+        ModelSpec::ShapeCycle {} => R::ShapeCycle,
+        ModelSpec::Virial { output } => R::Virial(*output),
+        ModelSpec::Kepler { output } => R::Kepler(*output),
+        ModelSpec::Adiabatic { output } => R::Adiabatic(*output),
+        ModelSpec::KapitzaInverted {} => R::KapitzaInverted,
+        ModelSpec::QuaternionProduct {} => R::QuaternionProduct,
+        ModelSpec::QuaternionConjugate {} => R::QuaternionConjugate,
+        ModelSpec::QuaternionInverse {} => R::QuaternionInverse,
+        ModelSpec::QuaternionRotate {} => R::QuaternionRotate,
+        ModelSpec::QuaternionMatrix {} => R::QuaternionMatrix,
+        ModelSpec::Inertia { points, output } => R::Inertia { points: *points, output: *output },
+        ModelSpec::FreeTop { output } => R::FreeTop(*output),
+        ModelSpec::SleepingTop {} => R::SleepingTop,
+        ModelSpec::FlipInterval {} => R::FlipInterval,
+        ModelSpec::EulerRhs {} => R::EulerRhs,
+        ModelSpec::AxisAngle {} => R::AxisAngle,
+        ModelSpec::RotationProduct { axes, output } => R::RotationProduct { axes: axes.clone(), output: *output },
+        other => return Err(BuildError::Spec(format!("{other:?} is not a core-routine operator"))),
+    };
+    Ok(Arc::new(routines::RoutineModel::new(r).map_err(BuildError::Spec)?))
 }
 
 /// The operators, with what they compute and the slots they add (for `validate --models`).
@@ -486,4 +567,50 @@ pub const OPERATORS: &[(&str, &str)] = &[
         "largest real eigenvalue of Euler's equations linearized about spin omega0 about the unstable axis",
     ),
     ("rigid_body.largest_axis_wobble", "frequency of small wobbles about spin omega0 about the axis of largest moment"),
+    ("optics.snell_ratio", "sin θ1/sin θ2 of the least-time ray from (0, h1) to (d, −h2), speeds v1 above, v2 below"),
+    ("optics.fermat_crossing", "x where that least-time ray crosses the interface y = 0; slots h1, h2, d, v1, v2"),
+    ("optics.reflection_point", "x where the shortest path from (0, h1) to (d, h2) touches the mirror y = 0"),
+    ("catenary", "the chain of given length between poles at x = ±a: output c (in y = c cosh(x/c)) | sag"),
+    ("loop.high_g_time", "time a car released at rest at the top of a loop of radius R spends with N/m ≥ threshold·g"),
+    (
+        "cat.net_rotation",
+        "net rotation of a triangle of masses m1..m3 (sides L, cycle amplitude A) after one shape cycle at J = 0",
+    ),
+    (
+        "virial",
+        "time averages on the orbit in U = k rⁿ from (r0, 0), velocity (0, v0): output kinetic | potential | ratio | energy",
+    ),
+    (
+        "kepler",
+        "elements of the orbit in U = −k/r from (r0, 0), velocity (vr0, vt0): output a | e | period | r_min | r_max | runge_lenz",
+    ),
+    (
+        "adiabatic",
+        "an oscillator of energy E0 ramped from omega0 to omega1 over tau: output energy | invariant (E/ω) at the end",
+    ),
+    (
+        "kapitza.inverted",
+        "\"stable\" or \"unstable\": the inverted Kapitza pendulum by its Floquet multipliers; slots a_over_l, ratio2",
+    ),
+    ("quaternion.product", "(a1 + b1 i + c1 j + d1 k)(a2 + b2 i + c2 j + d2 k) as its four components"),
+    ("quaternion.conjugate", "a − b i − c j − d k"),
+    ("quaternion.inverse", "q⁻¹ = q*/‖q‖²"),
+    ("quaternion.rotate", "q v q⁻¹ for v = (vx, vy, vz)"),
+    ("quaternion.matrix", "the rotation matrix of v ↦ q v q⁻¹, row by row"),
+    (
+        "inertia",
+        "point masses m<i> at (x<i>, y<i>, z<i>), i = 1..points, about (ax, ay, az): output tensor | principal",
+    ),
+    (
+        "top.free",
+        "free symmetric top I1 = I2, I3 spinning at body ω (w1, w2, w3): output precession | body_rate | cone_angle",
+    ),
+    ("top.sleeping", "\"stable\" or \"unstable\": the upright heavy top; slots I1, I3, m, g, l, omega3"),
+    ("rigid_body.flip_interval", "time between sign changes of ω2 from ω = (eps, omega0, 0), I2 the middle moment"),
+    ("rigid_body.euler_rhs", "ω̇ from Euler's equations at body ω (w1, w2, w3)"),
+    ("rotation.axis_angle", "the active rotation by angle about (ux, uy, uz) (normalized), row by row"),
+    (
+        "rotation.product",
+        "the product of rotations about the listed axes by angle1, angle2, ... (left to right): output matrix | angle",
+    ),
 ];

@@ -67,7 +67,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
             .map(|e| Line::from(format!("{} {}", super::mark(app.progress.status(e.id())), e.spec.title)))
             .collect();
         let preview = Paragraph::new(lines)
-            .block(Block::bordered().title(format!(" Chapter {} · {} ", ch.number, ch.title)))
+            .block(Block::bordered().title(format!(" {} · {} ", crate::course::chapter_label(&ch.number), ch.title)))
             .wrap(Wrap { trim: true });
         frame.render_widget(preview, side);
     }

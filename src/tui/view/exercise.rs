@@ -113,7 +113,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
         let [side, main] = Layout::horizontal([Constraint::Length(38), Constraint::Min(40)]).areas(area);
         let ch = &app.course.chapters[s.chapter];
         let list = List::new(super::exercises::items(app, s.chapter, 32, false))
-            .block(Block::bordered().title(format!(" Chapter {} ", ch.number)))
+            .block(Block::bordered().title(format!(" {} ", crate::course::chapter_label(&ch.number))))
             .highlight_style(Style::new().add_modifier(Modifier::REVERSED))
             .highlight_symbol("> ");
         let mut state = ListState::default().with_selected(Some(s.exercise));

@@ -28,7 +28,11 @@ pub fn items(app: &App, chapter: usize, width: usize, with_ids: bool) -> Vec<Lis
 pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     let Some(ch) = app.course.chapters.get(app.chapter_cursor) else { return };
     let (done, total) = app.chapter_progress(app.chapter_cursor);
-    let block = Block::bordered().title(format!(" Chapter {} · {} · {done}/{total} solved ", ch.number, ch.title));
+    let block = Block::bordered().title(format!(
+        " {} · {} · {done}/{total} solved ",
+        crate::course::chapter_label(&ch.number),
+        ch.title
+    ));
     let width = area.width.saturating_sub(4) as usize;
     let list = List::new(items(app, app.chapter_cursor, width, true))
         .block(block)

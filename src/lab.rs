@@ -312,20 +312,20 @@ pub fn analyse(lab: Lab, req: &Request) -> Result<Analysis, LabError> {
     } else {
         lag::equilibrium(&b, &guess, s.t)
     };
-    let equilibrium = equilibrium.and_then(|q| {
-        let osc = lag::oscillations(&b, &q, s.t)?;
-        Ok(EquilibriumReport {
-            m: rows(&osc.m),
-            k: rows(&osc.k),
-            omega2: osc.omega_squared,
-            shapes: osc.shapes,
-            stable: osc.stable,
-            gyroscopic: osc.gyroscopic,
-            q,
-        })
-    });
     let equilibrium = match equilibrium {
-        Ok(e) => Ok(e),
+        Ok(q) => match lag::oscillations(&b, &q, s.t) {
+            Ok(osc) => Ok(EquilibriumReport {
+                m: rows(&osc.m),
+                k: rows(&osc.k),
+                omega2: osc.omega_squared,
+                shapes: osc.shapes,
+                stable: osc.stable,
+                gyroscopic: osc.gyroscopic,
+                q,
+            }),
+            // The equilibrium is there; only its small oscillations are not defined.
+            Err(e) => Err(format!("{} at t = {}; no modes: {e}", pairs(&sys.coords, &q), s.t)),
+        },
         Err(e) if req.equilibrium.is_some() => {
             return Err(LabError::Input(format!("no equilibrium near the guess: {e}")));
         }

@@ -346,3 +346,41 @@ fn energy_and_cyclic_momenta_are_conserved_along_integrations() {
     assert_eq!(osc.omega_squared[0], 0.0);
     assert!((osc.omega_squared[1] - rp[3] / mu).abs() < 1e-12 * rp[3] / mu);
 }
+
+#[test]
+fn a_gauge_term_leaves_modes_alone_and_driven_systems_have_none() {
+    let modes = |lagrangian: &str| {
+        let json = format!(
+            r#"{{"op": "modes", "at": "rest", "system": {{"name": "pair", "coordinates": ["x", "y"],
+                "params": [{{"name": "k1"}}, {{"name": "k2"}}, {{"name": "c"}}, {{"name": "b"}}],
+                "lagrangian": "{lagrangian}", "equilibria": [{{"name": "rest", "q": {{"x": "0.1", "y": "-0.1"}}}}]}}}}"#
+        );
+        build(&serde_json::from_str(&json).unwrap(), &Systems::default()).unwrap()
+    };
+    let plain = modes("(dx^2 + dy^2)/2 - (k1 x^2 + k2 y^2 + c x y)/2");
+    // + d/dt(b t x y): shifts ∂L/∂q and the momenta, not the equations of motion.
+    let gauged = modes("(dx^2 + dy^2)/2 - (k1 x^2 + k2 y^2 + c x y)/2 + b (x y + t (dx y + x dy))");
+    let mut r = SplitMix64::new(8);
+    for _ in 0..100 {
+        let (k1, k2, b) = (r.uniform(1.0, 5.0), r.uniform(1.0, 5.0), r.uniform(-3.0, 3.0));
+        let c = r.uniform(-1.0, 1.0) * (k1 * k2).sqrt();
+        let t = r.uniform(0.0, 10.0);
+        let want = compute_checked(plain.as_ref(), &[k1, k2, c, b, t]).unwrap();
+        let got = compute_checked(gauged.as_ref(), &[k1, k2, c, b, t]).unwrap();
+        for (g, w) in got.numbers().iter().zip(want.numbers()) {
+            assert!((g - w).abs() <= 1e-12 * w.abs(), "b = {b}: {got:?} vs {want:?}");
+        }
+    }
+    // Driven (Kapitza) and time-scaled (e^{γt} L) systems change their linearization with time.
+    let lib = systems();
+    for name in ["kapitza", "caldirola-kanai"] {
+        let sys = lib.get(name).unwrap();
+        let p: Vec<f64> = sys.params.iter().map(|_| 1.0).collect();
+        let err = lagrange::physics::lagrangian::oscillations(&sys.bind(&p), &vec![0.0; sys.dof()], 0.0).unwrap_err();
+        assert!(err.to_string().contains("change with time"), "{name}: {err}");
+    }
+    // The gauge oscillator preset: ω² = k/m, not (k − 2b)/m.
+    let sys = lib.get("gauge-oscillator").unwrap();
+    let osc = lagrange::physics::lagrangian::oscillations(&sys.bind(&[2.0, 5.0, 0.7]), &[0.0], 3.0).unwrap();
+    assert!((osc.omega_squared[0] - 2.5).abs() < 1e-13, "{:?}", osc.omega_squared);
+}

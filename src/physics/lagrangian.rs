@@ -15,7 +15,7 @@
 
 use super::CoreError;
 use nalgebra::{DMatrix, DVector};
-use num_dual::{Dual64, DualNum, HyperDual64};
+use num_dual::{Dual64, DualNum, HyperDual64, HyperHyperDual64};
 use smallvec::SmallVec;
 
 /// The scalars a Lagrangian is evaluated on: `f64`, `Dual64`, `HyperDual64` and nestings.
@@ -268,13 +268,10 @@ fn solve(a: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
 pub fn equilibrium(l: &impl Lagrangian, guess: &[f64], t: f64) -> Result<Vec<f64>, CoreError> {
     let n = l.dof();
     let state = |q: &[f64]| State { q: q.to_vec(), qd: vec![0.0; n], t };
-    let residual = |q: &[f64]| -> DVector<f64> {
-        let s = state(q);
-        DVector::from_iterator(n, (0..n).map(|i| first(l, &s, Dir::Q(i))))
-    };
+    let residual = |q: &[f64]| rest_force(l, &state(q));
     let mut q = guess.to_vec();
     let mut r = residual(&q);
-    let scale = 1.0 + stiffness(l, &state(&q)).norm();
+    let scale = 1.0 + rest_stiffness(l, &state(&q)).norm();
     for _ in 0..100 {
         if !r.iter().all(|x| x.is_finite()) {
             return Err(CoreError::Domain("the forces are not finite near the guess".into()));
@@ -282,7 +279,7 @@ pub fn equilibrium(l: &impl Lagrangian, guess: &[f64], t: f64) -> Result<Vec<f64
         if r.norm() <= 1e-13 * scale * (1.0 + q.iter().map(|x| x.abs()).fold(0.0, f64::max)) {
             return Ok(q);
         }
-        let h = -stiffness(l, &state(&q));
+        let h = -rest_stiffness(l, &state(&q));
         let Some(dq) = solve(h, &(-&r)) else {
             return Err(CoreError::NoConvergence("the Hessian of L is singular near the guess".into()));
         };
@@ -299,6 +296,74 @@ pub fn equilibrium(l: &impl Lagrangian, guess: &[f64], t: f64) -> Result<Vec<f64
         }
     }
     Err(CoreError::NoConvergence("no equilibrium found near the guess".into()))
+}
+
+/// The generalized force on the system held at rest at `s.q`:
+/// `Q_i = ∂L/∂q_i − ∂²L/∂q̇_i∂t` (the Euler-Lagrange equations at q̇ = 0 read `M q̈ = Q`).
+/// The time derivative matters when L carries a gauge term `dF(q, t)/dt`.
+pub fn rest_force(l: &impl Lagrangian, s: &State) -> DVector<f64> {
+    let n = l.dof();
+    let rest = State { qd: vec![0.0; n], ..s.clone() };
+    let zero = vec![0.0; n];
+    DVector::from_iterator(
+        n,
+        (0..n).map(|i| first(l, &rest, Dir::Q(i)) - second(l, &rest, Dir::Qd(i), Dir::Flow(&zero)).eps1eps2),
+    )
+}
+
+/// `∂³L/∂q̇_i ∂t ∂q_j` at `s`, by hyper-hyper-dual numbers.
+fn velocity_time_coordinate(l: &impl Lagrangian, s: &State, i: usize, j: usize) -> f64 {
+    let seed = |x: f64, e1: bool, e2: bool, e3: bool| {
+        let one = |b: bool| if b { 1.0 } else { 0.0 };
+        HyperHyperDual64::new(x, one(e1), one(e2), one(e3), 0.0, 0.0, 0.0, 0.0)
+    };
+    let q: SmallVec<[HyperHyperDual64; 12]> =
+        s.q.iter().enumerate().map(|(k, &x)| seed(x, false, false, k == j)).collect();
+    let qd: SmallVec<[HyperHyperDual64; 12]> =
+        s.qd.iter().enumerate().map(|(k, &x)| seed(x, k == i, false, false)).collect();
+    l.value(&q, &qd, seed(s.t, false, true, false)).eps1eps2eps3
+}
+
+/// `K = −∂Q/∂q` at rest: the stiffness of the linearized equations,
+/// `−∂²L/∂q_i∂q_j + ∂³L/∂q̇_i∂t∂q_j`. The second term is zero unless L depends on time
+/// through its velocity terms (it cancels the stiffness a gauge term `d(b t q²)/dt` adds).
+pub fn rest_stiffness(l: &impl Lagrangian, s: &State) -> DMatrix<f64> {
+    let n = l.dof();
+    let rest = State { qd: vec![0.0; n], ..s.clone() };
+    let mut k = stiffness(l, &rest);
+    for i in 0..n {
+        for j in 0..n {
+            k[(i, j)] += velocity_time_coordinate(l, &rest, i, j);
+        }
+    }
+    k
+}
+
+/// Refuses a linearization that changes with time (a driven or time-scaled system such as
+/// Kapitza's pendulum or `e^{γt} L`): small oscillations about it have no fixed modes.
+/// Compares M, G and K at `t` with two later times; a time-independent system gives the
+/// same matrices exactly, so the tolerance only absorbs rounding.
+fn check_autonomous(l: &impl Lagrangian, q: &[f64], t: f64) -> Result<(), CoreError> {
+    let n = l.dof();
+    let at = |t: f64| {
+        let s = State { q: q.to_vec(), qd: vec![0.0; n], t };
+        let c = coupling(l, &s);
+        (mass_matrix(l, &s), &c - c.transpose(), rest_stiffness(l, &s))
+    };
+    let (m0, g0, k0) = at(t);
+    let scale = 1.0 + m0.norm() + g0.norm() + k0.norm();
+    for dt in [0.731, 2.417] {
+        let (m, g, k) = at(t + dt);
+        let change = (&m - &m0).norm() + (&g - &g0).norm() + (&k - &k0).norm();
+        if change.is_nan() || change > 1e-9 * scale {
+            return Err(CoreError::Domain(
+                "the linearized equations change with time (L depends on t beyond a total derivative): \
+                 small oscillations have no fixed modes here"
+                    .into(),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// `K = −∂²L/∂q²` at `s` (the Hessian of the effective potential at rest).
@@ -346,7 +411,8 @@ pub fn oscillations(l: &impl Lagrangian, q: &[f64], t: f64) -> Result<Oscillatio
     if cond.is_nan() || cond > MAX_CONDITION {
         return Err(CoreError::Singular { what: "the mass matrix ∂²L/∂q̇²".into(), condition: cond });
     }
-    let k = stiffness(l, &s);
+    check_autonomous(l, q, t)?;
+    let k = rest_stiffness(l, &s);
     let c = coupling(l, &s);
     let g = &c - c.transpose();
     let scale = m.norm() * (1.0 + (k.norm() / m.norm()).sqrt());
@@ -415,9 +481,10 @@ fn linear_friction(l: &impl Lagrangian, q: &[f64], t: f64) -> Result<Linearized,
     if cond.is_nan() || cond > MAX_CONDITION {
         return Err(CoreError::Singular { what: "the mass matrix ∂²L/∂q̇²".into(), condition: cond });
     }
+    check_autonomous(l, q, t)?;
     let c = coupling(l, &s);
     let friction = damping_matrix(l, &s) + (&c - c.transpose());
-    Ok((m, friction, stiffness(l, &s)))
+    Ok((m, friction, rest_stiffness(l, &s)))
 }
 
 /// The exponents λ of the motions `e^{λt}` about the equilibrium `q`, friction included

@@ -108,7 +108,8 @@ pub fn dopri5<const N: usize>(
             let sc = tol.atol + tol.rtol * y[i].abs().max(y5[i].abs());
             err = err.max((h * (d5 - d4) / sc).abs());
         }
-        if !err.is_finite() {
+        // f64::max skips a NaN, so a NaN derivative is caught on the new state itself.
+        if !err.is_finite() || y5.iter().any(|v| !v.is_finite()) {
             return Err(CoreError::Domain(format!("the solution is not finite at t = {t}")));
         }
         if err <= 1.0 {
@@ -245,6 +246,14 @@ mod tests {
 
     fn pendulum_energy(q: f64, p: f64) -> f64 {
         0.5 * p * p - q.cos()
+    }
+
+    #[test]
+    fn dopri5_refuses_a_derivative_that_turns_nan() {
+        // Finite for t < 0.5, NaN after: the step that meets it must fail, not be accepted.
+        let f = |t: f64, y: &State<2>| if t < 0.5 { [y[1], -y[0]] } else { [f64::NAN, -y[0]] };
+        let err = dopri5(f, 0.0, [1.0, 0.0], 2.0, Tolerances::default()).unwrap_err();
+        assert!(err.to_string().contains("not finite"), "{err}");
     }
 
     #[test]

@@ -100,9 +100,10 @@ mod tests {
 
     #[test]
     fn kepler_orbits_close_and_keep_the_runge_lenz_vector() {
-        let (k, mu) = (1.0, 1.0);
+        // μ ≠ 1 and k ≠ 1, so a misplaced μ or k in A = p × J − μ k r̂ shows.
+        let (k, mu) = (2.3, 1.7);
         let f = kepler(k, mu);
-        let (r0, v0) = (0.5, 1.7); // bound: E = v²/2 − 1/r = −0.555
+        let (r0, v0) = (0.5, 1.9); // bound: E = μv²/2 − k/r = −1.53
         let e = 0.5 * mu * v0 * v0 - k / r0;
         let a = -k / (2.0 * e);
         let period = 2.0 * std::f64::consts::PI * (mu * a * a * a / k).sqrt();
@@ -112,11 +113,11 @@ mod tests {
         let lrl = |s: &[f64; 4]| {
             let j = mu * (s[0] * s[3] - s[1] * s[2]);
             let r = s[0].hypot(s[1]);
-            (mu * s[3] * j / 1.0 - k * s[0] / r, -mu * s[2] * j - k * s[1] / r)
+            (mu * s[3] * j - mu * k * s[0] / r, -mu * s[2] * j - mu * k * s[1] / r)
         };
         let a0 = lrl(&sol.y[0]);
         let ecc = (1.0 + 2.0 * e * (mu * r0 * v0).powi(2) / (mu * k * k)).sqrt();
-        assert!((a0.0.hypot(a0.1) / k - ecc).abs() < 1e-12);
+        assert!((a0.0.hypot(a0.1) / (mu * k) - ecc).abs() < 1e-12);
         for s in &sol.y {
             let a1 = lrl(s);
             assert!((a1.0 - a0.0).abs() < 1e-7 && (a1.1 - a0.1).abs() < 1e-7);

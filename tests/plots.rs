@@ -3,7 +3,7 @@
 mod common;
 use common::snapshot_settings;
 use lagrange::plot::{Mode, render};
-use lagrange::plots::{PLOTS, find};
+use lagrange::plots::{all, find};
 use unicode_width::UnicodeWidthStr;
 
 fn at(lines: &[String], row: usize, col: usize) -> Option<char> {
@@ -13,7 +13,7 @@ fn at(lines: &[String], row: usize, col: usize) -> Option<char> {
 #[test]
 fn every_plot_in_both_modes_and_two_sizes() {
     snapshot_settings().bind(|| {
-        for spec in PLOTS {
+        for spec in all() {
             let plot = spec.build_with(&[]).unwrap_or_else(|e| panic!("{}: {e}", spec.name));
             for (w, h, mode, tag) in [
                 (80, 24, Mode::Ascii, "ascii_80x24"),
@@ -31,7 +31,7 @@ fn every_plot_in_both_modes_and_two_sizes() {
 
 #[test]
 fn ascii_mode_draws_only_ascii_inside_the_plot_areas() {
-    for spec in PLOTS {
+    for spec in all() {
         let plot = spec.build_with(&[]).unwrap();
         let r = render(&plot, 80, 24, Mode::Ascii);
         for f in &r.frames {
@@ -46,7 +46,7 @@ fn ascii_mode_draws_only_ascii_inside_the_plot_areas() {
 
 #[test]
 fn any_size_from_40x12_renders_within_bounds_and_deterministically() {
-    for spec in PLOTS {
+    for spec in all() {
         let plot = spec.build_with(&[]).unwrap();
         for (w, h) in [(40, 12), (41, 13), (57, 19), (200, 60)] {
             for mode in [Mode::Ascii, Mode::Unicode] {
@@ -179,4 +179,38 @@ fn the_levi_civita_grid_shows_the_delta_identity() {
             assert_eq!(c, Some(expect), "j={j} k={k} l={l} m={m} at {w}x{h}");
         });
     }
+}
+
+#[test]
+fn the_chain_hangs_from_its_poles_down_to_its_sag() {
+    for (a, length) in [(1.0f64, 3.0f64), (0.5, 2.5), (1.5, 3.2)] {
+        let c = lagrange::physics::catenary::catenary(a, length).unwrap();
+        let plot = find("catenary").unwrap().build_with(&[format!("a={a}"), format!("length={length}")]).unwrap();
+        let r = render(&plot, 80, 24, Mode::Ascii);
+        let f = r.frames[0];
+        assert_eq!(at(&r.lines, f.row_of(-c.sag), f.col_of(0.0)), Some('v'), "a={a} L={length}: lowest point");
+        for x in [-a, a] {
+            assert_eq!(at(&r.lines, f.row_of(0.0), f.col_of(x)), Some('|'), "a={a} L={length}: pole at {x}");
+        }
+    }
+}
+
+#[test]
+fn the_kapitza_potential_names_both_verdicts_and_they_agree_away_from_the_boundary() {
+    for (alpha, beta, word) in [(0.2, 0.01, "stable"), (0.1, 0.02, "unstable"), (0.3, 0.002, "stable")] {
+        let plot = find("kapitza-potential")
+            .unwrap()
+            .build_with(&[format!("a_over_l={alpha}"), format!("ratio2={beta}")])
+            .unwrap();
+        let legend = &plot.legend[0].1;
+        assert!(legend.contains(&format!("averaged criterion says {word};")), "{legend}");
+        assert!(legend.contains(&format!("Floquet: {word} ")), "{legend}");
+    }
+}
+
+#[test]
+fn the_cat_plot_reports_the_simulated_net_rotation() {
+    let plot = find("cat").unwrap().build_with(&[]).unwrap();
+    let net = lagrange::physics::shape_cycle::net_rotation([1.0, 2.0, 3.0], 1.0, 0.3, 1.0, 1.0).unwrap();
+    assert!(plot.title.contains(&lagrange::numbers::short(net)), "{} vs {net}", plot.title);
 }

@@ -499,7 +499,7 @@ fn validate(dir: Option<&Path>, json: bool, models: bool, out: Out, err: Out) ->
 fn plot(name: Option<&str>, params: &[String], width: usize, height: usize, unicode: bool, out: Out, err: Out) -> i32 {
     let Some(name) = name else {
         let _ = writeln!(out, "Plots (lagrange plot NAME [--param k=v] [--width W --height H] [--unicode]):");
-        for p in crate::plots::PLOTS {
+        for p in crate::plots::all() {
             let _ = writeln!(out, "\n  {:<16} {}", p.name, p.about);
             for (n, v, what) in p.params {
                 let _ = writeln!(out, "      {n:<8} = {:<8} {what}", crate::numbers::format_number(*v));
@@ -508,7 +508,7 @@ fn plot(name: Option<&str>, params: &[String], width: usize, height: usize, unic
         return OK;
     };
     let Some(spec) = crate::plots::find(name) else {
-        let names: Vec<&str> = crate::plots::PLOTS.iter().map(|p| p.name).collect();
+        let names: Vec<&str> = crate::plots::all().map(|p| p.name).collect();
         let _ = writeln!(err, "lagrange: no plot '{}'; the plots are {}", clean(name), names.join(", "));
         return USAGE;
     };

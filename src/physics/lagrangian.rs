@@ -122,12 +122,21 @@ pub fn mass_matrix(l: &impl Lagrangian, s: &State) -> DMatrix<f64> {
     m
 }
 
-/// The condition number of a symmetric matrix (ratio of largest to smallest |eigenvalue|).
+/// The condition number of a symmetric matrix after Jacobi scaling `D^{-1/2} M D^{-1/2}`,
+/// `D = diag|M_ii|` (ratio of largest to smallest |eigenvalue|). The scaling makes it blind
+/// to the units of the coordinates: polar coordinates far out (`M = diag(m, m r²)`) are
+/// well-conditioned at any r, while a mass matrix that is singular in every scaling (two
+/// coordinates moving together) stays infinite.
 pub fn condition_number(m: &DMatrix<f64>) -> f64 {
     if m.iter().any(|x| !x.is_finite()) {
         return f64::INFINITY;
     }
-    let Some(e) = nalgebra::linalg::SymmetricEigen::try_new(m.clone(), f64::EPSILON, 1000) else {
+    let d: Vec<f64> = m.diagonal().iter().map(|x| x.abs().sqrt()).collect();
+    if d.contains(&0.0) {
+        return f64::INFINITY;
+    }
+    let scaled = DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)] / (d[i] * d[j]));
+    let Some(e) = nalgebra::linalg::SymmetricEigen::try_new(scaled, f64::EPSILON, 1000) else {
         return f64::INFINITY;
     };
     let (lo, hi) = e.eigenvalues.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), x| (lo.min(x.abs()), hi.max(x.abs())));
@@ -183,9 +192,11 @@ pub fn accelerations(l: &impl Lagrangian, s: &State) -> Result<Motion, CoreError
     if k == 0
         && let Some(chol) = m.clone().cholesky()
     {
-        let d = chol.l_dirty().diagonal();
-        let (lo, hi) = d.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), x| (lo.min(x.abs()), hi.max(x.abs())));
-        if lo > 0.0 && (hi / lo).powi(2) <= MAX_CONDITION {
+        // L_ii²/M_ii ∈ (0, 1] is the pivot's share of its diagonal: its smallest value
+        // estimates the inverse condition of the Jacobi-scaled M (see condition_number).
+        let l = chol.l_dirty();
+        let worst = (0..n).map(|i| l[(i, i)] * l[(i, i)] / m[(i, i)]).fold(f64::INFINITY, f64::min);
+        if worst > 0.0 && worst.recip() <= MAX_CONDITION {
             let qdd = chol.solve(&f);
             if qdd.iter().all(|x| x.is_finite()) {
                 return Ok(Motion { qdd: qdd.iter().copied().collect(), multipliers: Vec::new() });
@@ -1154,6 +1165,28 @@ mod tests {
             Err(CoreError::Singular { condition, .. }) => assert!(condition > MAX_CONDITION),
             other => panic!("{other:?}"),
         }
+    }
+
+    #[test]
+    fn polar_coordinates_far_from_the_origin_are_not_singular() {
+        // M = diag(1, r²): badly scaled at r = 1e7 (condition 1e14 unscaled), not singular.
+        struct Free;
+        impl Lagrangian for Free {
+            fn dof(&self) -> usize {
+                2
+            }
+            fn value<S: Scalar>(&self, q: &[S], qd: &[S], _t: S) -> S {
+                (qd[0] * qd[0] + q[0] * q[0] * qd[1] * qd[1]) * 0.5
+            }
+        }
+        for r in [1e-4, 1.0, 1e7] {
+            let s = State { q: vec![r, 0.3], qd: vec![0.2, 1e-3], t: 0.0 };
+            let a = accelerations(&Free, &s).unwrap().qdd;
+            assert!((a[0] - r * 1e-6).abs() <= 1e-12 * (r * 1e-6), "{r}: {a:?}");
+            assert!((a[1] + 2.0 * 0.2 * 1e-3 / r).abs() <= 1e-12 * (0.4e-3 / r), "{r}: {a:?}");
+        }
+        let m = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 1e14]);
+        assert!((condition_number(&m) - 1.0).abs() < 1e-12);
     }
 
     #[test]

@@ -3,6 +3,7 @@
 //! the plot engine only draws. Exercises link a plot by name ([`for_exercise`]); the links
 //! are checked by `lagrange validate` ([`check_links`]), since the course knows no plots.
 
+pub mod course;
 pub mod mechanics;
 
 use crate::course::{Course, Exercise, Problem};
@@ -41,10 +42,13 @@ pub struct PlotSpec {
     pub build: fn(&Params) -> Result<Plot, PlotError>,
 }
 
-pub static PLOTS: &[PlotSpec] = mechanics::PLOTS;
+/// Every plot, in the order `lagrange plot` lists them.
+pub fn all() -> impl Iterator<Item = &'static PlotSpec> {
+    mechanics::PLOTS.iter().chain(course::PLOTS)
+}
 
 pub fn find(name: &str) -> Option<&'static PlotSpec> {
-    PLOTS.iter().find(|p| p.name == name)
+    all().find(|p| p.name == name)
 }
 
 impl PlotSpec {

@@ -1,0 +1,165 @@
+//! Plots for the chapters the first catalog did not reach: the hanging chain, the cat's
+//! shape cycle, Kapitza's effective potential with the Floquet verdict, and the flip of a
+//! body spinning about its middle axis.
+
+use super::{Params, PlotError, PlotSpec, get, positive};
+use crate::physics::ode::{self, Tolerances};
+use crate::physics::{catenary, floquet, rigid_body, shape_cycle};
+use crate::plot::{Layer, Panel, Plot, Style};
+use std::f64::consts::PI;
+
+pub static PLOTS: &[PlotSpec] = &[
+    PlotSpec {
+        name: "catenary",
+        about: "the hanging chain y = c cosh(x/c) between poles at ±a, with its sag, beside the parabola of the same sag",
+        params: &[("a", 1.0, "half the distance between the poles"), ("length", 3.0, "length of the chain")],
+        build: chain,
+    },
+    PlotSpec {
+        name: "cat",
+        about: "the triangle with zero angular momentum: its orientation over one shape cycle, start and end shapes",
+        params: &[
+            ("m1", 1.0, "mass 1"),
+            ("m2", 2.0, "mass 2"),
+            ("m3", 3.0, "mass 3"),
+            ("L", 1.0, "side length"),
+            ("A", 0.3, "cycle amplitude"),
+        ],
+        build: cat,
+    },
+    PlotSpec {
+        name: "kapitza-potential",
+        about: "Kapitza's averaged potential with the inverted position, and the Floquet verdict on it",
+        params: &[("a_over_l", 0.2, "drive amplitude over length a/l"), ("ratio2", 0.01, "(omega_g/omega)^2")],
+        build: kapitza_potential,
+    },
+    PlotSpec {
+        name: "flip",
+        about: "ω1, ω2, ω3 of a body spun about its middle axis: ω2 flips sign again and again",
+        params: &[
+            ("I1", 1.0, "moment 1"),
+            ("I2", 2.0, "moment 2 (the middle)"),
+            ("I3", 3.0, "moment 3"),
+            ("omega0", 1.0, "spin about axis 2"),
+            ("eps0", 0.01, "initial ω1"),
+            ("t", 60.0, "duration"),
+        ],
+        build: flip,
+    },
+];
+
+fn short(x: f64) -> String {
+    crate::numbers::short(x)
+}
+
+fn chain(p: &Params) -> Result<Plot, PlotError> {
+    let (a, length) = (positive(p, "a")?, positive(p, "length")?);
+    let c = catenary::catenary(a, length)?;
+    let xs: Vec<f64> = (0..=400).map(|i| -a + 2.0 * a * i as f64 / 400.0).collect();
+    let curve: Vec<(f64, f64)> = xs.iter().map(|&x| (x, c.height(x))).collect();
+    // The parabola through the poles with the same lowest point, for comparison.
+    let parabola: Vec<(f64, f64)> = xs.iter().map(|&x| (x, c.sag * ((x / a).powi(2) - 1.0))).collect();
+    let mut panel = Panel::new("", (-1.2 * a, 1.2 * a), (-1.2 * c.sag, 0.2 * c.sag.max(a)), "x", "y")
+        .with(Layer::Curve { points: parabola, style: Style::Glyph('.') })
+        .with(Layer::Curve { points: curve, style: Style::Line })
+        .with(Layer::Marks { points: vec![(-a, 0.0, '|'), (a, 0.0, '|'), (0.0, -c.sag, 'v')] });
+    panel.equal_aspect = true;
+    Ok(Plot {
+        title: format!(
+            "Hanging chain, length {} between x = ±{}: c = {}, sag = {}",
+            short(length),
+            short(a),
+            short(c.c),
+            short(c.sag)
+        ),
+        rows: vec![vec![panel]],
+        legend: vec![
+            ("|".into(), "poles".into()),
+            ("v".into(), "lowest point".into()),
+            (".".into(), "parabola with the same sag".into()),
+        ],
+    })
+}
+
+fn cat(p: &Params) -> Result<Plot, PlotError> {
+    let masses = [positive(p, "m1")?, positive(p, "m2")?, positive(p, "m3")?];
+    let (side, amp) = (positive(p, "L")?, positive(p, "A")?);
+    let cycle = shape_cycle::ShapeCycle::new(masses, side, amp, 1.0, 1.0)?;
+    let ts: Vec<f64> = (0..=200).map(|i| i as f64 / 200.0).collect();
+    let angle: Vec<(f64, f64)> = ts.iter().map(|&t| cycle.orientation(t).map(|a| (t, a))).collect::<Result<_, _>>()?;
+    let (lo, hi) = angle.iter().fold((0.0f64, 0.0f64), |(l, h), &(_, a)| (l.min(a), h.max(a)));
+    let pad = 0.1 * (hi - lo).max(1e-3);
+    let left = Panel::new("orientation φ(t)", (0.0, 1.0), (lo - pad, hi + pad), "t/τ", "φ")
+        .with(Layer::Curve { points: angle.clone(), style: Style::Line });
+    let outline = |t: f64| -> Result<Vec<(f64, f64)>, PlotError> {
+        let v = cycle.lab_positions(t)?;
+        Ok([v[0], v[1], v[2], v[0]].iter().map(|q| (q[0], q[1])).collect())
+    };
+    let (start, end) = (outline(0.0)?, outline(1.0)?);
+    let span = start.iter().chain(&end).fold(0.0f64, |m, (x, y)| m.max(x.abs()).max(y.abs())) * 1.2;
+    let mut right = Panel::new("start (.) and end (line)", (-span, span), (-span, span), "x", "y")
+        .with(Layer::Curve { points: start, style: Style::Glyph('.') })
+        .with(Layer::Curve { points: end, style: Style::Line })
+        .with(Layer::Marks { points: vec![(0.0, 0.0, '+')] });
+    right.equal_aspect = true;
+    let net = angle.last().map_or(0.0, |&(_, a)| a);
+    Ok(Plot {
+        title: format!("Zero angular momentum, one shape cycle: net rotation {} rad", short(net)),
+        rows: vec![vec![left, right]],
+        legend: vec![("+".into(), "centre of mass (fixed)".into())],
+    })
+}
+
+fn kapitza_potential(p: &Params) -> Result<Plot, PlotError> {
+    let (alpha, beta) = (positive(p, "a_over_l")?, positive(p, "ratio2")?);
+    // Averaged over the fast drive, in units of m l² ω²: U = −β cos θ + (α²/4) sin² θ
+    // (θ from the hanging position); the top θ = π is a minimum when α² > 2β.
+    let u = |th: f64| -beta * th.cos() + alpha * alpha / 4.0 * th.sin().powi(2);
+    let pts: Vec<(f64, f64)> = (0..=400).map(|i| -PI + 2.0 * PI * i as f64 / 400.0).map(|t| (t, u(t))).collect();
+    let (lo, hi) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &(_, y)| (l.min(y), h.max(y)));
+    let pad = 0.1 * (hi - lo).max(1e-9);
+    let verdict = match floquet::kapitza_inverted(alpha, beta) {
+        Ok(f) => {
+            format!("Floquet: {} (|tr M| = {})", if f.stable { "stable" } else { "unstable" }, short(f.trace.abs()))
+        }
+        Err(e) => format!("Floquet: undecided ({e})"),
+    };
+    let averaged = if alpha * alpha > 2.0 * beta { "stable" } else { "unstable" };
+    let panel = Panel::new("", (-PI, PI), (lo - pad, hi + pad), "theta", "U_eff")
+        .with(Layer::Curve { points: pts, style: Style::Line })
+        .with(Layer::Marks { points: vec![(-PI, u(PI), 'T'), (PI, u(PI), 'T'), (0.0, u(0.0), 'o')] });
+    Ok(Plot {
+        title: format!("Kapitza pendulum, a/l = {}, (omega_g/omega)^2 = {}", short(alpha), short(beta)),
+        rows: vec![vec![panel]],
+        legend: vec![
+            ("T".into(), format!("inverted: averaged criterion says {averaged}; {verdict}")),
+            ("o".into(), "hanging".into()),
+        ],
+    })
+}
+
+fn flip(p: &Params) -> Result<Plot, PlotError> {
+    let i = [positive(p, "I1")?, positive(p, "I2")?, positive(p, "I3")?];
+    let (w0, eps, t) = (get(p, "omega0"), get(p, "eps0"), positive(p, "t")?.min(10_000.0));
+    let m = rigid_body::Moments::distinct(i, 1e-9)?;
+    let tol = Tolerances { rtol: 1e-10, atol: 1e-12, max_step: t / 800.0, max_steps: 2_000_000 };
+    let sol = ode::dopri5(|_, w: &[f64; 3]| rigid_body::euler_rhs(m, *w), 0.0, [eps, w0, 0.0], t, tol)?;
+    let span = sol.y.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs())) * 1.1;
+    let mut panel = Panel::new("", (0.0, t), (-span, span), "t", "omega");
+    for (k, glyph) in [(0, '1'), (1, '2'), (2, '3')] {
+        let pts = sol.t.iter().zip(&sol.y).map(|(&s, y)| (s, y[k])).collect();
+        panel = panel.with(Layer::Curve { points: pts, style: Style::Glyph(glyph) });
+    }
+    let interval = crate::physics::flip::flip_interval(i[0], i[1], i[2], w0, eps)
+        .map_or_else(|e| format!("no flip interval ({e})"), |d| format!("flips every {}", short(d)));
+    Ok(Plot {
+        title: format!(
+            "Spin about the middle axis, I = ({}, {}, {}): {interval}",
+            short(i[0]),
+            short(i[1]),
+            short(i[2])
+        ),
+        rows: vec![vec![panel]],
+        legend: vec![("1 2 3".into(), "omega1, omega2, omega3 (body frame)".into())],
+    })
+}

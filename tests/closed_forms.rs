@@ -112,6 +112,8 @@ fn virial_ratios_and_kepler_elements() {
         let a = -k / (2.0 * e);
         vec![a * (1.0 - (1.0 + 2.0 * e * j * j / (mu * k * k)).sqrt())]
     });
+    // Exercise 7.4: e = √2 for every variant, so the asymptote is at arccos(−1/√2) = 3π/4.
+    check("7.6-hyperbola-quadrant", 1e-12, |_| vec![0.75 * PI]);
     check("7.5-radial-period", 1e-9, |v| {
         let a = -v["k"] / (2.0 * v["E"]);
         vec![2.0 * PI * (v["mu"] * a * a * a / v["k"]).sqrt()]

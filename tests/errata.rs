@@ -202,3 +202,15 @@ fn equation_2_17_and_section_2_8_the_signs_and_powers_the_notes_drop() {
     let ex = c.find("2.8-elevator").unwrap();
     pin(ex, |v| vec![-(v["g"] + v["a0"])], |v| vec![-(v["g"] - v["a0"])], 1e-12);
 }
+
+#[test]
+fn theorem_7_7_binet_has_plus_mu_k_over_j2() {
+    let c = course();
+    let ex = c.find("7.8-orbit-equation").unwrap();
+    // u″ = +μk/J² − u from u(0) = 1/rp, u′(0) = 0; the printed sign would give u″ = −μk/J² − u.
+    fn r(v: &HashMap<&str, f64>, sign: f64) -> Vec<f64> {
+        let kk = v["k"] / (v["mu"] * v["rp"] * v["rp"] * v["vp"] * v["vp"]);
+        vec![1.0 / (sign * kk + (1.0 / v["rp"] - sign * kk) * v["phi"].cos())]
+    }
+    pin(ex, |v| r(v, 1.0), |v| r(v, -1.0), 1e-10);
+}

@@ -325,6 +325,10 @@ pub enum ModelSpec {
     Virial { output: routines::VirialOutput },
     #[serde(rename = "kepler")]
     Kepler { output: routines::KeplerOutput },
+    #[serde(rename = "orbit.escape_angle")]
+    EscapeAngle {},
+    #[serde(rename = "orbit.radius")]
+    OrbitRadius {},
     #[serde(rename = "adiabatic")]
     Adiabatic { output: routines::AdiabaticOutput },
     #[serde(rename = "kapitza.inverted")]
@@ -497,6 +501,8 @@ fn routine(spec: &ModelSpec) -> Result<Arc<dyn Model>, BuildError> {
         ModelSpec::ShapeCycle {} => R::ShapeCycle,
         ModelSpec::Virial { output } => R::Virial(*output),
         ModelSpec::Kepler { output } => R::Kepler(*output),
+        ModelSpec::EscapeAngle {} => R::EscapeAngle,
+        ModelSpec::OrbitRadius {} => R::OrbitRadius,
         ModelSpec::Adiabatic { output } => R::Adiabatic(*output),
         ModelSpec::KapitzaInverted {} => R::KapitzaInverted,
         ModelSpec::QuaternionProduct {} => R::QuaternionProduct,

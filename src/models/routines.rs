@@ -1,6 +1,6 @@
 //! Operators that call one routine of the core on plain numbers: optics by least time, the
 //! catenary, the loop ride, the zero-angular-momentum shape cycle, virial averages, Kepler
-//! elements, the adiabatic ramp, Kapitza's pendulum by Floquet multipliers, quaternions,
+//! elements and orbits in the angle (Binet), the adiabatic ramp, Kapitza's pendulum by Floquet multipliers, quaternions,
 //! inertia tensors, the symmetric top, the intermediate-axis flip and rotation matrices.
 //!
 //! Each is a [`Routine`] (which routine, and which of its outputs) behind one [`Model`]; the
@@ -121,6 +121,8 @@ pub enum Routine {
     ShapeCycle,
     Virial(VirialOutput),
     Kepler(KeplerOutput),
+    EscapeAngle,
+    OrbitRadius,
     Adiabatic(AdiabaticOutput),
     KapitzaInverted,
     QuaternionProduct,
@@ -185,6 +187,12 @@ impl RoutineModel {
                 let mut s = positive(&["mu", "k", "r0"]);
                 s.extend(names(&["vr0", "vt0"]));
                 ("kepler", s)
+            }
+            R::EscapeAngle => ("orbit.escape_angle", positive(&["mu", "k", "rp", "vp"])),
+            R::OrbitRadius => {
+                let mut s = positive(&["mu", "k", "rp", "vp"]);
+                s.push(Slot::new("phi"));
+                ("orbit.radius", s)
             }
             R::Adiabatic(_) => ("adiabatic", positive(&["m", "E0", "omega0", "omega1", "tau"])),
             R::KapitzaInverted => ("kapitza.inverted", positive(&["a_over_l", "ratio2"])),
@@ -324,6 +332,8 @@ impl Model for RoutineModel {
                     KeplerOutput::RungeLenz => e.runge_lenz,
                 }])
             }
+            R::EscapeAngle => numbers([kepler::escape_angle(x[0], x[1], x[2], x[3])?]),
+            R::OrbitRadius => numbers([kepler::radius_at_angle(x[0], x[1], x[2], x[3], x[4])?]),
             R::Adiabatic(out) => {
                 let r = adiabatic::slow_ramp(x[0], x[1], x[2], x[3], x[4])?;
                 numbers([match out {

@@ -184,6 +184,65 @@ fn append(traj: &mut Trajectory<4>, next: &Trajectory<4>) {
     traj.rejected += next.rejected;
 }
 
+/// Binet's equation for the Kepler orbit through the perihelion (or aphelion) `rp` with the
+/// sideways speed `vp`: `w = rp/r` as a function of the polar angle φ from there obeys
+/// `w″ = K − w`, `K = k/(μ rp vp²)`, `w(0) = 1`, `w′(0) = 0` (Theorem 7.8 in scaled form).
+fn binet(mu: f64, k: f64, rp: f64, vp: f64) -> Result<impl Fn(f64, &State<2>) -> State<2>, CoreError> {
+    for (name, v) in [("μ", mu), ("k", k), ("r_p", rp), ("v_p", vp)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(CoreError::Domain(format!("{name} = {v} must be positive and finite")));
+        }
+    }
+    let big_k = k / (mu * rp * vp * vp);
+    if !big_k.is_finite() || big_k == 0.0 {
+        return Err(CoreError::Domain(format!("k/(μ r_p v_p²) = {big_k} must be finite and non-zero")));
+    }
+    Ok(move |_: f64, w: &State<2>| [w[1], big_k - w[0]])
+}
+
+/// Tolerances for Binet's equation: w is O(1) in these units.
+const BINET_TOL: Tolerances = Tolerances { rtol: 1e-13, atol: 1e-15, max_step: f64::INFINITY, max_steps: 100_000 };
+
+/// The distance r at the polar angle `phi` (from the start) of the orbit of [`binet`],
+/// integrated in the angle. Err where the orbit has escaped before `phi` (w reaches 0).
+pub fn radius_at_angle(mu: f64, k: f64, rp: f64, vp: f64, phi: f64) -> Result<f64, CoreError> {
+    let f = binet(mu, k, rp, vp)?;
+    if !phi.is_finite() || phi.abs() > 100.0 * PI {
+        return Err(CoreError::Domain(format!("the angle {phi} must be finite and within 100π")));
+    }
+    // The orbit is symmetric about the start; integrate forward over |φ|.
+    let span = phi.abs();
+    if span > 0.0
+        && let Ok(phi_inf) = escape_angle(mu, k, rp, vp)
+        && span >= phi_inf
+    {
+        return Err(CoreError::Domain(format!("the orbit escapes at φ = {phi_inf} before reaching {span}")));
+    }
+    let w = super::crossing::state_at(&f, (0.0, [1.0, 0.0]), span, BINET_TOL)?;
+    Ok(rp / w[0])
+}
+
+/// The polar angle φ∞ (from the closest approach) along which an unbound orbit recedes:
+/// the first zero of w = rp/r in Binet's equation, located as an event. Err for a bound or
+/// parabolic orbit (w stays positive through φ = π).
+pub fn escape_angle(mu: f64, k: f64, rp: f64, vp: f64) -> Result<f64, CoreError> {
+    let f = binet(mu, k, rp, vp)?;
+    if vp * vp * mu * rp <= k {
+        return Err(CoreError::Domain(format!(
+            "v_p = {vp} is at or below the circular speed √(k/(μ r_p)): the start is not the closest approach of an escaping orbit"
+        )));
+    }
+    let g = |w: &State<2>, dw: &State<2>| (w[0], dw[0]);
+    let search = Search { tol: BINET_TOL, chunk: PI / 8.0, max_chunks: 8 };
+    match next_event(&f, &g, (0.0, [1.0, 0.0]), Direction::Falling, search) {
+        Ok((event, _)) if event.t < PI => Ok(event.t),
+        Ok(_) | Err(CoreError::NoConvergence(_)) => Err(CoreError::Domain(format!(
+            "the orbit with v_p = {vp} is bound or parabolic (v_p² ≤ 2k/(μ r_p)): it never escapes"
+        ))),
+        Err(e) => Err(e),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -332,5 +391,34 @@ mod tests {
         // perihelion, and that is reported rather than a wrong number or a panic.
         let res = orbit_elements(1.0, 1.0, 1.0, 0.0, 1e-12);
         assert!(matches!(res, Err(CoreError::NoConvergence(_))), "{res:?}");
+    }
+
+    #[test]
+    fn binet_gives_the_conic_and_the_escape_angle() {
+        let mut r = crate::rng::SplitMix64::from_text("binet");
+        for _ in 0..200 {
+            let (mu, k, rp) = (r.uniform(0.5, 3.0), r.uniform(0.5, 3.0), r.uniform(0.5, 3.0));
+            // From the circular speed up to three times the escape speed.
+            let vc = (k / (mu * rp)).sqrt();
+            let vp = vc * r.uniform(1.01, 4.0);
+            let e = mu * rp * vp * vp / k - 1.0;
+            let p = rp * (1.0 + e);
+            let phi_max = if e > 1.0 { (-1.0 / e).acos() * 0.97 } else { 3.0 * PI };
+            let phi = r.uniform(-phi_max, phi_max);
+            let want = p / (1.0 + e * phi.cos());
+            let got = radius_at_angle(mu, k, rp, vp, phi).unwrap();
+            assert!((got - want).abs() <= 1e-10 * want, "e = {e}, φ = {phi}: {got} vs {want}");
+            if e > 1.0 {
+                let got = escape_angle(mu, k, rp, vp).unwrap();
+                assert!((got - (-1.0 / e).acos()).abs() <= 1e-12, "e = {e}: {got}");
+            } else {
+                assert!(escape_angle(mu, k, rp, vp).is_err(), "e = {e} is bound");
+            }
+        }
+        // e = √2: the asymptote at 3π/4 (Exercise 7.4).
+        let vp = (1.0 + 2f64.sqrt()).sqrt();
+        assert!((escape_angle(1.0, 1.0, 1.0, vp).unwrap() - 0.75 * PI).abs() < 1e-13);
+        assert!(radius_at_angle(1.0, 1.0, 1.0, vp, 2.5).is_err());
+        assert!(escape_angle(1.0, 1.0, 1.0, 0.9).is_err());
     }
 }

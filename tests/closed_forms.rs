@@ -195,3 +195,43 @@ fn hamilton_products() {
         vec![v["a"] * v["a"] + v["b"] * v["b"] + v["c"] * v["c"] + v["d"] * v["d"], 0.0, 0.0, 0.0]
     });
 }
+
+/// The unit vector at polar angle θ and azimuth φ.
+fn on_sphere(theta: f64, phi: f64) -> [f64; 3] {
+    [theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos()]
+}
+
+/// Pairwise geodesic centre of three equal masses, the pair (a, b) first: the pair's
+/// midpoint is the normalized sum, and the third point pulls it a third of the way by a
+/// rotation about the normal of their great circle (Rodrigues), not by interpolation.
+fn pairwise_centre(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [f64; 3] {
+    let unit = |v: [f64; 3]| {
+        let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        v.map(|x| x / n)
+    };
+    let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    let cross =
+        |u: [f64; 3], v: [f64; 3]| [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+    let m = unit([a[0] + b[0], a[1] + b[1], a[2] + b[2]]);
+    let k = unit(cross(m, c));
+    let turn = dot(m, c).acos() / 3.0;
+    // Rodrigues with k ⟂ m: m cos t + (k × m) sin t.
+    let km = cross(k, m);
+    [0, 1, 2].map(|i| m[i] * turn.cos() + km[i] * turn.sin())
+}
+
+#[test]
+fn centres_of_mass_on_a_sphere() {
+    let points = |v: &Vars| [1, 2, 3].map(|i| on_sphere(v[&format!("theta{i}")], v[&format!("phi{i}")]));
+    check("4.5-sphere-centre-of-mass", 1e-13, |v| {
+        let [a, b, c] = points(v);
+        pairwise_centre(a, b, c).to_vec()
+    });
+    // The separation of two nearly equal unit vectors from their chord: 2 asin(|Δ|/2).
+    check("4.5-sphere-centre-ambiguity", 1e-9, |v| {
+        let [a, b, c] = points(v);
+        let (p, q) = (pairwise_centre(a, b, c), pairwise_centre(b, c, a));
+        let chord = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
+        vec![v["R"] * 2.0 * (chord / 2.0).asin()]
+    });
+}

@@ -355,6 +355,12 @@ pub enum ModelSpec {
     EulerRhs {},
     #[serde(rename = "rotation.axis_angle")]
     AxisAngle {},
+    #[serde(rename = "sphere.centre_of_mass")]
+    SphereCentre {
+        order: [usize; 3],
+        #[serde(default)]
+        compare: Option<[usize; 3]>,
+    },
     #[serde(rename = "rotation.product")]
     RotationProduct {
         axes: Vec<routines::Axis>,
@@ -516,6 +522,7 @@ fn routine(spec: &ModelSpec) -> Result<Arc<dyn Model>, BuildError> {
         ModelSpec::FlipInterval {} => R::FlipInterval,
         ModelSpec::EulerRhs {} => R::EulerRhs,
         ModelSpec::AxisAngle {} => R::AxisAngle,
+        ModelSpec::SphereCentre { order, compare } => R::SphereCentre { order: *order, compare: *compare },
         ModelSpec::RotationProduct { axes, output } => R::RotationProduct { axes: axes.clone(), output: *output },
         other => return Err(BuildError::Spec(format!("{other:?} is not a core-routine operator"))),
     };
@@ -614,6 +621,11 @@ pub const OPERATORS: &[(&str, &str)] = &[
     ("top.sleeping", "\"stable\" or \"unstable\": the upright heavy top; slots I1, I3, m, g, l, omega3"),
     ("rigid_body.flip_interval", "time between sign changes of ω2 from ω = (eps, omega0, 0), I2 the middle moment"),
     ("rigid_body.euler_rhs", "ω̇ from Euler's equations at body ω (w1, w2, w3)"),
+    (
+        "sphere.centre_of_mass",
+        "three equal masses at (theta<i>, phi<i>) on a sphere of radius R, joined pairwise along geodesics in `order` \
+         (e.g. [1, 2, 3]): the centre as a unit vector, or with `compare` the arc length between the two orders' centres",
+    ),
     ("rotation.axis_angle", "the active rotation by angle about (ux, uy, uz) (normalized), row by row"),
     (
         "rotation.product",

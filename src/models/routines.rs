@@ -1,7 +1,7 @@
 //! Operators that call one routine of the core on plain numbers: optics by least time, the
 //! catenary, the loop ride, the zero-angular-momentum shape cycle, virial averages, Kepler
 //! elements and orbits in the angle (Binet), the adiabatic ramp, Kapitza's pendulum by Floquet multipliers, quaternions,
-//! inertia tensors, the symmetric top, the intermediate-axis flip and rotation matrices.
+//! inertia tensors, centres of mass on a sphere, the symmetric top, the intermediate-axis flip and rotation matrices.
 //!
 //! Each is a [`Routine`] (which routine, and which of its outputs) behind one [`Model`]; the
 //! slots are the routine's arguments by the names exercise files use.
@@ -10,7 +10,7 @@ use super::{Model, ModelError, Shape, Slot, Value};
 use crate::physics::quaternion::Quaternion;
 use crate::physics::{
     CoreError, adiabatic, catenary, flip, floquet, inertia, kepler, loop_ride, optics, rigid_body, rotation,
-    shape_cycle, top, virial,
+    shape_cycle, sphere, top, virial,
 };
 use serde::Deserialize;
 
@@ -130,13 +130,24 @@ pub enum Routine {
     QuaternionInverse,
     QuaternionRotate,
     QuaternionMatrix,
-    Inertia { points: usize, output: InertiaOutput },
+    Inertia {
+        points: usize,
+        output: InertiaOutput,
+    },
     FreeTop(TopOutput),
     SleepingTop,
     FlipInterval,
     EulerRhs,
     AxisAngle,
-    RotationProduct { axes: Vec<Axis>, output: ProductOutput },
+    /// Three equal masses on a sphere joined pairwise along geodesics, points numbered from 1.
+    SphereCentre {
+        order: [usize; 3],
+        compare: Option<[usize; 3]>,
+    },
+    RotationProduct {
+        axes: Vec<Axis>,
+        output: ProductOutput,
+    },
 }
 
 /// Most point masses an `inertia` model takes (the slots are spelled out per point).
@@ -234,6 +245,20 @@ impl RoutineModel {
                 ("rigid_body.euler_rhs", s)
             }
             R::AxisAngle => ("rotation.axis_angle", names(&["ux", "uy", "uz", "angle"])),
+            R::SphereCentre { order, compare } => {
+                for o in std::iter::once(order).chain(compare) {
+                    let mut sorted = *o;
+                    sorted.sort_unstable();
+                    if sorted != [1, 2, 3] {
+                        return Err(format!(
+                            "sphere.centre_of_mass: an order lists the points 1, 2, 3 once each, not {o:?}"
+                        ));
+                    }
+                }
+                let mut s = names(&["theta1", "phi1", "theta2", "phi2", "theta3", "phi3"]);
+                s.push(Slot { positive: true, ..Slot::with_default("R", 1.0) });
+                ("sphere.centre_of_mass", s)
+            }
             R::RotationProduct { axes, .. } => {
                 if axes.is_empty() || axes.len() > 8 {
                     return Err(format!("rotation.product: between 1 and 8 axes, not {}", axes.len()));
@@ -288,7 +313,7 @@ impl Model for RoutineModel {
         match &self.routine {
             R::KapitzaInverted | R::SleepingTop => Shape::Choice,
             R::QuaternionProduct | R::QuaternionConjugate | R::QuaternionInverse => Shape::Numbers(4),
-            R::QuaternionRotate | R::EulerRhs => Shape::Numbers(3),
+            R::QuaternionRotate | R::EulerRhs | R::SphereCentre { compare: None, .. } => Shape::Numbers(3),
             R::QuaternionMatrix | R::AxisAngle => Shape::Numbers(9),
             R::Inertia { output: InertiaOutput::Tensor, .. } => Shape::Numbers(9),
             R::Inertia { output: InertiaOutput::Principal, .. } => Shape::Numbers(3),
@@ -378,6 +403,14 @@ impl Model for RoutineModel {
                 // Equal moments are fine here (a symmetric body); the slots are positive.
                 numbers(rigid_body::euler_rhs(rigid_body::Moments([x[0], x[1], x[2]]), [x[3], x[4], x[5]]))
             }
+            R::SphereCentre { order, compare } => {
+                let points = [0, 1, 2].map(|i| sphere::from_angles(x[2 * i], x[2 * i + 1]));
+                let centre = |o: &[usize; 3]| sphere::pairwise_centre(points, o.map(|k| k - 1));
+                match compare {
+                    None => numbers(centre(order)?),
+                    Some(other) => numbers([x[6] * sphere::angle(centre(order)?, centre(other)?)]),
+                }
+            }
             R::AxisAngle => rows(&rotation::rot_axis(unit([x[0], x[1], x[2]])?, x[3])),
             R::RotationProduct { axes, output } => {
                 let mut r = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
@@ -451,6 +484,17 @@ mod tests {
         // Euler's equations: I1 ω̇1 = (I2 − I3) ω2 ω3.
         let w = num(Routine::EulerRhs, &[1.0, 2.0, 3.0, 0.5, 0.7, 1.1]);
         assert!((w[0] - (2.0 - 3.0) * 0.7 * 1.1).abs() < 1e-15);
+        // Sphere: points 1 and 2 on the equator 0.6 apart, 3 at the pole; (12)3 lies on the
+        // meridian φ = 0.3 at polar angle π/2 − (π/2)/3, and R scales the separation.
+        let pts = [std::f64::consts::FRAC_PI_2, 0.0, std::f64::consts::FRAC_PI_2, 0.6, 0.0, 0.0, 2.0];
+        let c = num(Routine::SphereCentre { order: [1, 2, 3], compare: None }, &pts);
+        let want = crate::physics::sphere::from_angles(std::f64::consts::FRAC_PI_3, 0.3);
+        assert!(c.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-15), "{c:?}");
+        let d1 = num(Routine::SphereCentre { order: [1, 2, 3], compare: Some([2, 3, 1]) }, &pts)[0];
+        let mut unit_radius = pts;
+        unit_radius[6] = 1.0;
+        let d2 = num(Routine::SphereCentre { order: [1, 2, 3], compare: Some([2, 3, 1]) }, &unit_radius)[0];
+        assert!(d1 > 1e-3 && (d1 - 2.0 * d2).abs() < 1e-15, "{d1} {d2}");
     }
 
     #[test]
@@ -468,5 +512,10 @@ mod tests {
             Err(ModelError::NotPositive { .. })
         ));
         assert!(RoutineModel::new(Routine::Inertia { points: 0, output: InertiaOutput::Tensor }).is_err());
+        assert!(RoutineModel::new(Routine::SphereCentre { order: [1, 1, 3], compare: None }).is_err());
+        assert!(RoutineModel::new(Routine::SphereCentre { order: [1, 2, 3], compare: Some([0, 1, 2]) }).is_err());
+        let antipodal = [0.0, 0.0, std::f64::consts::PI, 0.0, 1.0, 1.0, 1.0];
+        let e = run(Routine::SphereCentre { order: [1, 2, 3], compare: None }, &antipodal).unwrap_err();
+        assert!(e.to_string().contains("antipodal"), "{e}");
     }
 }

@@ -26,6 +26,7 @@ pub mod rigid_body;
 pub mod roots;
 pub mod rotation;
 pub mod shape_cycle;
+pub mod sphere;
 pub mod systems;
 pub mod tensor;
 pub mod top;

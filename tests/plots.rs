@@ -214,3 +214,42 @@ fn the_cat_plot_reports_the_simulated_net_rotation() {
     let net = lagrange::physics::shape_cycle::net_rotation([1.0, 2.0, 3.0], 1.0, 0.3, 1.0, 1.0).unwrap();
     assert!(plot.title.contains(&lagrange::numbers::short(net)), "{} vs {net}", plot.title);
 }
+
+#[test]
+fn the_torus_says_whether_the_orbit_closes_and_marks_the_amplitudes() {
+    for (w1, w2, verdict) in [(1.0, 2.0, "closes (1:2)"), (2.0, 3.0, "closes (2:3)"), (1.0, 1.618, "never closes")] {
+        let plot = find("torus").unwrap().build_with(&[format!("omega1={w1}"), format!("omega2={w2}")]).unwrap();
+        assert!(plot.title.ends_with(verdict), "{}", plot.title);
+        let r = render(&plot, 80, 24, Mode::Ascii);
+        let f = r.frames[1];
+        // Amplitudes √(2J/ω) with the default actions J = (1, 0.5).
+        let (a1, a2) = ((2.0f64 / w1).sqrt(), (1.0f64 / w2).sqrt());
+        assert_eq!(at(&r.lines, f.row_of(0.0), f.col_of(a1)), Some('|'), "{w1}:{w2}");
+        assert_eq!(at(&r.lines, f.row_of(a2), f.col_of(0.0)), Some('-'), "{w1}:{w2}");
+    }
+}
+
+#[test]
+fn the_nodding_top_turns_at_the_roots_of_its_energy_equation() {
+    // Released at rest at cos θ0 = u0, the far turning point solves a²(u0 − u) = 2k(1 − u²)
+    // with a = I3 ω3/I1, k = m g l/I1 (written out here, not taken from the core).
+    for (i1, i3, mgl, w3, th0) in [(1.0, 0.5, 1.0, 5.0, 0.6), (2.0, 1.0, 0.5, 8.0, 1.2), (1.0, 0.8, 2.0, 4.0, 0.4)] {
+        let args = [
+            format!("I1={i1}"),
+            format!("I3={i3}"),
+            format!("mgl={mgl}"),
+            format!("omega3={w3}"),
+            format!("theta0={th0}"),
+        ];
+        let plot = find("nutation").unwrap().build_with(&args).unwrap();
+        let (a, k, u0) = (i3 * w3 / i1, mgl / i1, f64::cos(th0));
+        let d = (a * a - 4.0 * k * u0).powi(2) + 16.0 * k * k * (1.0 - u0 * u0);
+        let far = ((a * a - d.sqrt()) / (4.0 * k)).acos();
+        let tail = plot.title.rsplit(" and ").next().unwrap();
+        let shown: f64 = tail.parse().unwrap_or_else(|_| panic!("{}", plot.title));
+        assert!((shown - far).abs() < 1e-3 * far, "{} vs {far}", plot.title);
+        assert!(plot.title.contains(&format!("between {} and", lagrange::numbers::short(th0))), "{}", plot.title);
+    }
+    let err = find("nutation").unwrap().build_with(&["theta0=0".into()]).unwrap_err();
+    assert!(err.to_string().contains("away from the vertical"), "{err}");
+}

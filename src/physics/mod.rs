@@ -17,6 +17,7 @@ pub mod kepler;
 pub mod lagrangian;
 pub mod legendre;
 pub mod loop_ride;
+pub mod nutation;
 pub mod ode;
 pub mod optics;
 pub mod oscillations;

@@ -1,10 +1,11 @@
 //! Plots for the chapters the first catalog did not reach: the hanging chain, the cat's
-//! shape cycle, Kapitza's effective potential with the Floquet verdict, and the flip of a
-//! body spinning about its middle axis.
+//! shape cycle, Kapitza's effective potential with the Floquet verdict, the flip of a
+//! body spinning about its middle axis, the invariant torus of two oscillators in
+//! action-angle variables, and the nodding (nutation) of a heavy symmetric top.
 
 use super::{Params, PlotError, PlotSpec, get, positive};
 use crate::physics::ode::{self, Tolerances};
-use crate::physics::{catenary, floquet, rigid_body, shape_cycle};
+use crate::physics::{catenary, floquet, nutation, rigid_body, shape_cycle};
 use crate::plot::{Layer, Panel, Plot, Style};
 use std::f64::consts::PI;
 
@@ -45,6 +46,32 @@ pub static PLOTS: &[PlotSpec] = &[
             ("t", 60.0, "duration"),
         ],
         build: flip,
+    },
+    PlotSpec {
+        name: "torus",
+        about: "two oscillators in action-angle variables: the angles wind on the torus, the positions trace a Lissajous figure",
+        params: &[
+            ("omega1", 1.0, "frequency of oscillator 1"),
+            ("omega2", 1.618, "frequency of oscillator 2"),
+            ("J1", 1.0, "action of oscillator 1"),
+            ("J2", 0.5, "action of oscillator 2"),
+            ("t", 15.0, "duration"),
+        ],
+        build: torus,
+    },
+    PlotSpec {
+        name: "nutation",
+        about: "the heavy symmetric top released at tilt theta0 (theta-dot = 0): its axis nods between two tilts as it precesses",
+        params: &[
+            ("I1", 1.0, "moment about a transverse axis through the tip"),
+            ("I3", 0.5, "moment about the symmetry axis"),
+            ("mgl", 1.0, "m g l, the weight times the height of the centre of mass"),
+            ("omega3", 5.0, "spin about the symmetry axis"),
+            ("theta0", 0.6, "initial tilt from the vertical (rad)"),
+            ("dphi0", 0.0, "initial precession rate"),
+            ("t", 12.0, "duration"),
+        ],
+        build: nutation,
     },
 ];
 
@@ -161,5 +188,81 @@ fn flip(p: &Params) -> Result<Plot, PlotError> {
         ),
         rows: vec![vec![panel]],
         legend: vec![("1 2 3".into(), "omega1, omega2, omega3 (body frame)".into())],
+    })
+}
+
+/// The smallest q ≤ 12 with ω1/ω2 = p/q to 1e-9, if any: then the orbit closes.
+fn small_ratio(w1: f64, w2: f64) -> Option<(u32, u32)> {
+    let r = w1 / w2;
+    (1..=12u32).find_map(|q| {
+        let p = (r * f64::from(q)).round();
+        ((r * f64::from(q) - p).abs() < 1e-9 * f64::from(q) && p >= 1.0).then_some((p as u32, q))
+    })
+}
+
+fn torus(p: &Params) -> Result<Plot, PlotError> {
+    let (w1, w2) = (positive(p, "omega1")?, positive(p, "omega2")?);
+    let (j1, j2, t) = (positive(p, "J1")?, positive(p, "J2")?, positive(p, "t")?.min(10_000.0));
+    let n = 4000;
+    let ts: Vec<f64> = (0..=n).map(|i| t * f64::from(i) / f64::from(n)).collect();
+    // θ_i = ω_i t on the square [0, 2π)² with opposite edges glued: one curve per stretch
+    // between two crossings of an edge, so no line is drawn across the square.
+    let mut left = Panel::new("angles, edges glued", (0.0, 2.0 * PI), (0.0, 2.0 * PI), "theta1", "theta2");
+    let mut stretch: Vec<(f64, f64)> = Vec::new();
+    let mut last = (0.0, 0.0);
+    for &s in &ts {
+        let (a, b) = ((w1 * s).rem_euclid(2.0 * PI), (w2 * s).rem_euclid(2.0 * PI));
+        if !stretch.is_empty() && (a < last.0 || b < last.1) {
+            left = left.with(Layer::Curve { points: std::mem::take(&mut stretch), style: Style::Line });
+        }
+        stretch.push((a, b));
+        last = (a, b);
+    }
+    left = left.with(Layer::Curve { points: stretch, style: Style::Line });
+    left.equal_aspect = true;
+    // q_i = √(2J_i/ω_i) sin θ_i (unit masses): the torus seen in the (q1, q2) plane.
+    let (a1, a2) = ((2.0 * j1 / w1).sqrt(), (2.0 * j2 / w2).sqrt());
+    let lissajous: Vec<(f64, f64)> = ts.iter().map(|&s| (a1 * (w1 * s).sin(), a2 * (w2 * s).sin())).collect();
+    let span = a1.max(a2) * 1.15;
+    let mut right = Panel::new("positions (q1, q2)", (-span, span), (-span, span), "q1", "q2")
+        .with(Layer::Curve { points: lissajous, style: Style::Line })
+        .with(Layer::Marks { points: vec![(a1, 0.0, '|'), (-a1, 0.0, '|'), (0.0, a2, '-'), (0.0, -a2, '-')] });
+    right.equal_aspect = true;
+    let closes = match small_ratio(w1, w2) {
+        Some((p, q)) => format!("closes ({p}:{q})"),
+        None => "never closes".to_string(),
+    };
+    Ok(Plot {
+        title: format!("Torus J = ({}, {}), omega = ({}, {}): {closes}", short(j1), short(j2), short(w1), short(w2)),
+        rows: vec![vec![left, right]],
+        legend: vec![("| -".into(), "amplitudes sqrt(2 J/omega)".into())],
+    })
+}
+
+fn nutation(p: &Params) -> Result<Plot, PlotError> {
+    let (i1, i3, mgl) = (positive(p, "I1")?, positive(p, "I3")?, positive(p, "mgl")?);
+    let (w3, theta0, dphi0, t) = (get(p, "omega3"), get(p, "theta0"), get(p, "dphi0"), positive(p, "t")?.min(1000.0));
+    if !(0.05..=PI - 0.05).contains(&theta0) {
+        return Err(PlotError::Params(format!("theta0 = {theta0} must lie in [0.05, 3.09], away from the vertical")));
+    }
+    let top = nutation::HeavyTop::new(i1, i3, mgl, w3, theta0, dphi0)?;
+    let path = top.integrate(t, 3000)?;
+    let (lo, hi) = path.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), s| (l.min(s.theta), h.max(s.theta)));
+    // The axis traced against the precession angle: at the tilt it was released at, φ̇ = 0
+    // and the path has cusps; in time (right) the same nodding is smooth.
+    let phi_end = path.last().map_or(0.0, |s| s.phi);
+    let (p_lo, p_hi) = (path.iter().fold(0.0f64, |m, s| m.min(s.phi)), phi_end.max(1e-3));
+    let pad = 0.1 * (hi - lo).max(1e-3);
+    let line = |th: f64| vec![(p_lo, th), (p_hi, th)];
+    let left = Panel::new("axis path, theta against phi", (p_lo, p_hi), (lo - pad, hi + pad), "phi", "theta")
+        .with(Layer::Curve { points: line(lo), style: Style::Glyph('.') })
+        .with(Layer::Curve { points: line(hi), style: Style::Glyph('.') })
+        .with(Layer::Curve { points: path.iter().map(|s| (s.phi, s.theta)).collect(), style: Style::Line });
+    let right = Panel::new("tilt theta(t)", (0.0, t), (lo - pad, hi + pad), "t", "theta")
+        .with(Layer::Curve { points: path.iter().map(|s| (s.t, s.theta)).collect(), style: Style::Line });
+    Ok(Plot {
+        title: format!("Heavy symmetric top, spin {}: theta nods between {} and {}", short(w3), short(lo), short(hi)),
+        rows: vec![vec![left, right]],
+        legend: vec![(".".into(), "the two turning tilts".into())],
     })
 }

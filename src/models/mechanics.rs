@@ -842,3 +842,47 @@ mod tests {
         assert_eq!(abs.compute(&[1.5]).unwrap().numbers()[0], f64::INFINITY);
     }
 }
+
+/// `L(Lf)` of a function of one variable on an interval: its convex envelope (Theorem 9.4).
+#[derive(Debug)]
+pub struct BiconjugateModel {
+    f: Expr,
+    range: [f64; 2],
+    slots: Vec<Slot>,
+}
+
+impl BiconjugateModel {
+    pub fn new(f: &str, variable: &str, range: [f64; 2], params: &[String]) -> Result<Self, BuildError> {
+        if !(range[0].is_finite() && range[1].is_finite() && range[0] < range[1]) {
+            return Err(BuildError::Spec(format!("legendre.biconjugate: range {range:?} must be finite, lo < hi")));
+        }
+        let empty: Vec<String> = Vec::new();
+        let names = std::iter::once(variable).chain(params.iter().map(String::as_str));
+        let scope = Scope::new(names.map(|n| (n, &empty[..])));
+        let f = parse_formula(f, &scope).map_err(|e| BuildError::Spec(format!("legendre.biconjugate f '{f}': {e}")))?;
+        let slots = std::iter::once(variable).chain(params.iter().map(String::as_str)).map(Slot::new).collect();
+        Ok(Self { f, range, slots })
+    }
+}
+
+impl Model for BiconjugateModel {
+    fn op(&self) -> &str {
+        "legendre.biconjugate"
+    }
+    fn slots(&self) -> &[Slot] {
+        &self.slots
+    }
+    fn output(&self) -> Shape {
+        Shape::Numbers(1)
+    }
+    fn compute(&self, x: &[f64]) -> Result<Value, ModelError> {
+        // f at v with the parameters of this call (slot 0 is the variable).
+        let f = |v: f64| {
+            let mut vars: SmallVec<[f64; 8]> = SmallVec::from_slice(x);
+            vars[0] = v;
+            self.f.eval(&vars)
+        };
+        let value = legendre::biconjugate_1d(f, x[0], self.range[0], self.range[1])?;
+        Ok(Value::Numbers(vec![value]))
+    }
+}

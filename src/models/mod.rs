@@ -293,6 +293,14 @@ pub enum ModelSpec {
         #[serde(default)]
         params: Vec<String>,
     },
+    #[serde(rename = "legendre.biconjugate")]
+    Biconjugate {
+        f: String,
+        variable: String,
+        range: [f64; 2],
+        #[serde(default)]
+        params: Vec<String>,
+    },
     #[serde(rename = "kronecker.trace")]
     KroneckerTrace {},
     #[serde(rename = "levi_civita.contract_one")]
@@ -483,6 +491,9 @@ pub fn build(spec: &ModelSpec, systems: &Systems) -> Result<Arc<dyn Model>, Buil
         ModelSpec::Legendre { f, variables, slopes, params } => {
             Ok(Arc::new(mechanics::LegendreModel::new(f, variables, slopes, params)?))
         }
+        ModelSpec::Biconjugate { f, variable, range, params } => {
+            Ok(Arc::new(mechanics::BiconjugateModel::new(f, variable, *range, params)?))
+        }
         ModelSpec::KroneckerTrace {} => Ok(Arc::new(builtin::Builtin::new(builtin::Kind::KroneckerTrace))),
         ModelSpec::LeviCivitaOne {} => Ok(Arc::new(builtin::Builtin::new(builtin::Kind::ContractOne))),
         ModelSpec::LeviCivitaTwo {} => Ok(Arc::new(builtin::Builtin::new(builtin::Kind::ContractTwo))),
@@ -547,6 +558,10 @@ pub const OPERATORS: &[(&str, &str)] = &[
     (
         "hamiltonian",
         "H(q, p, t) by a numeric Legendre transform (or the system's own H); slots: parameters, q, p_<q>, t",
+    ),
+    (
+        "legendre.biconjugate",
+        "L(Lf) at the point <variable>: the convex envelope of f on range [lo, hi]; slots: the variable, then params",
     ),
     ("hamilton", "Hamilton's equations (q̇..., ṗ...) at a phase-space point"),
     ("poisson", "{f, g} = Σ ∂f/∂p ∂g/∂q − ∂g/∂p ∂f/∂q of formulas f, g in q, p_<q>, t and parameters"),

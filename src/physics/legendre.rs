@@ -255,6 +255,77 @@ pub fn convex_envelope(vs: &[f64], fs: &[f64]) -> Result<Vec<f64>, CoreError> {
     Ok(out)
 }
 
+/// Grid points [`biconjugate_1d`] samples f on before it refines the touching points.
+const BICONJUGATE_GRID: usize = 4001;
+
+/// `L(Lf)(x)`, the double transform of `f` on `[lo, hi]` at `x`: the convex envelope of f
+/// there (Theorem 9.4), which is f itself where f is convex and a bitangent line across
+/// each dent.
+///
+/// The lower hull of f sampled on a grid locates the hull edge over x. When that edge spans
+/// more than one grid cell it is a bitangent; its touching points are then refined, each
+/// by a golden-section minimization of `f(v) − s v` within one cell of the grid vertex, with
+/// s the slope between them, a few rounds in turn. A touching point off by δ moves the
+/// line's value at x only by O(f″ δ²), because the line is tangent there, so the refined
+/// value is good to rounding even though the grid is coarse. Over a single cell f is taken
+/// to be convex and f(x) is returned. `f` must be finite on the interval; the envelope of
+/// the interval's restriction is what is computed (the ends count as hull points).
+pub fn biconjugate_1d(f: impl Fn(f64) -> f64, x: f64, lo: f64, hi: f64) -> Result<f64, CoreError> {
+    if !(lo.is_finite() && hi.is_finite() && lo < hi && (lo..=hi).contains(&x)) {
+        return Err(CoreError::Domain(format!("x = {x} must lie in the finite interval [{lo}, {hi}]")));
+    }
+    let n = BICONJUGATE_GRID;
+    let h = (hi - lo) / (n - 1) as f64;
+    let vs: Vec<f64> = (0..n).map(|i| if i + 1 == n { hi } else { lo + h * i as f64 }).collect();
+    let fs: Vec<f64> = vs.iter().map(|&v| f(v)).collect();
+    check_samples(&vs, &fs)?;
+    let hull = lower_hull(&vs, &fs);
+    let k = hull.windows(2).position(|w| vs[w[1]] >= x).unwrap_or(hull.len() - 2);
+    let (ia, ib) = (hull[k], hull[k + 1]);
+    if ib == ia + 1 {
+        let fx = f(x);
+        return if fx.is_finite() { Ok(fx) } else { Err(CoreError::Domain(format!("f({x}) is not finite"))) };
+    }
+    // A touching point at an end of the interval stays there; an inner one moves within a cell.
+    let refine = |v0: usize, s: f64| -> f64 {
+        if v0 == 0 || v0 == n - 1 {
+            return vs[v0];
+        }
+        golden_min(|v| f(v) - s * v, vs[v0] - h, vs[v0] + h)
+    };
+    let (mut a, mut b) = (vs[ia], vs[ib]);
+    for _ in 0..4 {
+        let s = (f(b) - f(a)) / (b - a);
+        a = refine(ia, s);
+        b = refine(ib, s);
+    }
+    let (fa, fb) = (f(a), f(b));
+    let value = fa + (x - a) * (fb - fa) / (b - a);
+    if value.is_finite() { Ok(value) } else { Err(CoreError::Domain(format!("the envelope at {x} is not finite"))) }
+}
+
+/// The minimizer of a unimodal `g` on `[a, b]` by golden sections, to rounding.
+fn golden_min(g: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
+    let (mut gc, mut gd) = (g(c), g(d));
+    for _ in 0..200 {
+        if (b - a).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(1e-300) {
+            break;
+        }
+        if gc < gd {
+            (b, d, gd) = (d, c, gc);
+            c = b - r * (b - a);
+            gc = g(c);
+        } else {
+            (a, c, gc) = (c, d, gd);
+            d = a + r * (b - a);
+            gd = g(d);
+        }
+    }
+    0.5 * (a + b)
+}
+
 /// The Legendre transform of `½ vᵀ M v` at `p` for a symmetric positive-definite 2×2 `M`.
 pub fn quadratic_form_2d(m: [[f64; 2]; 2], p: [f64; 2]) -> Result<f64, CoreError> {
     let mm = SMatrix::<f64, 2, 2>::new(m[0][0], m[0][1], m[1][0], m[1][1]);
@@ -298,6 +369,35 @@ pub fn exponential(p: f64) -> Result<f64, CoreError> {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn the_double_transform_of_a_double_well_is_its_convex_envelope() {
+        // f = v⁴ − a v²: minima −a²/4 at ±√(a/2); the envelope is flat between them and f outside.
+        let mut rng = crate::rng::SplitMix64::new(94);
+        for _ in 0..100 {
+            let a = rng.uniform(0.3, 4.0);
+            let f = |v: f64| v.powi(4) - a * v * v;
+            let edge = (a / 2.0).sqrt();
+            let inside = rng.uniform(-edge, edge);
+            let got = biconjugate_1d(f, inside, -3.0, 3.0).unwrap();
+            assert!((got + a * a / 4.0).abs() < 1e-13 * (a * a).max(1.0), "a = {a}, x = {inside}: {got}");
+            let outside = edge + rng.uniform(0.01, 1.0);
+            let got = biconjugate_1d(f, outside, -3.0, 3.0).unwrap();
+            assert!((got - f(outside)).abs() < 1e-13 * f(outside).abs().max(1.0), "{got} vs {}", f(outside));
+        }
+        // Convex f: L²f = f (Theorem 9.4's other half).
+        let g = |v: f64| v.cosh() + 0.3 * v;
+        for x in [-1.5, 0.0, 0.7] {
+            assert!((biconjugate_1d(g, x, -2.0, 2.0).unwrap() - g(x)).abs() < 1e-15 * g(x).abs());
+        }
+        // An asymmetric dent: f = (v² − 1)² + 0.3 v has its bitangent's slope from the tilt:
+        // f − 0.3 v = (v² − 1)² touches 0 at ±1, so the envelope at 0 is the line's value 0.
+        let t = |v: f64| (v * v - 1.0).powi(2) + 0.3 * v;
+        assert!(biconjugate_1d(t, 0.0, -3.0, 3.0).unwrap().abs() < 1e-14);
+        assert!(biconjugate_1d(t, 5.0, -3.0, 3.0).is_err());
+        assert!(biconjugate_1d(|v| 1.0 / v, 0.5, -1.0, 1.0).is_err());
+    }
+
     use super::*;
     use crate::rng::SplitMix64;
 

@@ -20,16 +20,16 @@ fn formula_and_index(c: &mut Criterion) {
     let parsed = parse_formula(answer, &growth.scope).unwrap();
     let points: Vec<[f64; 4]> = (0..12).map(|i| [1.0 + 0.01 * i as f64, 2.0, 2.5, 3.0]).collect();
     g.bench_function("baseline: eval parsed formula at 12 points", |b| {
-        b.iter(|| points.iter().map(|p| parsed.eval(black_box(p))).sum::<f64>())
+        b.iter(|| points.iter().map(|p| parsed.eval(black_box(p))).sum::<f64>());
     });
     g.bench_function("formula 13.2-growth-rate, cold (coupled constraints: 24 points, eigenvalues)", |b| {
         b.iter(|| {
             growth.clear_cache();
             check(growth, &params, black_box(answer))
-        })
+        });
     });
     g.bench_function("formula 13.2-growth-rate, warm (references cached)", |b| {
-        b.iter(|| check(growth, &params, black_box(answer)))
+        b.iter(|| check(growth, &params, black_box(answer)));
     });
     let quad = course.find("9.1-legendre-quadratic").unwrap();
     let qp = quad.default_params();
@@ -37,7 +37,7 @@ fn formula_and_index(c: &mut Criterion) {
         b.iter(|| {
             quad.clear_cache();
             check(quad, &qp, black_box("(3 p1^2 - 2 p1 p2 + 2 p2^2)/10"))
-        })
+        });
     });
     let power = course.find("9.2-legendre-power").unwrap();
     let pp = power.default_params();
@@ -45,24 +45,24 @@ fn formula_and_index(c: &mut Criterion) {
         b.iter(|| {
             power.clear_cache();
             check(power, &pp, black_box("2/3 abs(p)^(3/2)"))
-        })
+        });
     });
     let set = course.find("8.4-double-pendulum-frequencies").unwrap();
     g.bench_function("set 8.4-double-pendulum-frequencies, cold (12 points, Cholesky + eigen)", |b| {
         b.iter(|| {
             set.clear_cache();
             check(set, &[], black_box("(g/l)(2-sqrt(2)), (g/l)(2+sqrt(2))"))
-        })
+        });
     });
     let eps = course.find("2.10-eps-delta").unwrap();
     g.bench_function("index 2.10-eps-delta, cold (81 assignments)", |b| {
         b.iter(|| {
             eps.clear_cache();
             check(eps, &[], black_box("delta(j,l) delta(k,m) - delta(j,m) delta(k,l)"))
-        })
+        });
     });
     g.bench_function("index 2.10-eps-delta, warm", |b| {
-        b.iter(|| check(eps, &[], black_box("delta(j,l) delta(k,m) - delta(j,m) delta(k,l)")))
+        b.iter(|| check(eps, &[], black_box("delta(j,l) delta(k,m) - delta(j,m) delta(k,l)")));
     });
     g.finish();
 }
@@ -72,7 +72,7 @@ fn first_screen(c: &mut Criterion) {
     g.bench_function("baseline: render chapter list of a loaded course", |b| {
         let app = lagrange::tui::app::App::new(lagrange::course::bundled().course, vec![], Default::default());
         let mut t = Terminal::new(TestBackend::new(80, 24)).unwrap();
-        b.iter(|| t.draw(|f| lagrange::tui::view::draw(f, &app)).map(|_| ()).unwrap())
+        b.iter(|| t.draw(|f| lagrange::tui::view::draw(f, &app)).map(|_| ()).unwrap());
     });
     g.bench_function("load bundled exercises + first screen 80x24", |b| {
         b.iter(|| {
@@ -80,7 +80,7 @@ fn first_screen(c: &mut Criterion) {
             let app = lagrange::tui::app::App::new(loaded.course, loaded.problems, Default::default());
             let mut t = Terminal::new(TestBackend::new(80, 24)).unwrap();
             t.draw(|f| lagrange::tui::view::draw(f, &app)).map(|_| ()).unwrap();
-        })
+        });
     });
     g.finish();
 }
@@ -90,7 +90,7 @@ fn process(c: &mut Criterion) {
     let mut g = c.benchmark_group("process");
     g.sample_size(30);
     g.bench_function("baseline: spawn `lagrange --version`", |b| {
-        b.iter(|| Command::new(exe).arg("--version").output().unwrap())
+        b.iter(|| Command::new(exe).arg("--version").output().unwrap());
     });
     g.bench_function("lagrange check 13.2-growth-rate", |b| {
         b.iter(|| {
@@ -99,10 +99,10 @@ fn process(c: &mut Criterion) {
                 .env("LAGRANGE_PROGRESS", "/dev/null")
                 .output()
                 .unwrap()
-        })
+        });
     });
     g.bench_function("lagrange list", |b| {
-        b.iter(|| Command::new(exe).arg("list").env("LAGRANGE_PROGRESS", "/nonexistent/p.json").output().unwrap())
+        b.iter(|| Command::new(exe).arg("list").env("LAGRANGE_PROGRESS", "/nonexistent/p.json").output().unwrap());
     });
     g.finish();
 }

@@ -3,13 +3,13 @@
 //! on 1 and 2 threads. Baseline: reading and parsing the same files as JSON, no grading.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use lagrange::course::variant::{COURSE_VERSION, params_for};
+use lagrange::course::variant::params_for;
 use std::hint::black_box;
 
 /// One answer for a student: right for the variant where the exercise has a closed form
 /// here, otherwise a plausible wrong one or a parse error.
-fn answer(ex: &lagrange::course::Exercise, student: &str, k: usize) -> String {
-    let p = params_for(ex, COURSE_VERSION, student);
+fn answer(ex: &lagrange::course::Exercise, version: &str, student: &str, k: usize) -> String {
+    let p = params_for(ex, version, student);
     let right = match ex.id() {
         "2.10-eps-delta" => "delta(j,l) delta(k,m) - delta(j,m) delta(k,l)".to_string(),
         "2.10-eps-contract-two" => "2 delta(k,m)".into(),
@@ -51,7 +51,7 @@ fn class(dir: &std::path::Path, n: usize, correct_formulas: bool) -> usize {
                 continue;
             }
             let k = if correct_formulas { 0 } else { s + k };
-            map.insert(ex.id().to_string(), serde_json::Value::String(answer(ex, &student, k)));
+            map.insert(ex.id().to_string(), serde_json::Value::String(answer(ex, &course.version, &student, k)));
             answers += 1;
         }
         let doc = serde_json::json!({ "student": student, "answers": map });
@@ -72,18 +72,18 @@ fn grading(c: &mut Criterion) {
             let docs: Vec<serde_json::Value> =
                 files.iter().map(|f| serde_json::from_slice(&std::fs::read(f).unwrap()).unwrap()).collect();
             docs.len()
-        })
+        });
     });
     for jobs in [1, 2] {
         g.bench_function(format!("grade, {jobs} thread(s)"), |b| {
-            b.iter(|| lagrange::grade::grade_files(&course, black_box(&files), jobs))
+            b.iter(|| lagrange::grade::grade_files(&course, black_box(&files), jobs));
         });
     }
     g.bench_function("grade + JSON report, 2 threads", |b| {
         b.iter(|| {
             let r = lagrange::grade::grade_files(&course, &files, 2);
             lagrange::grade::report::render(&r, lagrange::grade::report::Format::Json).len()
-        })
+        });
     });
     g.finish();
 

@@ -14,7 +14,7 @@ fn answers(c: &mut Criterion) {
     let pp = power.default_params();
     let mut g = c.benchmark_group("hostile formula (4 KiB)");
     g.bench_function("baseline: correct formula, warm", |b| {
-        b.iter(|| check(power, &pp, black_box("2/3 abs(p)^(3/2)")))
+        b.iter(|| check(power, &pp, black_box("2/3 abs(p)^(3/2)")));
     });
     let cases = [
         ("unknown identifier", "x".repeat(4096)),
@@ -34,7 +34,7 @@ fn answers(c: &mut Criterion) {
     let eps = course.find("2.10-eps-delta").unwrap();
     let mut g = c.benchmark_group("hostile index (4 KiB)");
     g.bench_function("baseline: the identity, warm", |b| {
-        b.iter(|| check(eps, &[], black_box("delta(j,l) delta(k,m) - delta(j,m) delta(k,l)")))
+        b.iter(|| check(eps, &[], black_box("delta(j,l) delta(k,m) - delta(j,m) delta(k,l)")));
     });
     let sums: Vec<String> = "abcdef".chars().map(|x| format!("(δ_{x}1+δ_{x}2+δ_{x}3)")).collect();
     let cases = [
@@ -65,7 +65,7 @@ fn answers(c: &mut Criterion) {
     let form = lagrange::answer::index::IndexForm::new(&chain).unwrap();
     assert!(form.eval_work > lagrange::answer::index::EVAL_BUDGET / 2);
     g.bench_function("evaluate a chain of nine summed indices (69% of the budget)", |b| {
-        b.iter(|| black_box(&form).eval(&[]))
+        b.iter(|| black_box(&form).eval(&[]));
     });
     g.finish();
 }
@@ -78,13 +78,13 @@ fn submissions(c: &mut Criterion) {
     let mut g = c.benchmark_group("hostile submission");
     g.sample_size(10);
     g.bench_function("baseline: parse 200k ids as JSON", |b| {
-        b.iter(|| serde_json::from_str::<serde_json::Value>(black_box(&many)).map(|v| v.is_object()))
+        b.iter(|| serde_json::from_str::<serde_json::Value>(black_box(&many)).map(|v| v.is_object()));
     });
     g.bench_function("grade 200k unknown ids", |b| {
-        b.iter(|| lagrange::grade::grade_bytes(&course, "many.json", black_box(many.as_bytes())).entries.len())
+        b.iter(|| lagrange::grade::grade_bytes(&course, "many.json", black_box(many.as_bytes())).entries.len());
     });
     g.bench_function("grade one 1 MiB unknown id", |b| {
-        b.iter(|| lagrange::grade::grade_bytes(&course, "huge.json", black_box(huge.as_bytes())).entries.len())
+        b.iter(|| lagrange::grade::grade_bytes(&course, "huge.json", black_box(huge.as_bytes())).entries.len());
     });
     g.finish();
 }

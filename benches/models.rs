@@ -15,11 +15,11 @@ fn accelerations_group(c: &mut Criterion) {
     let mut g = c.benchmark_group("double pendulum accelerations");
     let hand = lagrange::physics::systems::double_pendulum(params[0], params[1], params[2], params[3], params[4]);
     g.bench_function("baseline: hand-written equations of motion", |b| {
-        b.iter(|| hand(0.0, black_box(&[0.4, -0.7, 1.1, -0.3])))
+        b.iter(|| hand(0.0, black_box(&[0.4, -0.7, 1.1, -0.3])));
     });
     let bound = sys.bind(&params);
     g.bench_function("from particles + potential (derived T)", |b| {
-        b.iter(|| accelerations(&bound, black_box(&state)).unwrap())
+        b.iter(|| accelerations(&bound, black_box(&state)).unwrap());
     });
     let typed: lagrange::models::SystemSpec = serde_json::from_str(
         r#"{"name": "dp", "coordinates": ["theta1", "theta2"],
@@ -31,7 +31,7 @@ fn accelerations_group(c: &mut Criterion) {
     let typed_bound = typed.bind(&params);
     g.bench_function("from a typed Lagrangian", |b| b.iter(|| accelerations(&typed_bound, black_box(&state)).unwrap()));
     g.bench_function("normal modes at the hanging position", |b| {
-        b.iter(|| oscillations(&bound, black_box(&[0.0, 0.0]), 0.0).unwrap())
+        b.iter(|| oscillations(&bound, black_box(&[0.0, 0.0]), 0.0).unwrap());
     });
     g.finish();
 }
@@ -43,13 +43,13 @@ fn lagrangian_answer(c: &mut Criterion) {
         "m l^2 (dtheta1^2 + dtheta2^2/2 + dtheta1 dtheta2 cos(theta1 - theta2)) + m g l (2 cos(theta1) + cos(theta2))";
     let mut g = c.benchmark_group("lagrangian answer");
     g.bench_function("check, warm (references cached)", |b| {
-        b.iter(|| lagrange::course::check(ex, &[], black_box(answer)))
+        b.iter(|| lagrange::course::check(ex, &[], black_box(answer)));
     });
     g.bench_function("check, cold (12 reference accelerations too)", |b| {
         b.iter(|| {
             ex.clear_cache();
             lagrange::course::check(ex, &[], black_box(answer))
-        })
+        });
     });
     g.finish();
 }

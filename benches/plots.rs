@@ -10,14 +10,14 @@ fn rendering(c: &mut Criterion) {
     let plot = spec.build_with(&[]).unwrap();
     let mut g = c.benchmark_group("render");
     g.bench_function("baseline: build the pendulum plot (trajectory, no drawing)", |b| {
-        b.iter(|| spec.build_with(black_box(&[])).unwrap())
+        b.iter(|| spec.build_with(black_box(&[])).unwrap());
     });
     for (w, h) in [(80, 24), (200, 60)] {
         g.bench_function(format!("pendulum portrait {w}x{h} ascii"), |b| {
-            b.iter(|| render(&plot, black_box(w), h, Mode::Ascii))
+            b.iter(|| render(&plot, black_box(w), h, Mode::Ascii));
         });
         g.bench_function(format!("pendulum portrait {w}x{h} unicode"), |b| {
-            b.iter(|| render(&plot, black_box(w), h, Mode::Unicode))
+            b.iter(|| render(&plot, black_box(w), h, Mode::Unicode));
         });
     }
     g.finish();
@@ -27,13 +27,13 @@ fn integrators(c: &mut Criterion) {
     let mut g = c.benchmark_group("integrator, 1000 steps of the pendulum");
     let accel = |q: &[f64; 1]| [-q[0].sin()];
     g.bench_function("baseline: 1000 force evaluations", |b| {
-        b.iter(|| (0..1000).map(|i| accel(&[black_box(i as f64 * 1e-3)])[0]).sum::<f64>())
+        b.iter(|| (0..1000).map(|i| accel(&[black_box(i as f64 * 1e-3)])[0]).sum::<f64>());
     });
     g.bench_function("leapfrog", |b| b.iter(|| ode::leapfrog(accel, [black_box(2.0)], [0.0], 0.01, 1000)));
     g.bench_function("yoshida4", |b| b.iter(|| ode::yoshida4(accel, [black_box(2.0)], [0.0], 0.01, 1000)));
     g.bench_function("dopri5 (fixed 1000 steps via max_step)", |b| {
         let tol = Tolerances { rtol: 1.0, atol: 1.0, max_step: 0.01, max_steps: 10_000 };
-        b.iter(|| ode::dopri5(|_, y: &[f64; 2]| [y[1], -y[0].sin()], 0.0, [black_box(2.0), 0.0], 10.0, tol).unwrap())
+        b.iter(|| ode::dopri5(|_, y: &[f64; 2]| [y[1], -y[0].sin()], 0.0, [black_box(2.0), 0.0], 10.0, tol).unwrap());
     });
     let m = lagrange::physics::rigid_body::Moments([1.0, 2.0, 3.0]);
     g.bench_function("implicit midpoint, rigid body", |b| {
@@ -45,7 +45,7 @@ fn integrators(c: &mut Criterion) {
                 1000,
             )
             .unwrap()
-        })
+        });
     });
     g.finish();
 }

@@ -36,7 +36,7 @@ fn keys(c: &mut Criterion) {
             b.iter(|| {
                 key_and_frame(&mut a, &mut t, Action::Down);
                 key_and_frame(&mut a, &mut t, black_box(Action::Up));
-            })
+            });
         });
         // Open the first chapter and its first exercise, type into the answer field.
         let mut a = app(course);
@@ -45,14 +45,14 @@ fn keys(c: &mut Criterion) {
             b.iter(|| {
                 key_and_frame(&mut a, &mut t, Action::Down);
                 key_and_frame(&mut a, &mut t, black_box(Action::Up));
-            })
+            });
         });
         key_and_frame(&mut a, &mut t, Action::Open);
         g.bench_function(format!("{name}: answer field, type then delete"), |b| {
             b.iter(|| {
                 key_and_frame(&mut a, &mut t, Action::Insert('x'));
                 key_and_frame(&mut a, &mut t, black_box(Action::Backspace));
-            })
+            });
         });
     }
     g.finish();

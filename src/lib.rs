@@ -1,4 +1,5 @@
 //! lagrange: a terminal study tool and answer checker for classical mechanics.
+#![forbid(unsafe_code)]
 pub mod answer;
 pub mod cli;
 pub mod course;

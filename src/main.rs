@@ -1,4 +1,5 @@
 //! The `lagrange` binary: parse the command line, dispatch, exit with the command's code.
+#![forbid(unsafe_code)]
 use clap::Parser;
 
 fn main() {

@@ -41,11 +41,14 @@ pub struct Progress {
     pub student: Option<String>,
     #[serde(default)]
     pub exercises: BTreeMap<String, ExerciseProgress>,
+    /// The exercise the TUI had open last, where it opens next time.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub last_opened: Option<String>,
 }
 
 impl Default for Progress {
     fn default() -> Self {
-        Self { version: VERSION, student: None, exercises: BTreeMap::new() }
+        Self { version: VERSION, student: None, exercises: BTreeMap::new(), last_opened: None }
     }
 }
 

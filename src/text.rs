@@ -86,17 +86,26 @@ pub fn wrap(text: &str, width: usize) -> Vec<String> {
 
 /// Pads or truncates to exactly `width` display columns (truncation ends in `…`).
 pub fn fit(s: &str, width: usize) -> String {
+    fit_with(s, width, "…")
+}
+
+/// As [`fit`], marking a cut with `ellipsis` (`"..."` where the output must be ASCII).
+pub fn fit_with(s: &str, width: usize, ellipsis: &str) -> String {
     if s.width() <= width {
         return format!("{s}{}", " ".repeat(width - s.width()));
     }
+    if width <= ellipsis.width() {
+        return ellipsis.chars().take(width).collect();
+    }
     let mut out = String::new();
     for c in s.chars() {
-        if out.width() + 1 >= width {
+        let w = unicode_width::UnicodeWidthChar::width(c).unwrap_or(0);
+        if out.width() + w + ellipsis.width() > width {
             break;
         }
         out.push(c);
     }
-    out.push('…');
+    out.push_str(ellipsis);
     let pad = width.saturating_sub(out.width());
     out + &" ".repeat(pad)
 }

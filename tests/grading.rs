@@ -3,7 +3,7 @@
 mod common;
 use common::snapshot_settings;
 use insta_cmd::{assert_cmd_snapshot, get_cargo_bin};
-use lagrange::course::variant::{COURSE_VERSION, params_for, seed, try_params};
+use lagrange::course::variant::{params_for, seed, try_params};
 use lagrange::grade::report::{Format, render};
 use lagrange::grade::{Status, grade_bytes, grade_files, submission_files};
 use std::process::Command;
@@ -15,7 +15,7 @@ fn write_class(dir: &std::path::Path) {
     let course = common::bundled();
     // ada answers her own variant of 9.2 correctly: β from her parameters.
     let ex = course.find("9.2-legendre-power").unwrap();
-    let beta = params_for(ex, COURSE_VERSION, "ada")[0];
+    let beta = params_for(ex, &course.version, "ada")[0];
     let alpha = beta / (beta - 1.0);
     let files: Vec<(&str, Vec<u8>)> = vec![
         (
@@ -86,6 +86,7 @@ fn every_report_format_on_a_class_with_bad_input() {
             insta::assert_snapshot!(name, render(&report, format));
         }
     });
+    gradescope_results_follow_the_published_fields(&course, &report);
     let by = |f: &str| report.students.iter().find(|s| s.file.ends_with(f)).unwrap();
     let ada = by("ada.json");
     let status = |s: &lagrange::grade::StudentReport, id: &str| s.entries.iter().find(|e| e.id == id).map(|e| e.status);
@@ -154,7 +155,7 @@ fn variants_are_pinned() {
     ];
     for (student, id, want) in pinned {
         let ex = course.find(id).unwrap();
-        assert_eq!(params_for(ex, COURSE_VERSION, student), want.to_vec(), "{student} {id}");
+        assert_eq!(params_for(ex, &course.version, student), want.to_vec(), "{student} {id}");
     }
     assert_eq!(format!("{:016x}", seed("1", "ada", "9.2-legendre-power")), "971a9f8b9b95182d");
     // Surrounding spaces do not change the student.
@@ -173,7 +174,7 @@ fn every_variant_is_usable_and_physical() {
     for k in 0..200 {
         let student = format!("student-{k}");
         for ex in course.exercises() {
-            let p = try_params(ex, COURSE_VERSION, &student)
+            let p = try_params(ex, &course.version, &student)
                 .unwrap_or_else(|| panic!("{student} {}: no usable variant", ex.id()));
             for (spec, v) in ex.spec.params.iter().zip(&p) {
                 assert!((spec.range[0]..=spec.range[1]).contains(v), "{} {}: {v} outside range", ex.id(), spec.name);
@@ -183,13 +184,13 @@ fn every_variant_is_usable_and_physical() {
             }
         }
         let axis = course.find("13.2-unstable-axis").unwrap();
-        let i = params_for(axis, COURSE_VERSION, &student);
+        let i = params_for(axis, &course.version, &student);
         assert!(
             i[0] + i[1] > i[2] && i[1] + i[2] > i[0] && i[0] + i[2] > i[1],
             "moments {i:?} violate the triangle inequality"
         );
         let q = course.find("9.1-legendre-quadratic").unwrap();
-        let m = params_for(q, COURSE_VERSION, &student);
+        let m = params_for(q, &course.version, &student);
         assert!(m[0] * m[2] - m[1] * m[1] > 0.0, "M not positive definite: {m:?}");
     }
 }
@@ -256,4 +257,37 @@ fn variant_command_and_student_tui() {
     common::open(&mut again, "9.2-legendre-power");
     assert!(common::screen_text(&again).contains("β = 2.88"));
     let _ = grade_bytes;
+}
+
+/// Gradescope's results.json for one submission: the field names of its autograder
+/// specification, one test per exercise, scores that add up.
+fn gradescope_results_follow_the_published_fields(
+    course: &lagrange::course::Course,
+    class: &lagrange::grade::ClassReport,
+) {
+    let ada = class.students.iter().find(|s| s.file.ends_with("ada.json")).unwrap();
+    let one = lagrange::grade::ClassReport { schema_version: class.schema_version, students: vec![ada.clone()] };
+    let text = render(&one, Format::Gradescope);
+    snapshot_settings().bind(|| insta::assert_snapshot!("grade_gradescope", text));
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let allowed_top = ["score", "output", "visibility", "stdout_visibility", "extra_data", "tests"];
+    for k in v.as_object().unwrap().keys() {
+        assert!(allowed_top.contains(&k.as_str()), "unexpected top-level field {k}");
+    }
+    let tests = v["tests"].as_array().unwrap();
+    assert_eq!(tests.len(), ada.entries.len());
+    let mut sum = 0.0;
+    for t in tests {
+        for k in t.as_object().unwrap().keys() {
+            assert!(
+                ["name", "number", "score", "max_score", "status", "output", "visibility"].contains(&k.as_str()),
+                "unexpected test field {k}"
+            );
+        }
+        assert!(["passed", "failed"].contains(&t["status"].as_str().unwrap()));
+        assert!(course.find(t["name"].as_str().unwrap()).is_some() || t["status"] == "failed");
+        sum += t["score"].as_f64().unwrap();
+    }
+    assert!((sum - v["score"].as_f64().unwrap()).abs() < 1e-9, "the tests add up to the score");
+    assert_eq!(v["extra_data"]["max_score"].as_f64().unwrap(), ada.max_score);
 }

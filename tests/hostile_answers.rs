@@ -1,6 +1,7 @@
 //! Hostile answers (issue 7): inputs built to crash, stall or fool the checker. Each test
 //! uses the inputs that broke it, and the budgets are asserted on work and memory counted
 //! by the code (time is measured in benches/hostile.rs, never asserted here).
+#![allow(unsafe_code, reason = "a counting global allocator measures the memory hostile answers take")]
 
 mod common;
 use lagrange::answer::Outcome;

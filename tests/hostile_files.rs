@@ -1,5 +1,6 @@
 //! Hostile files and folders (issue 7): submission folders, report formats, exercise files,
 //! progress paths and the answer field, each with the input that broke it.
+#![allow(unsafe_code, reason = "mkfifo(3) through libc makes the named pipe a hostile-file test reads")]
 
 mod common;
 use insta_cmd::get_cargo_bin;
@@ -183,7 +184,7 @@ fn csv_parses_and_formulas_are_neutralized() {
     assert_eq!(rows.len(), HOSTILE_NAMES.len());
     for row in &rows {
         assert_eq!(row.len(), width);
-        for cell in row.iter() {
+        for cell in row {
             assert!(!cell.starts_with(['=', '+', '-', '@', '\t', '\r']), "formula cell {cell:?}");
         }
     }
@@ -233,9 +234,9 @@ fn markdown_tables_keep_their_shape() {
     let (mut rows, mut cells, mut html) = (Vec::new(), 0, 0);
     for ev in Parser::new_ext(&text, Options::ENABLE_TABLES) {
         match ev {
-            Event::Start(Tag::TableRow) | Event::Start(Tag::TableHead) => cells = 0,
+            Event::Start(Tag::TableRow | Tag::TableHead) => cells = 0,
             Event::Start(Tag::TableCell) => cells += 1,
-            Event::End(TagEnd::TableRow) | Event::End(TagEnd::TableHead) => rows.push(cells),
+            Event::End(TagEnd::TableRow | TagEnd::TableHead) => rows.push(cells),
             Event::Html(_) | Event::InlineHtml(_) => html += 1,
             _ => {}
         }
@@ -286,7 +287,7 @@ fn exercise_file_mistakes_are_reported_against_their_exercise() {
     // Unknown keys inside a formula answer are rejected like everywhere else.
     let p = problems_of(
         &edited("9.2-legendre-power", |e| {
-            e["answer"] = serde_json::json!({"kind": "formula", "tolerance": {"rel": 0.5}})
+            e["answer"] = serde_json::json!({"kind": "formula", "tolerance": {"rel": 0.5}});
         }),
         "9.2-legendre-power",
     );
@@ -420,15 +421,15 @@ fn a_long_paste_is_one_insertion() {
     assert_eq!(app.context(), Context::Answer);
     let text = "abs(p)^(3/2) ".repeat(300); // 3,900 characters
     let action = lagrange::tui::keymap::action_for_paste(app.context(), &text).unwrap();
-    app.update(action);
+    assert!(app.update(action).is_empty(), "typing saves nothing");
     assert_eq!(app.study.as_ref().unwrap().input.text(), text);
     let longer = "p ".repeat(3000);
-    app.update(Action::ClearInput);
-    app.update(Action::Paste(longer));
+    assert!(app.update(Action::ClearInput).is_empty());
+    assert!(app.update(Action::Paste(longer)).is_empty());
     assert_eq!(app.study.as_ref().unwrap().input.text().len(), 4096);
     assert!(app.status.as_deref().unwrap().contains("cut to fit the 4096-byte limit"), "{:?}", app.status);
     // Outside the answer field a paste is not read as commands.
-    app.update(Action::FocusText);
+    assert!(app.update(Action::FocusText).is_empty());
     assert_eq!(lagrange::tui::keymap::action_for_paste(app.context(), "qqq"), None);
 }
 

@@ -30,18 +30,32 @@ fn every_plot_in_both_modes_and_two_sizes() {
 }
 
 #[test]
-fn ascii_mode_draws_only_ascii_inside_the_plot_areas() {
+fn ascii_mode_is_seven_bit_everywhere_titles_legends_and_labels_included() {
+    // The plots' texts use the course's notation (θ̇, ω, ±, √, ²); plain mode spells it out.
+    let mut spelled = 0;
     for spec in all() {
         let plot = spec.build_with(&[]).unwrap();
-        let r = render(&plot, 80, 24, Mode::Ascii);
-        for f in &r.frames {
-            for row in f.top..f.top + f.height {
-                for c in r.lines[row].chars().skip(f.left).take(f.width) {
-                    assert!(c.is_ascii(), "{}: non-ASCII '{c}' in the plot area", spec.name);
-                }
+        for (w, h) in [(80, 24), (120, 40), (40, 12)] {
+            let r = render(&plot, w, h, Mode::Ascii);
+            for (k, line) in r.lines.iter().enumerate() {
+                assert!(line.is_ascii(), "{} at {w}x{h}, line {k}: {line:?}", spec.name);
             }
         }
+        let unicode = render(&plot, 80, 24, Mode::Unicode);
+        spelled += usize::from(unicode.lines.iter().any(|l| !l.is_ascii()));
     }
+    // Most plots do carry non-ASCII text in Unicode mode, so the test exercises the spelling.
+    assert!(spelled >= 10, "{spelled}");
+}
+
+#[test]
+fn plain_mode_spells_symbols_out_and_cuts_with_three_dots() {
+    let plot = find("pendulum").unwrap().build_with(&[]).unwrap();
+    let text = render(&plot, 80, 24, Mode::Ascii).lines.join("\n");
+    let fancy = render(&plot, 80, 24, Mode::Unicode).lines.join("\n");
+    assert!(fancy.contains('θ') && text.contains("theta"), "{text}");
+    let narrow = render(&plot, 20, 12, Mode::Ascii);
+    assert!(narrow.lines[0].ends_with("..."), "{:?}", narrow.lines[0]);
 }
 
 #[test]

@@ -8,7 +8,7 @@ use lagrange::course::{Course, check};
 
 fn verdict(course: &Course, id: &str, params: Option<&[f64]>, answer: &str) -> Verdict {
     let ex = course.find(id).unwrap_or_else(|| panic!("no exercise {id}"));
-    let p = params.map(<[f64]>::to_vec).unwrap_or_else(|| ex.default_params());
+    let p = params.map_or_else(|| ex.default_params(), <[f64]>::to_vec);
     check(ex, &p, answer)
 }
 
@@ -72,7 +72,7 @@ fn forbid_entries_must_be_built_in_symbols() {
     let bad = src.replace(r#""forbid": ["eps"]"#, r#""forbid": ["eps", "frobnicate"]"#);
     assert_ne!(bad, src);
     let loaded = lagrange::course::load::load_sources(&[("02.json".into(), bad)]);
-    let text: Vec<String> = loaded.problems.iter().map(|p| p.to_string()).collect();
+    let text: Vec<String> = loaded.problems.iter().map(std::string::ToString::to_string).collect();
     assert!(
         text.iter().any(|p| p.contains("2.10-eps-delta") && p.contains("forbid: 'frobnicate' is not a built-in")),
         "{text:?}"

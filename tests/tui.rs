@@ -21,12 +21,27 @@ const FLAGSHIP: &[&str] = &[
 
 #[test]
 fn chapter_and_exercise_lists() {
+    // Snapshots on the frozen fixture course: a new bundled exercise must not rewrite them.
     snapshot_settings().bind(|| {
-        let mut a = app(80, 24);
+        let mut a = common::fixture_app(80, 24);
         insta::assert_snapshot!("tui_chapters", render(&a));
         common::open_chapter(&mut a, "8");
         insta::assert_snapshot!("tui_exercises_chapter_8", render(&a));
     });
+    // The bundled course: all 14 chapters with their progress, and the lab.
+    let a = app(80, 24);
+    let text = screen_text(&a);
+    let total = a.course.exercises().count();
+    assert!(text.contains(&format!("0/{total} solved")), "{text}");
+    for ch in &a.course.chapters {
+        let row = text
+            .lines()
+            .find(|l| l.contains(&format!(" {}  {}", ch.number, ch.title)))
+            .unwrap_or_else(|| panic!("chapter {}: {text}", ch.number));
+        assert!(row.contains(&format!("0/{}", ch.exercises.len())), "{row}");
+    }
+    assert_eq!(a.course.chapters.len(), 14);
+    assert!(text.contains("lab  Lagrangian lab"));
 }
 
 #[test]
@@ -76,7 +91,7 @@ fn a_correct_answer_shows_the_solution() {
 #[test]
 fn help_overlay_and_too_small() {
     snapshot_settings().bind(|| {
-        let mut a = app(80, 24);
+        let mut a = common::fixture_app(80, 24);
         press(&mut a, &[K::Text("?")]);
         insta::assert_snapshot!("tui_help_lists", render(&a));
         let mut a = app(80, 24);
@@ -92,7 +107,7 @@ fn help_overlay_and_too_small() {
 #[test]
 fn wide_terminals_show_the_chapter_beside_the_exercise() {
     snapshot_settings().bind(|| {
-        let mut a = app(130, 30);
+        let mut a = common::fixture_app(130, 30);
         insta::assert_snapshot!("tui_chapters_wide", render(&a));
         open(&mut a, "12.7-euler-omega");
         insta::assert_snapshot!("tui_exercise_wide", render(&a));
@@ -105,10 +120,11 @@ fn hints_solution_and_focus_follow_the_keys() {
     open(&mut a, "9.2-legendre-power");
     assert_eq!(a.context(), Context::Answer);
     // In the answer field, h and s are typed, not commands.
-    press(&mut a, &[K::Text("hs")]);
+    assert!(press(&mut a, &[K::Text("hs")]).is_empty(), "typing asks for no save");
     assert_eq!(a.study.as_ref().unwrap().input.text(), "hs");
     assert_eq!(a.study.as_ref().unwrap().hints_shown, 0);
-    press(&mut a, &[K::Ctrl('u'), K::Code(KeyCode::Tab), K::Text("h")]);
+    let effects = press(&mut a, &[K::Ctrl('u'), K::Code(KeyCode::Tab), K::Text("h")]);
+    assert_eq!(effects, vec![Effect::SaveProgress], "a hint seen is saved");
     assert_eq!(a.context(), Context::Text);
     assert_eq!(a.study.as_ref().unwrap().hints_shown, 1);
     assert!(screen_text(&a).contains("Hint 1 of 3"));
@@ -116,7 +132,8 @@ fn hints_solution_and_focus_follow_the_keys() {
     press(&mut a, &[K::Text("s")]);
     assert!(!a.study.as_ref().unwrap().solution_shown);
     assert!(a.status.as_deref().unwrap().contains("attempt first"));
-    press(&mut a, &[K::Text("i"), K::Text("abs(p)"), K::Code(KeyCode::Enter), K::Code(KeyCode::F(3))]);
+    let effects = press(&mut a, &[K::Text("i"), K::Text("abs(p)"), K::Code(KeyCode::Enter), K::Code(KeyCode::F(3))]);
+    assert_eq!(effects, vec![Effect::SaveProgress, Effect::SaveProgress], "the attempt and the solution are saved");
     assert!(a.study.as_ref().unwrap().solution_shown);
     // Hints beyond the last say so.
     press(&mut a, &[K::Code(KeyCode::F(2)), K::Code(KeyCode::F(2)), K::Code(KeyCode::F(2))]);

@@ -57,7 +57,7 @@ pub fn components(references: &[Value], len: usize) -> Vec<Vec<f64>> {
 
 /// `(x, y, …)` as the tool read a list.
 pub fn printed_list(exprs: &[Expr]) -> String {
-    format!("({})", exprs.iter().map(|e| e.to_string()).collect::<Vec<_>>().join(", "))
+    format!("({})", exprs.iter().map(std::string::ToString::to_string).collect::<Vec<_>>().join(", "))
 }
 
 pub fn point_text(cx: &Judging, point: &[f64]) -> String {

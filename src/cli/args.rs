@@ -32,6 +32,10 @@ pub struct Global {
     /// Study your own variant of every exercise (remembered in the progress file).
     #[arg(long, value_name = "NAME")]
     pub student: Option<String>,
+    /// Colour in the TUI: auto (on unless NO_COLOR is set), always or never. The CLI's
+    /// output is never coloured, so that it pipes cleanly.
+    #[arg(long, value_enum, value_name = "WHEN", default_value = "auto")]
+    pub color: crate::tui::theme::ColorChoice,
 }
 
 #[derive(Debug, Args)]
@@ -162,9 +166,9 @@ pub enum Command {
         /// Student name or id, as it appears in their submission.
         #[arg(long)]
         student: String,
-        /// Course version the variant belongs to.
-        #[arg(long, default_value = crate::course::variant::COURSE_VERSION)]
-        course_version: String,
+        /// Course version the variant belongs to [default: the course's, from course.json].
+        #[arg(long, value_name = "VERSION")]
+        course_version: Option<String>,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -182,9 +186,9 @@ pub enum Command {
         /// The student whose variant to key (default: the exercise's default numbers).
         #[arg(long)]
         student: Option<String>,
-        /// Course version the variant belongs to.
-        #[arg(long, default_value = crate::course::variant::COURSE_VERSION)]
-        course_version: String,
+        /// Course version the variant belongs to [default: the course's, from course.json].
+        #[arg(long, value_name = "VERSION")]
+        course_version: Option<String>,
         /// Print JSON: {"id", "params", "kind", "reference"} per exercise.
         #[arg(long)]
         json: bool,
@@ -229,4 +233,17 @@ pub enum Command {
         #[arg(long)]
         models: bool,
     },
+    /// Print a shell completion script (for bash, zsh, fish or powershell).
+    #[command(
+        after_help = "Install (then open a new shell):\n  bash:        lagrange completions bash > ~/.local/share/bash-completion/completions/lagrange\n  zsh:         lagrange completions zsh > ~/.zfunc/_lagrange   (with fpath+=~/.zfunc before compinit)\n  fish:        lagrange completions fish > ~/.config/fish/completions/lagrange.fish\n  powershell:  lagrange completions powershell >> $PROFILE"
+    )]
+    Completions {
+        /// The shell to complete for.
+        shell: clap_complete::Shell,
+    },
+    /// Print the manual page (roff).
+    #[command(
+        after_help = "Install:\n  mkdir -p ~/.local/share/man/man1 && lagrange man > ~/.local/share/man/man1/lagrange.1\n  man lagrange"
+    )]
+    Man,
 }

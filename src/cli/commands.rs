@@ -26,6 +26,8 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
             let dir = dir.clone().or(cli.global.exercises.clone());
             return validate(dir.as_deref(), *json, *models, out, err);
         }
+        Some(Command::Completions { shell }) => return completions(*shell, out, err),
+        Some(Command::Man) => return man_page(out, err),
         _ => None,
     };
     if let Some(c) = code {
@@ -34,7 +36,7 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
     let loaded = match load_course(cli.global.exercises.as_deref()) {
         Ok(l) => l,
         Err(e) => {
-            let _ = writeln!(err, "lagrange: {}", clean(&e.to_string()));
+            let _ = writeln!(err, "lagrange: {}", clean(&e.clone()));
             return USAGE;
         }
     };
@@ -47,19 +49,26 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
     }
     let progress_path = cli.global.progress.clone().or_else(progress::default_path);
     match cli.command.unwrap_or(Command::Study { student: None }) {
-        Command::Study { student } => study(loaded, progress_path, student.or(cli.global.student.clone()), err),
+        Command::Study { student } => {
+            let colored = cli.global.color.colored(std::env::var("NO_COLOR").ok().as_deref());
+            study(loaded, progress_path, student.or(cli.global.student.clone()), colored, err)
+        }
         Command::List { json } => list(&loaded.course, progress_path.as_deref(), json, out),
         Command::Show { id, json } => show(&loaded.course, &id, json, out, err),
         Command::Check { id, answer, json, params } => check_one(&loaded.course, &id, &answer, &params, json, out, err),
         Command::Grade(g) => grade(&loaded.course, &g, out, err),
         Command::Variant { id, student, course_version, json } => {
-            variant(&loaded.course, &id, &student, &course_version, json, out, err)
+            let version = course_version.unwrap_or_else(|| loaded.course.version.clone());
+            variant(&loaded.course, &id, &student, &version, json, out, err)
         }
         Command::Lab(a) => lab(&loaded.course, &a, out, err),
         Command::Key { id, params, student, course_version, json } => {
-            key(&loaded.course, id.as_deref(), &params, student.as_deref(), &course_version, json, out, err)
+            let version = course_version.unwrap_or_else(|| loaded.course.version.clone());
+            key(&loaded.course, id.as_deref(), &params, student.as_deref(), &version, json, out, err)
         }
-        Command::Validate { .. } | Command::Plot { .. } => unreachable!("handled above"),
+        Command::Validate { .. } | Command::Plot { .. } | Command::Completions { .. } | Command::Man => {
+            unreachable!("handled above")
+        }
     }
 }
 
@@ -70,7 +79,7 @@ fn load_course(dir: Option<&Path>) -> Result<Loaded, String> {
     }
 }
 
-fn study(loaded: Loaded, progress_path: Option<PathBuf>, student: Option<String>, err: Out) -> i32 {
+fn study(loaded: Loaded, progress_path: Option<PathBuf>, student: Option<String>, colored: bool, err: Out) -> i32 {
     use std::io::IsTerminal;
     if !std::io::stdin().is_terminal() || !std::io::stdout().is_terminal() {
         let _ = writeln!(
@@ -79,7 +88,7 @@ fn study(loaded: Loaded, progress_path: Option<PathBuf>, student: Option<String>
         );
         return USAGE;
     }
-    match crate::tui::run(loaded, progress_path, student) {
+    match crate::tui::run(loaded, progress_path, student, crate::tui::theme::Theme::new(colored)) {
         Ok(()) => OK,
         Err(e) => {
             let _ = writeln!(err, "lagrange: {}", clean(&e.to_string()));
@@ -203,7 +212,7 @@ pub fn show_text(course: &Course, ex: &Exercise) -> String {
 /// The plain-text form of an exercise with the given parameter values.
 pub fn show_text_with(course: &Course, ex: &Exercise, params: &[f64]) -> String {
     let params = params.to_vec();
-    let chapter_title = course.chapters.iter().find(|c| c.number == ex.chapter).map(|c| c.title.as_str()).unwrap_or("");
+    let chapter_title = course.chapters.iter().find(|c| c.number == ex.chapter).map_or("", |c| c.title.as_str());
     let mut s = format!(
         "{} · {}\n{} · {}\n\n",
         ex.id(),
@@ -297,7 +306,7 @@ fn check_one(course: &Course, id: &str, answer: &str, overrides: &[String], json
     let params = match apply_params(ex, overrides) {
         Ok(p) => p,
         Err(e) => {
-            let _ = writeln!(err, "lagrange: {}", clean(&e.to_string()));
+            let _ = writeln!(err, "lagrange: {}", clean(&e.clone()));
             return USAGE;
         }
     };
@@ -318,12 +327,21 @@ fn grade(course: &Course, g: &GradeArgs, out: Out, err: Out) -> i32 {
     let files = match crate::grade::submission_files(&g.path) {
         Ok(f) => f,
         Err(e) => {
-            let _ = writeln!(err, "lagrange: {}", clean(&e.to_string()));
+            let _ = writeln!(err, "lagrange: {}", clean(&e.clone()));
             return USAGE;
         }
     };
     if files.is_empty() {
         let _ = writeln!(err, "lagrange: no submission files (*.json) in {}", clean(&g.path.display().to_string()));
+        return USAGE;
+    }
+    if g.format == crate::grade::report::Format::Gradescope && !g.json && files.len() != 1 {
+        let _ = writeln!(
+            err,
+            "lagrange: --format gradescope writes the results.json of one submission; {} holds {} (grade each file, or use --format json)",
+            clean(&g.path.display().to_string()),
+            files.len()
+        );
         return USAGE;
     }
     if let Some(out_path) = &g.output
@@ -332,7 +350,7 @@ fn grade(course: &Course, g: &GradeArgs, out: Out, err: Out) -> i32 {
         let _ = writeln!(err, "lagrange: refusing to write the report to {}: {why}", out_path.display());
         return USAGE;
     }
-    let jobs = g.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let jobs = g.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
     let report = crate::grade::grade_files(course, &files, jobs);
     let format = if g.json { crate::grade::report::Format::Json } else { g.format };
     let text = crate::grade::report::render(&report, format);
@@ -467,7 +485,7 @@ fn validate(dir: Option<&Path>, json: bool, models: bool, out: Out, err: Out) ->
     let loaded = match validated(dir) {
         Ok(l) => l,
         Err(e) => {
-            let _ = writeln!(err, "lagrange: {}", clean(&e.to_string()));
+            let _ = writeln!(err, "lagrange: {}", clean(&e.clone()));
             return USAGE;
         }
     };
@@ -486,7 +504,7 @@ fn validate(dir: Option<&Path>, json: bool, models: bool, out: Out, err: Out) ->
         for p in &loaded.problems {
             let _ = writeln!(out, "{}", clean(&p.to_string()));
         }
-        let where_ = dir.map(|d| d.display().to_string()).unwrap_or_else(|| "bundled exercises".into());
+        let where_ = dir.map_or_else(|| "bundled exercises".into(), |d| d.display().to_string());
         if loaded.problems.is_empty() {
             let _ = writeln!(out, "ok: {where_}: {count} exercises in {chapters} chapters, no problems");
         } else {
@@ -496,13 +514,43 @@ fn validate(dir: Option<&Path>, json: bool, models: bool, out: Out, err: Out) ->
     if loaded.problems.is_empty() { OK } else { FAILED }
 }
 
+/// The completion script clap_complete generates from the command definitions, so it can
+/// never disagree with the parser.
+fn completions(shell: clap_complete::Shell, out: Out, err: Out) -> i32 {
+    use clap_complete::Generator;
+    let mut cmd = <Cli as clap::CommandFactory>::command();
+    cmd.set_bin_name("lagrange");
+    cmd.build();
+    written(shell.try_generate(&cmd, out), "the completion script", err)
+}
+
+/// The man page clap_mangen renders from the same definitions (subcommands as sections).
+fn man_page(out: Out, err: Out) -> i32 {
+    let cmd = <Cli as clap::CommandFactory>::command();
+    written(clap_mangen::Man::new(cmd).render(out), "the man page", err)
+}
+
+/// The exit code of writing `what`: a reader that stopped early (`| head`) is no error.
+fn written(result: std::io::Result<()>, what: &str, err: Out) -> i32 {
+    match result {
+        Ok(()) => OK,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => OK,
+        Err(e) => {
+            let _ = writeln!(err, "lagrange: could not write {what}: {e}");
+            FAILED
+        }
+    }
+}
+
 fn plot(name: Option<&str>, params: &[String], width: usize, height: usize, unicode: bool, out: Out, err: Out) -> i32 {
     let Some(name) = name else {
+        // Plain ASCII like the plots themselves, unless --unicode.
+        let text = |s: &str| if unicode { s.to_string() } else { crate::plot::ascii::to_ascii(s) };
         let _ = writeln!(out, "Plots (lagrange plot NAME [--param k=v] [--width W --height H] [--unicode]):");
         for p in crate::plots::all() {
-            let _ = writeln!(out, "\n  {:<16} {}", p.name, p.about);
+            let _ = writeln!(out, "\n  {:<16} {}", p.name, text(p.about));
             for (n, v, what) in p.params {
-                let _ = writeln!(out, "      {n:<8} = {:<8} {what}", crate::numbers::format_number(*v));
+                let _ = writeln!(out, "      {n:<8} = {:<8} {}", crate::numbers::format_number(*v), text(what));
             }
         }
         return OK;
@@ -513,7 +561,7 @@ fn plot(name: Option<&str>, params: &[String], width: usize, height: usize, unic
         return USAGE;
     };
     if width < 40 || height < 12 || width > 1000 || height > 500 {
-        let _ = writeln!(err, "lagrange: --width must be 40..1000 and --height 12..500 (got {width}×{height})");
+        let _ = writeln!(err, "lagrange: --width must be 40..1000 and --height 12..500 (got {width}x{height})");
         return USAGE;
     }
     match spec.build_with(params) {

@@ -3,7 +3,7 @@
 //! A broken exercise is left out and reported; the rest of the course still loads, so the
 //! TUI always starts.
 //!
-//! Loading runs the cheap, structural checks as named steps ([`build`]); the semantic
+//! Loading runs the cheap, structural checks as named steps (`build`); the semantic
 //! checks that cost (references computable at the samples, variants drawable, the
 //! exercise's own examples judged as they say) are [`check_semantics`], run by
 //! `lagrange validate` and by one test over the bundled course, not at every start.
@@ -221,7 +221,7 @@ fn check_numbers(spec: &ExerciseSpec, errs: &mut Vec<String>) {
     match spec.significant_figures {
         Some(d) if !(1..=15).contains(&d) => errs.push(format!("significant_figures {d} must be from 1 to 15")),
         Some(_) if spec.tolerance.is_some() => {
-            errs.push("give either tolerance or significant_figures, not both".to_string())
+            errs.push("give either tolerance or significant_figures, not both".to_string());
         }
         _ => {}
     }
@@ -327,7 +327,7 @@ fn bind_model(
         (Shape::Numbers(n), Some(m)) if n == m => {}
         (Shape::Choice, None) => {}
         (shape, _) => {
-            errs.push(format!("model {} returns {shape:?}, which does not fit a {} answer", model.op(), kind.name()))
+            errs.push(format!("model {} returns {shape:?}, which does not fit a {} answer", model.op(), kind.name()));
         }
     }
     Some((model, bindings))
@@ -398,7 +398,8 @@ pub fn check_semantics(ex: &Exercise) -> Vec<String> {
     let mut errs = Vec::new();
     if !ex.spec.params.is_empty() {
         for student in ["validate-a", "validate-b", "validate-c"] {
-            if super::variant::try_params(ex, super::variant::COURSE_VERSION, student).is_none() {
+            // Drawability does not depend on the version: any version string tells.
+            if super::variant::try_params(ex, "validate", student).is_none() {
                 errs.push(format!("no usable variant could be drawn for a sample student ({student})"));
                 break;
             }
@@ -436,7 +437,7 @@ fn exercise_label(raw: &str, n: usize) -> String {
     struct IdOnly {
         id: String,
     }
-    serde_json::from_str::<IdOnly>(raw).map(|x| x.id).unwrap_or_else(|_| format!("#{} in the file", n + 1))
+    serde_json::from_str::<IdOnly>(raw).map_or_else(|_| format!("#{} in the file", n + 1), |x| x.id)
 }
 
 /// serde's message without its own position (which counts from the exercise, not the file).
@@ -517,10 +518,67 @@ fn load_systems(files: &[&(String, String)], problems: &mut Vec<Problem>) -> Sys
     systems
 }
 
-/// Loads chapter and systems files given as (file name, contents).
+/// The name of a course folder's manifest.
+pub const MANIFEST: &str = "course.json";
+
+/// The chapter-file format this lagrange reads.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// A course folder's `course.json`: which course, which version of its variants, which
+/// format its chapter files are written in.
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    #[serde(default)]
+    pub course: Option<String>,
+    pub course_version: String,
+    pub format_version: u32,
+}
+
+impl Default for Manifest {
+    /// A folder without a manifest: version "1" of the first format.
+    fn default() -> Self {
+        Manifest { course: None, course_version: "1".into(), format_version: FORMAT_VERSION }
+    }
+}
+
+fn is_manifest(file: &str) -> bool {
+    Path::new(file).file_name().is_some_and(|n| n == MANIFEST)
+}
+
+/// The manifest among the sources (defaults without one); problems go to `problems`.
+fn read_manifest(files: &[&(String, String)], problems: &mut Vec<Problem>) -> Manifest {
+    let Some((file, text)) = files.first() else { return Manifest::default() };
+    let problem = |message: String| Problem { file: file.clone(), exercise: None, message };
+    match serde_json::from_str::<Manifest>(text) {
+        Ok(m) if m.format_version > FORMAT_VERSION => {
+            problems.push(problem(format!(
+                "format_version {} is newer than this lagrange reads ({FORMAT_VERSION}); update lagrange",
+                m.format_version
+            )));
+            m
+        }
+        Ok(m) if m.course_version.trim().is_empty() || m.course_version.chars().any(crate::text::is_unsafe) => {
+            problems.push(problem("course_version must be a non-empty printable string, e.g. \"1\"".into()));
+            Manifest { course_version: "1".into(), ..m }
+        }
+        Ok(m) => m,
+        Err(e) => {
+            problems.push(problem(format!(
+                "not a valid manifest ({{\"course_version\": \"1\", \"format_version\": 1}}): {e}"
+            )));
+            Manifest::default()
+        }
+    }
+}
+
+/// Loads chapter and systems files given as (file name, contents), with the folder's
+/// manifest `course.json` if there is one.
 pub fn load_sources(sources: &[(String, String)]) -> Loaded {
     let mut problems = Vec::new();
-    let (system_files, chapter_files): (Vec<_>, Vec<_>) = sources.iter().partition(|(_, t)| is_systems_file(t));
+    let (manifests, sources): (Vec<_>, Vec<_>) = sources.iter().partition(|(f, _)| is_manifest(f));
+    let manifest = read_manifest(&manifests, &mut problems);
+    let (system_files, chapter_files): (Vec<_>, Vec<_>) = sources.into_iter().partition(|(_, t)| is_systems_file(t));
     let systems = load_systems(&system_files, &mut problems);
     let mut chapters: Vec<Chapter> = Vec::new();
     let mut ids: HashMap<String, String> = HashMap::new();
@@ -547,14 +605,14 @@ pub fn load_sources(sources: &[(String, String)]) -> Loaded {
             match build(&spec, &number, file, &systems) {
                 Ok(ex) => exercises.push(ex),
                 Err(errs) => {
-                    problems.extend(dedup(errs).into_iter().map(|message| problem(Some(spec.id.clone()), message)))
+                    problems.extend(dedup(errs).into_iter().map(|message| problem(Some(spec.id.clone()), message)));
                 }
             }
         }
         chapters.push(Chapter { number, title, exercises });
     }
     chapters.sort_by_key(|c| chapter_order(&c.number));
-    Loaded { course: Course { chapters, systems }, problems }
+    Loaded { course: Course { version: manifest.course_version, chapters, systems }, problems }
 }
 
 /// A chapter file's number, title and exercise specs. A well-formed file is parsed in one

@@ -36,6 +36,10 @@ pub fn chapter_label(number: &str) -> String {
 
 #[derive(Debug, Clone, Default)]
 pub struct Course {
+    /// The version variants are drawn for (`course_version` in `course.json`): changing a
+    /// parameter's range, step or values changes every student's numbers, so it must be
+    /// bumped then (a test holds the bundled course to that).
+    pub version: String,
     pub chapters: Vec<Chapter>,
     /// The mechanical systems of `systems.json`, by name (the lab's presets).
     pub systems: crate::models::Systems,

@@ -19,9 +19,6 @@ use super::sampling;
 use super::schema::ParamSpec;
 use crate::rng::{SplitMix64, fnv1a64};
 
-/// The course version variants are drawn for when a submission does not say.
-pub const COURSE_VERSION: &str = "1";
-
 const TRIES: usize = 100;
 
 /// The seed of a student's variant of an exercise (reported with grades).

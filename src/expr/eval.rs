@@ -70,19 +70,19 @@ trait Scratch<T>: std::ops::Deref<Target = [T]> {
 
 impl<T> Scratch<T> for Vec<T> {
     fn clear(&mut self) {
-        Vec::clear(self)
+        Vec::clear(self);
     }
     fn push(&mut self, x: T) {
-        Vec::push(self, x)
+        Vec::push(self, x);
     }
 }
 
 impl<T, const N: usize> Scratch<T> for SmallVec<[T; N]> {
     fn clear(&mut self) {
-        SmallVec::clear(self)
+        SmallVec::clear(self);
     }
     fn push(&mut self, x: T) {
-        SmallVec::push(self, x)
+        SmallVec::push(self, x);
     }
 }
 
@@ -258,7 +258,7 @@ impl Expr {
         match self.nodes[id] {
             Node::Num(n) => write!(f, "{}", format_number(n)),
             Node::Const(c) => write!(f, "{}", c.name()),
-            Node::Var(s) => write!(f, "{}", self.var_names.get(s).map(String::as_str).unwrap_or("?")),
+            Node::Var(s) => write!(f, "{}", self.var_names.get(s).map_or("?", String::as_str)),
             Node::Neg(a) => {
                 write!(f, "-")?;
                 wrap(self, a, self.prec(a) < 4, f)

@@ -104,6 +104,7 @@ fn is_name_char(c: char, first: bool) -> bool {
         || (!first && (c.is_ascii_digit() || ('₀'..='₉').contains(&c) || ('\u{0300}'..='\u{036F}').contains(&c)))
 }
 
+#[allow(clippy::too_many_lines, reason = "one match over the token classes reads best as a single scanner loop")]
 pub fn lex(src: &str) -> Result<Vec<Token>, ParseError> {
     let chars: Vec<char> = src.chars().collect();
     let mut out = Vec::new();

@@ -55,27 +55,27 @@ pub fn fold(name: &str) -> String {
             // Precomposed dotted Latin letters.
             'ẋ' => {
                 base.push('x');
-                dots += 1
+                dots += 1;
             }
             'ẏ' => {
                 base.push('y');
-                dots += 1
+                dots += 1;
             }
             'ż' => {
                 base.push('z');
-                dots += 1
+                dots += 1;
             }
             'ṙ' => {
                 base.push('r');
-                dots += 1
+                dots += 1;
             }
             'ṗ' => {
                 base.push('p');
-                dots += 1
+                dots += 1;
             }
             'ṫ' => {
                 base.push('t');
-                dots += 1
+                dots += 1;
             }
             _ => match GREEK.iter().find(|(g, _)| *g == c) {
                 Some((_, ascii)) => base.push_str(ascii),

@@ -162,7 +162,7 @@ impl Parser<'_> {
     fn expr(&mut self, min_bp: u8) -> Result<NodeId, ParseError> {
         self.depth += 1;
         if self.depth > MAX_DEPTH {
-            let span = self.peek().map(|t| t.span).unwrap_or(self.end_span());
+            let span = self.peek().map_or(self.end_span(), |t| t.span);
             return Err(ParseError::new(format!("the formula is nested too deeply (over {MAX_DEPTH} levels)"), span));
         }
         let result = self.expr_inner(min_bp);

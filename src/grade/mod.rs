@@ -181,7 +181,7 @@ pub fn grade_bytes(course: &Course, file: &str, bytes: &[u8]) -> StudentReport {
     let mut r = StudentReport {
         file: file.to_string(),
         student: None,
-        course_version: variant::COURSE_VERSION.to_string(),
+        course_version: course.version.clone(),
         problems: Vec::new(),
         entries: Vec::new(),
         score: 0.0,
@@ -196,19 +196,16 @@ pub fn grade_bytes(course: &Course, file: &str, bytes: &[u8]) -> StudentReport {
             return finish(course, r, None);
         }
     };
-    let top = match serde_json::from_str::<Top>(text) {
-        Ok(t) => t,
-        Err(_) => {
-            // Say what the document is, if it is JSON at all.
-            let what = match serde_json::from_str::<serde_json::Value>(text) {
-                Ok(v) => {
-                    format!("the submission is {}; it must be an object with \"student\" and \"answers\"", kind_of(&v))
-                }
-                Err(e) => format!("not valid JSON: {e}"),
-            };
-            r.problems.push(what);
-            return finish(course, r, None);
-        }
+    let Ok(top) = serde_json::from_str::<Top>(text) else {
+        // Say what the document is, if it is JSON at all.
+        let what = match serde_json::from_str::<serde_json::Value>(text) {
+            Ok(v) => {
+                format!("the submission is {}; it must be an object with \"student\" and \"answers\"", kind_of(&v))
+            }
+            Err(e) => format!("not valid JSON: {e}"),
+        };
+        r.problems.push(what);
+        return finish(course, r, None);
     };
     // A key given twice is ambiguous (which student? which answers?): say so and grade
     // nothing rather than silently keep one of them.
@@ -249,14 +246,14 @@ pub fn grade_bytes(course: &Course, file: &str, bytes: &[u8]) -> StudentReport {
             }
             ("course_version", Field::Value(serde_json::Value::String(v))) => r.course_version = v,
             ("course_version", Field::Value(v)) => {
-                r.problems.push(format!("\"course_version\" must be a string, not {}", kind_of(&v)))
+                r.problems.push(format!("\"course_version\" must be a string, not {}", kind_of(&v)));
             }
             ("answers", Field::Answers(Answers::Map(m))) => answers = Some(m),
             ("answers", Field::Answers(Answers::Not(kind))) => {
-                r.problems.push(format!("\"answers\" must be an object keyed by exercise id, not {kind}"))
+                r.problems.push(format!("\"answers\" must be an object keyed by exercise id, not {kind}"));
             }
             (other, _) => {
-                r.problems.push(format!("unknown field \"{other}\" (expected student, course_version, answers)"))
+                r.problems.push(format!("unknown field \"{other}\" (expected student, course_version, answers)"));
             }
         }
     }

@@ -1,6 +1,7 @@
 //! Grade reports in the formats instructors' tools read: a terminal table, JSON (schema in
 //! `schemas/report.schema.json`), CSV (one row per student), JUnit XML (one testsuite per
-//! student, one testcase per exercise) and Markdown. All are deterministic text.
+//! student, one testcase per exercise), Markdown and Gradescope's autograder `results.json`.
+//! All are deterministic text.
 //!
 //! Names, file names, ids and messages come from students, so every human-readable format
 //! passes them through [`clean`] (control and bidi characters written out as `\u{1b}`), and
@@ -18,6 +19,8 @@ pub enum Format {
     Csv,
     Junit,
     Markdown,
+    /// Gradescope's autograder `results.json`, for one submission.
+    Gradescope,
 }
 
 pub fn render(report: &ClassReport, format: Format) -> String {
@@ -27,7 +30,57 @@ pub fn render(report: &ClassReport, format: Format) -> String {
         Format::Csv => csv(report),
         Format::Junit => junit(report),
         Format::Markdown => markdown(report),
+        Format::Gradescope => gradescope(report),
     }
+}
+
+/// Gradescope's autograder results (its "Autograder Specifications": top-level `score`,
+/// `output`, `visibility`, `stdout_visibility`, `extra_data`, and `tests`, each with `name`,
+/// `number`, `score`, `max_score`, `status`, `output`, `visibility`). One submission per file:
+/// the CLI refuses a folder for this format; here the first submission is written.
+fn gradescope(r: &ClassReport) -> String {
+    let Some(st) = r.students.first() else { return "{}\n".into() };
+    let tests: Vec<serde_json::Value> = st
+        .entries
+        .iter()
+        .enumerate()
+        .map(|(i, e)| {
+            let mut output = format!("{}: {}", status_word(e.status), clean(&e.message));
+            if let Some(a) = &e.answer {
+                output.push_str(&format!("\nyour answer: {}", clean(a)));
+            }
+            if let Some(p) = &e.parsed {
+                output.push_str(&format!("\nread as: {}", clean(p)));
+            }
+            serde_json::json!({
+                "name": clean(&e.id),
+                "number": (i + 1).to_string(),
+                "score": e.score,
+                "max_score": e.max_score,
+                "status": if e.status == Status::Correct { "passed" } else { "failed" },
+                "output": output,
+                "visibility": "visible",
+            })
+        })
+        .collect();
+    let mut summary = format!("{} / {} ({}%)", num(st.score), num(st.max_score), num(st.percent));
+    for p in &st.problems {
+        summary.push_str(&format!("\nproblem: {}", clean(p)));
+    }
+    let v = serde_json::json!({
+        "score": st.score,
+        "output": summary,
+        "visibility": "visible",
+        "stdout_visibility": "hidden",
+        "extra_data": {
+            "student": st.student.as_deref().map(clean),
+            "course_version": clean(&st.course_version),
+            "file": clean(&st.file),
+            "max_score": st.max_score,
+        },
+        "tests": tests,
+    });
+    serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"
 }
 
 fn status_word(s: Status) -> &'static str {
@@ -197,7 +250,7 @@ fn junit(r: &ClassReport) -> String {
             match en.status {
                 Status::Correct => s.push_str("</testcase>\n"),
                 Status::Ungraded => {
-                    s.push_str(&format!("\n      <error message=\"{}\"/>\n    </testcase>\n", xml(&en.message)))
+                    s.push_str(&format!("\n      <error message=\"{}\"/>\n    </testcase>\n", xml(&en.message)));
                 }
                 other => s.push_str(&format!(
                     "\n      <failure type=\"{}\" message=\"{}\"/>\n    </testcase>\n",

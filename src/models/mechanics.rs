@@ -103,6 +103,10 @@ pub struct SystemModel {
 }
 
 impl SystemModel {
+    #[allow(
+        clippy::too_many_lines,
+        reason = "one arm per operator laying out its slots; splitting would scatter the table"
+    )]
     pub fn new(sys: Arc<System>, op: Op) -> Result<Self, BuildError> {
         let n = sys.dof();
         let needs_lagrangian = !matches!(op, Op::Hamiltonian | Op::Hamilton | Op::Poisson(_) | Op::Lyapunov);

@@ -172,6 +172,10 @@ fn valid_name(name: &str) -> bool {
 
 impl System {
     /// Checks and parses a system spec.
+    #[allow(
+        clippy::too_many_lines,
+        reason = "validation of every field of a spec in file order, each with its own message"
+    )]
     pub fn compile(spec: &SystemSpec) -> Result<System, BuildError> {
         let name = spec.name.as_str();
         let n = spec.coordinates.len();
@@ -272,7 +276,7 @@ impl System {
             let q = coords
                 .iter()
                 .map(|c| {
-                    let text = e.q.get(c).map(String::as_str).unwrap_or("0");
+                    let text = e.q.get(c).map_or("0", String::as_str);
                     parse(&format!("equilibrium {} {c}", e.name), text, &param_scope)
                 })
                 .collect::<Result<Vec<_>, _>>()?;

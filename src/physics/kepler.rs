@@ -203,7 +203,7 @@ fn binet(mu: f64, k: f64, rp: f64, vp: f64) -> Result<impl Fn(f64, &State<2>) ->
 /// Tolerances for Binet's equation: w is O(1) in these units.
 const BINET_TOL: Tolerances = Tolerances { rtol: 1e-13, atol: 1e-15, max_step: f64::INFINITY, max_steps: 100_000 };
 
-/// The distance r at the polar angle `phi` (from the start) of the orbit of [`binet`],
+/// The distance r at the polar angle `phi` (from the start) of the orbit of `binet`,
 /// integrated in the angle. Err where the orbit has escaped before `phi` (w reaches 0).
 pub fn radius_at_angle(mu: f64, k: f64, rp: f64, vp: f64, phi: f64) -> Result<f64, CoreError> {
     let f = binet(mu, k, rp, vp)?;

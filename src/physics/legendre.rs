@@ -515,7 +515,7 @@ mod tests {
             assert!((env[i] - expect).abs() < 1e-9, "v={v}: {} vs {expect}", env[i]);
         }
         // For convex f the envelope is f itself.
-        let conv: Vec<f64> = vs.iter().map(|v| v.exp()).collect();
+        let conv: Vec<f64> = vs.iter().map(num_dual::DualNum::exp).collect();
         assert_eq!(convex_envelope(&vs, &conv).unwrap(), conv);
         assert!(discrete_conjugate(&[1.0, 1.0], &[0.0, 0.0], &[0.0]).is_err());
     }

@@ -304,10 +304,10 @@ mod tests {
     }
 
     fn lf(a: &dyn Fn(&State<1>) -> State<1>, q: &mut State<1>, p: &mut State<1>, h: f64) {
-        leapfrog_step(&a, q, p, h)
+        leapfrog_step(&a, q, p, h);
     }
     fn y4(a: &dyn Fn(&State<1>) -> State<1>, q: &mut State<1>, p: &mut State<1>, h: f64) {
-        yoshida4_step(&a, q, p, h)
+        yoshida4_step(&a, q, p, h);
     }
 
     #[test]

@@ -74,7 +74,7 @@ pub fn growth_rate(m: Moments, axis: usize, omega0: f64) -> Result<f64, CoreErro
 const MAX_SCHUR_ITERATIONS: usize = 1000;
 
 /// The eigenvalues of a real 3×3 matrix. Refuses non-finite entries and stops after
-/// [`MAX_SCHUR_ITERATIONS`]: nalgebra's unbounded iteration never ends on NaN or on entries
+/// `MAX_SCHUR_ITERATIONS`: nalgebra's unbounded iteration never ends on NaN or on entries
 /// whose squares overflow.
 pub fn eigenvalues(a: Matrix3<f64>) -> Result<Vec<nalgebra::Complex<f64>>, CoreError> {
     if a.iter().any(|x| !x.is_finite()) {

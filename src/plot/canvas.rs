@@ -111,11 +111,11 @@ impl Canvas {
                 (Style::Line, Mode::Unicode) => self.dot(x, y),
                 (Style::Line, Mode::Ascii) => {
                     let c = self.slope_char(dx, dy, false);
-                    self.put(col, row, c, Priority::Line)
+                    self.put(col, row, c, Priority::Line);
                 }
                 (Style::Emphasis, _) => {
                     let c = self.slope_char(dx, dy, true);
-                    self.put(col, row, c, Priority::Emphasis)
+                    self.put(col, row, c, Priority::Emphasis);
                 }
                 (Style::Glyph(c), _) => self.put(col, row, c, Priority::Glyph),
             }

@@ -1,9 +1,11 @@
 //! Figures: panels of layers in data coordinates, laid out with axes, tick labels, titles
 //! and a legend inside a fixed character budget.
 
+use super::ascii::to_ascii;
 use super::canvas::{Canvas, Mode, Style, contour_segments};
 use super::ticks::{label, ticks};
-use crate::text::fit;
+use crate::text::fit_with;
+use std::borrow::Cow;
 use unicode_width::UnicodeWidthStr;
 
 /// A function of two variables, for contours.
@@ -108,6 +110,19 @@ pub struct Rendered {
     pub frames: Vec<Frame>,
 }
 
+/// A text of the plot (title, legend, axis name) in the output's alphabet.
+fn text(s: &str, mode: Mode) -> Cow<'_, str> {
+    match mode {
+        Mode::Ascii => Cow::Owned(to_ascii(s)),
+        Mode::Unicode => Cow::Borrowed(s),
+    }
+}
+
+/// Pads or cuts to `width` columns, with an ellipsis of the output's alphabet.
+fn fit(s: &str, width: usize, mode: Mode) -> String {
+    fit_with(s, width, if mode == Mode::Ascii { "..." } else { "…" })
+}
+
 fn axis_chars(mode: Mode) -> (char, char, char, char, char) {
     match mode {
         Mode::Ascii => ('|', '-', '+', '+', '+'),
@@ -122,6 +137,7 @@ fn legend_lines(legend: &[(String, String)], width: usize, mode: Mode) -> Vec<St
         // '#' names the emphasized curve, which Unicode mode draws with heavy lines.
         let sym = if mode == Mode::Unicode && sym == "#" { "━" } else { sym.as_str() };
         let item = if what.is_empty() { sym.to_string() } else { format!("{sym} {what}") };
+        let item = text(&item, mode);
         if !line.is_empty() && line.width() + 3 + item.width() > width {
             lines.push(std::mem::take(&mut line));
         }
@@ -133,14 +149,14 @@ fn legend_lines(legend: &[(String, String)], width: usize, mode: Mode) -> Vec<St
     if !line.is_empty() {
         lines.push(line);
     }
-    lines.into_iter().map(|l| fit(&l, width).trim_end().to_string()).collect()
+    lines.into_iter().map(|l| fit(&l, width, mode).trim_end().to_string()).collect()
 }
 
 /// Renders a plot into exactly `height` lines of at most `width` columns.
 pub fn render(plot: &Plot, width: usize, height: usize, mode: Mode) -> Rendered {
     let width = width.max(20);
     let height = height.max(6);
-    let mut lines: Vec<String> = vec![fit(&plot.title, width).trim_end().to_string()];
+    let mut lines: Vec<String> = vec![fit(&text(&plot.title, mode), width, mode).trim_end().to_string()];
     // The legend may take 1 line below 16 rows, 2 below 30, else 3; the rest is cut with "…".
     let mut legend = legend_lines(&plot.legend, width, mode);
     let room = if height < 16 {
@@ -153,7 +169,7 @@ pub fn render(plot: &Plot, width: usize, height: usize, mode: Mode) -> Rendered 
     if legend.len() > room {
         legend.truncate(room);
         if let Some(last) = legend.last_mut() {
-            *last = fit(&format!("{last} …"), width).trim_end().to_string();
+            *last = fit(&format!("{last} {}", text("…", mode)), width, mode).trim_end().to_string();
         }
     }
     let body = height - 1 - legend.len();
@@ -178,7 +194,7 @@ pub fn render(plot: &Plot, width: usize, height: usize, mode: Mode) -> Rendered 
         for k in 0..row_h {
             let parts: Vec<String> = blocks.iter().map(|b| b.get(k).cloned().unwrap_or_default()).collect();
             let widths: Vec<usize> = (0..n).map(|i| avail / n + usize::from(i < avail % n)).collect();
-            let joined: Vec<String> = parts.iter().zip(&widths).map(|(p, w)| fit(p, *w)).collect();
+            let joined: Vec<String> = parts.iter().zip(&widths).map(|(p, w)| fit(p, *w, mode)).collect();
             lines.push(joined.join(&" ".repeat(gap)).trim_end().to_string());
         }
     }
@@ -198,9 +214,10 @@ fn render_panel(panel: &Panel, w: usize, h: usize, mode: Mode) -> (Vec<String>, 
     } else if panel.title.is_empty() {
         panel.y_name.clone()
     } else {
-        format!("{} · {}", panel.title, panel.y_name)
+        let sep = if mode == Mode::Ascii { " - " } else { " · " };
+        format!("{}{sep}{}", panel.title, panel.y_name)
     };
-    out.push(fit(&title, w).trim_end().to_string());
+    out.push(fit(&text(&title, mode), w, mode).trim_end().to_string());
     let plot_h = h.saturating_sub(3).max(1);
     let (mut xr, mut yr) = (panel.x_range, panel.y_range);
     // Y labels: ticks first, then the label column's width from them.
@@ -252,7 +269,7 @@ fn render_panel(panel: &Panel, w: usize, h: usize, mode: Mode) -> (Vec<String>, 
     }
     out.push(format!("{}{corner}{}", " ".repeat(label_w), axis.iter().collect::<String>()));
     let mut label_row: String = labels.iter().collect();
-    let name = &panel.x_name;
+    let name = text(&panel.x_name, mode);
     let trimmed = label_row.trim_end().width();
     if !name.is_empty() && trimmed + 2 + name.width() <= w {
         let pad = w - name.width() - trimmed;

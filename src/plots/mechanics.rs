@@ -525,7 +525,7 @@ fn pendulum(p: &Params) -> Result<Plot, PlotError> {
             s.push((th, pp[0]));
         }
     }
-    let end = traj.last().map(|(q, pp)| (wrap(q[0]), pp[0])).unwrap_or((th0, p0));
+    let end = traj.last().map_or((th0, p0), |(q, pp)| (wrap(q[0]), pp[0]));
     let mut panel = Panel::new("", (-PI, PI), (-pmax, pmax), "θ (rad)", "p = θ̇ (1/s)").with(Layer::Contour {
         f: Box::new(h),
         levels,

@@ -111,7 +111,7 @@ pub fn check_links(course: &Course) -> Vec<Problem> {
     for ex in course.exercises() {
         let Some(link) = &ex.spec.plot else { continue };
         let mut problem = |message: String| {
-            out.push(Problem { file: ex.source.clone(), exercise: Some(ex.id().to_string()), message })
+            out.push(Problem { file: ex.source.clone(), exercise: Some(ex.id().to_string()), message });
         };
         let Some(plot) = find(&link.name) else {
             problem(format!("unknown plot '{}' (see lagrange plot)", link.name));

@@ -23,6 +23,8 @@ pub enum Context {
     TooSmall,
     /// The lab's list of systems (typing a Lagrangian uses the answer field's keys).
     Lab,
+    /// The search box over all exercises (keys type the query).
+    Search,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -57,6 +59,11 @@ pub enum Action {
     Insert(char),
     /// Text pasted in one piece (bracketed paste): inserted at once, cut at the answer limit.
     Paste(String),
+    /// To the first / last row of a list, or the top / end of the text.
+    First,
+    Last,
+    /// Open the search over every exercise's id and title.
+    OpenSearch,
 }
 
 /// What the loop must do after an update.
@@ -118,7 +125,21 @@ pub struct App {
     /// Terminal size as last seen by the loop (columns, rows).
     pub viewport: (u16, u16),
     pub lab: Option<LabScreen>,
+    /// Colours (or their absence, for NO_COLOR and `--color never`).
+    pub theme: super::theme::Theme,
+    /// The search box, while open.
+    pub search: Option<Search>,
 }
+
+/// The `/` search: a query and the selected row of its matches.
+#[derive(Debug, Clone, Default)]
+pub struct Search {
+    pub query: LineEditor,
+    pub cursor: usize,
+}
+
+/// Most matches a search lists.
+pub const SEARCH_LIMIT: usize = 200;
 
 /// The lab screen: a list of preset systems and a last row to type one's own Lagrangian;
 /// the analysis of the chosen one, and its phase plot.
@@ -160,6 +181,59 @@ impl App {
             study: None,
             viewport: (80, 24),
             lab: None,
+            theme: super::theme::Theme::default(),
+            search: None,
+        }
+    }
+
+    /// The exercises (chapter, index) whose id or title contains the query, ignoring case, in
+    /// course order; every exercise for an empty query.
+    pub fn search_matches(&self) -> Vec<(usize, usize)> {
+        let Some(search) = &self.search else { return Vec::new() };
+        let q = search.query.text().trim().to_lowercase();
+        let mut out = Vec::new();
+        for (c, ch) in self.course.chapters.iter().enumerate() {
+            for (e, ex) in ch.exercises.iter().enumerate() {
+                if q.is_empty() || ex.id().to_lowercase().contains(&q) || ex.spec.title.to_lowercase().contains(&q) {
+                    out.push((c, e));
+                    if out.len() == SEARCH_LIMIT {
+                        return out;
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Where the student left off: the exercise opened last, or else (for a student who has
+    /// started) the first one not yet solved. A new student stays on the chapter list. Esc
+    /// leads back to the chapter's list and from there to the chapters.
+    pub fn resume(&mut self) {
+        let position = |id: &str| {
+            self.course
+                .chapters
+                .iter()
+                .enumerate()
+                .find_map(|(c, ch)| ch.exercises.iter().position(|e| e.id() == id).map(|e| (c, e)))
+        };
+        let last = self.progress.last_opened.as_deref().and_then(position);
+        let first_unsolved = || {
+            if self.progress.exercises.is_empty() {
+                return None;
+            }
+            self.course.chapters.iter().enumerate().find_map(|(c, ch)| {
+                ch.exercises.iter().position(|e| self.progress.status(e.id()) != Status::Solved).map(|e| (c, e))
+            })
+        };
+        let (target, why) = match last {
+            Some(t) => (Some(t), "the exercise you had open last"),
+            None => (first_unsolved(), "your first unsolved exercise"),
+        };
+        if let Some((c, e)) = target {
+            self.open_exercise(c, e);
+            if self.status.is_none() {
+                self.status = Some(format!("Back at {why}; Esc leads to the lists."));
+            }
         }
     }
 
@@ -169,6 +243,9 @@ impl App {
         }
         if self.help_open {
             return Context::Help;
+        }
+        if self.search.is_some() {
+            return Context::Search;
         }
         match (self.screen, self.study.as_ref().map(|s| s.focus)) {
             (Screen::Exercise, Some(Focus::Answer)) => Context::Answer,
@@ -205,9 +282,7 @@ impl App {
             chapter,
             exercise,
             params: match &self.progress.student {
-                Some(student) => {
-                    crate::course::variant::params_for(ex, crate::course::variant::COURSE_VERSION, student)
-                }
+                Some(student) => crate::course::variant::params_for(ex, &self.course.version, student),
                 None => ex.default_params(),
             },
             input: LineEditor::default(),
@@ -221,11 +296,14 @@ impl App {
             plot_open: false,
             plot: None,
         });
+        self.chapter_cursor = chapter;
         self.exercise_cursor = exercise;
+        self.progress.last_opened = Some(ex.id().to_string());
         self.screen = Screen::Exercise;
     }
 
-    /// Applies one action; returns what the loop must do.
+    /// Applies one action; returns what the loop must do (dropping it would lose a save).
+    #[must_use = "the effects (saving progress, quitting) must be carried out"]
     pub fn update(&mut self, action: Action) -> Vec<Effect> {
         if action != Action::ToggleHelp && !matches!(action, Action::Insert(_) | Action::Paste(_)) {
             self.status = None;
@@ -234,6 +312,8 @@ impl App {
             Action::Quit => return vec![Effect::SaveProgress, Effect::Quit],
             Action::ToggleHelp => self.help_open = !self.help_open,
             _ if self.help_open => {}
+            _ if self.search.is_some() => self.update_search(action),
+            Action::OpenSearch => self.search = Some(Search::default()),
             _ => match self.screen {
                 Screen::Chapters => self.update_chapters(action),
                 Screen::Exercises => self.update_exercises(action),
@@ -244,12 +324,51 @@ impl App {
         Vec::new()
     }
 
+    fn update_search(&mut self, action: Action) {
+        let matches = self.search_matches();
+        let n = matches.len();
+        let Some(search) = self.search.as_mut() else { return };
+        match action {
+            Action::Back => self.search = None,
+            Action::Up => search.cursor = search.cursor.saturating_sub(1),
+            Action::Down => search.cursor = (search.cursor + 1).min(n.saturating_sub(1)),
+            Action::First => search.cursor = 0,
+            Action::Last => search.cursor = n.saturating_sub(1),
+            Action::Open | Action::Submit => match matches.get(search.cursor) {
+                Some(&(c, e)) => {
+                    self.search = None;
+                    self.open_exercise(c, e);
+                }
+                None => self.status = Some("No exercise matches; Backspace edits the search, Esc cancels.".into()),
+            },
+            Action::Insert(c) => {
+                search.query.insert(c);
+                search.cursor = 0;
+            }
+            Action::Paste(text) => {
+                search.query.paste(&text);
+                search.cursor = 0;
+            }
+            Action::Backspace => {
+                search.query.backspace();
+                search.cursor = 0;
+            }
+            Action::ClearInput => {
+                search.query.clear();
+                search.cursor = 0;
+            }
+            _ => {}
+        }
+    }
+
     fn update_chapters(&mut self, action: Action) {
         // The rows are the chapters, then the lab.
         let n = self.course.chapters.len();
         match action {
             Action::Up => self.chapter_cursor = self.chapter_cursor.saturating_sub(1),
             Action::Down => self.chapter_cursor = (self.chapter_cursor + 1).min(n),
+            Action::First => self.chapter_cursor = 0,
+            Action::Last => self.chapter_cursor = n,
             Action::Open if self.chapter_cursor == n => self.open_lab(),
             Action::Open => {
                 self.exercise_cursor = 0;
@@ -265,6 +384,8 @@ impl App {
         match action {
             Action::Up => self.exercise_cursor = self.exercise_cursor.saturating_sub(1),
             Action::Down => self.exercise_cursor = (self.exercise_cursor + 1).min(n.saturating_sub(1)),
+            Action::First => self.exercise_cursor = 0,
+            Action::Last => self.exercise_cursor = n.saturating_sub(1),
             Action::Open if n > 0 => self.open_exercise(self.chapter_cursor, self.exercise_cursor),
             Action::Back => self.screen = Screen::Chapters,
             _ => {}
@@ -291,6 +412,8 @@ impl App {
             Action::ScrollDown => s.scroll = s.scroll.saturating_add(1).min(s.max_scroll.get()),
             Action::PageUp => s.scroll = s.scroll.min(s.max_scroll.get()).saturating_sub(s.page.get().max(1)),
             Action::PageDown => s.scroll = s.scroll.saturating_add(s.page.get().max(1)).min(s.max_scroll.get()),
+            Action::First => s.scroll = 0,
+            Action::Last => s.scroll = s.max_scroll.get(),
             Action::Insert(c) => s.input.insert(c),
             Action::Paste(text) => {
                 let dropped = s.input.paste(&text);
@@ -424,6 +547,8 @@ impl App {
         match action {
             Action::Up => lab.cursor = lab.cursor.saturating_sub(1),
             Action::Down => lab.cursor = (lab.cursor + 1).min(rows - 1),
+            Action::First => lab.cursor = 0,
+            Action::Last => lab.cursor = rows - 1,
             Action::Open if lab.cursor + 1 == rows => lab.focus = Focus::Answer,
             Action::Open | Action::Submit => self.run_lab(),
             Action::FocusAnswer => {

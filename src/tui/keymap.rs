@@ -2,7 +2,7 @@
 //! overlay, so the two can never disagree.
 
 use super::app::{Action, Context};
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseEventKind};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Key {
@@ -22,10 +22,10 @@ pub struct Binding {
     pub help: &'static str,
 }
 
-use Context::{Answer, Help, Lab, Lists, Text, TooSmall};
+use Context::{Answer, Help, Lab, Lists, Search, Text, TooSmall};
 use Key::{Char, Code, Ctrl, Printable};
 
-const ALL: &[Context] = &[Lists, Text, Answer, Help, TooSmall, Lab];
+const ALL: &[Context] = &[Lists, Text, Answer, Help, TooSmall, Lab, Search];
 
 pub static BINDINGS: &[Binding] = &[
     Binding {
@@ -49,6 +49,58 @@ pub static BINDINGS: &[Binding] = &[
         action: Action::Quit,
         label: "q",
         help: "quit",
+    },
+    Binding {
+        contexts: &[Search],
+        keys: &[Code(KeyCode::Esc)],
+        action: Action::Back,
+        label: "Esc",
+        help: "cancel the search",
+    },
+    Binding {
+        contexts: &[Search],
+        keys: &[Code(KeyCode::Enter)],
+        action: Action::Open,
+        label: "Enter",
+        help: "open the selected exercise",
+    },
+    Binding {
+        contexts: &[Search],
+        keys: &[Code(KeyCode::Up)],
+        action: Action::Up,
+        label: "↑ ↓",
+        help: "choose among the matches",
+    },
+    Binding { contexts: &[Search], keys: &[Code(KeyCode::Down)], action: Action::Down, label: "", help: "" },
+    Binding {
+        contexts: &[Search],
+        keys: &[Code(KeyCode::Backspace)],
+        action: Action::Backspace,
+        label: "Bksp ^U",
+        help: "edit the search",
+    },
+    Binding { contexts: &[Search], keys: &[Ctrl('u')], action: Action::ClearInput, label: "", help: "" },
+    Binding { contexts: &[Search], keys: &[Printable], action: Action::Insert(' '), label: "", help: "" },
+    Binding {
+        contexts: &[Lists, Text, Lab],
+        keys: &[Char('/')],
+        action: Action::OpenSearch,
+        label: "/",
+        help: "search every exercise",
+    },
+    Binding {
+        contexts: &[Lists, Text, Lab],
+        keys: &[Char('g'), Code(KeyCode::Home)],
+        action: Action::First,
+        label: "g G",
+        help: "first / last (Home End)",
+    },
+    Binding {
+        contexts: &[Lists, Text, Lab],
+        keys: &[Char('G'), Code(KeyCode::End)],
+        action: Action::Last,
+        label: "",
+        help: "",
     },
     Binding {
         contexts: &[Lists, Text, Answer, Lab],
@@ -241,7 +293,24 @@ pub fn action_for(ctx: Context, ev: &KeyEvent) -> Option<Action> {
 /// The action pasted text means in `ctx`: an insertion in the answer field, else nothing
 /// (a paste must not be read as a burst of commands).
 pub fn action_for_paste(ctx: Context, text: &str) -> Option<Action> {
-    (ctx == Context::Answer).then(|| Action::Paste(text.to_string()))
+    matches!(ctx, Context::Answer | Context::Search).then(|| Action::Paste(text.to_string()))
+}
+
+/// The action of a mouse wheel turn in `ctx`: it scrolls the exercise text (also while
+/// typing) and the lab's output, and moves through lists. Clicks do nothing.
+pub fn action_for_mouse(ctx: Context, kind: MouseEventKind) -> Option<Action> {
+    let up = match kind {
+        MouseEventKind::ScrollUp => true,
+        MouseEventKind::ScrollDown => false,
+        _ => return None,
+    };
+    Some(match (ctx, up) {
+        (Context::Text | Context::Answer | Context::Lab, true) => Action::ScrollUp,
+        (Context::Text | Context::Answer | Context::Lab, false) => Action::ScrollDown,
+        (Context::Lists | Context::Search, true) => Action::Up,
+        (Context::Lists | Context::Search, false) => Action::Down,
+        (Context::Help | Context::TooSmall, _) => return None,
+    })
 }
 
 /// Help rows (keys, description) for a context, in table order.

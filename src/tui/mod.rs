@@ -5,6 +5,7 @@
 pub mod app;
 pub mod input;
 pub mod keymap;
+pub mod theme;
 pub mod view;
 
 use crate::course::Loaded;
@@ -46,22 +47,34 @@ pub fn build_app_for(
     (app, save_to)
 }
 
-/// Runs the TUI until the user quits. The terminal is restored on every exit path: normal
-/// return, error, and panic (ratatui's hook restores it before the panic message; ours,
-/// installed first, turns bracketed paste off again).
-pub fn run(loaded: Loaded, progress_path: Option<PathBuf>, student: Option<String>) -> std::io::Result<()> {
-    use ratatui::crossterm::{event::DisableBracketedPaste, event::EnableBracketedPaste, execute};
+/// Runs the TUI until the user quits, opening where the student left off ([`App::resume`]).
+/// The terminal is restored on every exit path: normal return, error, and panic (ratatui's
+/// hook restores it before the panic message; ours, installed first, turns bracketed paste
+/// and mouse capture off again).
+pub fn run(
+    loaded: Loaded,
+    progress_path: Option<PathBuf>,
+    student: Option<String>,
+    theme: theme::Theme,
+) -> std::io::Result<()> {
+    use ratatui::crossterm::event::{
+        DisableBracketedPaste, DisableMouseCapture, EnableBracketedPaste, EnableMouseCapture,
+    };
+    use ratatui::crossterm::execute;
     let (mut app, save_to) = build_app_for(loaded, progress_path.as_deref(), student);
+    app.theme = theme;
+    app.resume();
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
-        let _ = execute!(std::io::stdout(), DisableBracketedPaste);
+        let _ = execute!(std::io::stdout(), DisableBracketedPaste, DisableMouseCapture);
         previous(info);
     }));
     let mut terminal = ratatui::init();
-    // A paste then arrives as one event, not as thousands of key presses.
-    let _ = execute!(std::io::stdout(), EnableBracketedPaste);
+    // A paste then arrives as one event, not as thousands of key presses; the wheel scrolls
+    // the text pane (hold Shift to select text with the mouse in most terminals).
+    let _ = execute!(std::io::stdout(), EnableBracketedPaste, EnableMouseCapture);
     let result = event_loop(&mut terminal, &mut app, save_to.as_deref());
-    let _ = execute!(std::io::stdout(), DisableBracketedPaste);
+    let _ = execute!(std::io::stdout(), DisableBracketedPaste, DisableMouseCapture);
     ratatui::restore();
     result
 }
@@ -80,6 +93,7 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App, save_to: O
             let action = match event::read()? {
                 Event::Key(key) => keymap::action_for(app.context(), &key),
                 Event::Paste(text) => keymap::action_for_paste(app.context(), &text),
+                Event::Mouse(m) => keymap::action_for_mouse(app.context(), m.kind),
                 _ => None, // resizes just redraw
             };
             if let Some(action) = action

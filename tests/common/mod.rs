@@ -48,6 +48,14 @@ pub fn app(w: u16, h: u16) -> App {
     a
 }
 
+/// A fresh app on the frozen fixture course, for snapshots of whole-course screens that
+/// should not change each time the bundled course grows.
+pub fn fixture_app(w: u16, h: u16) -> App {
+    let mut a = App::new(fixture(), Vec::new(), Progress::default());
+    a.viewport = (w, h);
+    a
+}
+
 /// A key event as crossterm reports it.
 #[derive(Clone)]
 pub enum K<'a> {
@@ -56,10 +64,13 @@ pub enum K<'a> {
     Text(&'a str),
 }
 
-pub fn press(app: &mut App, keys: &[K]) {
+/// Sends the keys as crossterm would report them; returns the effects the app asked for, in
+/// order, so tests can assert that (say) a hint requests a save.
+pub fn press(app: &mut App, keys: &[K]) -> Vec<lagrange::tui::app::Effect> {
+    let mut effects = Vec::new();
     let mut send = |ev: KeyEvent| {
         if let Some(action) = action_for(app.context(), &ev) {
-            app.update(action);
+            effects.extend(app.update(action));
         }
     };
     for k in keys {
@@ -73,6 +84,7 @@ pub fn press(app: &mut App, keys: &[K]) {
             }
         }
     }
+    effects
 }
 
 /// One bundled chapter or systems file by name.
@@ -103,7 +115,7 @@ pub fn open(app: &mut App, id: &str) {
     keys.extend((0..ei).map(|_| K::Code(KeyCode::Down)));
     keys.push(K::Code(KeyCode::Enter));
     press(app, &keys);
-    assert_eq!(app.current_exercise().map(|e| e.id()), Some(id));
+    assert_eq!(app.current_exercise().map(lagrange::course::Exercise::id), Some(id));
 }
 
 /// Renders the app headlessly and returns the backend (its Display is the screen text).

@@ -59,9 +59,8 @@ impl Kind for Spec {
             return Judged::invalid(format!("'{typed}' is not an option: choose one of {}", keys.join(", ")));
         };
         let parsed = format!("{} ({})", chosen.key, chosen.label);
-        let reference = match cx.references.first() {
-            Some(Value::Choice(k)) => k,
-            _ => return Judged::invalid("this exercise cannot be checked: its model does not answer with an option"),
+        let Some(Value::Choice(reference)) = cx.references.first() else {
+            return Judged::invalid("this exercise cannot be checked: its model does not answer with an option");
         };
         let j = if &chosen.key == reference {
             Judged::scored(1.0, "Correct.")

@@ -86,7 +86,8 @@ pub(crate) fn judge_components(exprs: &[Expr], cx: &Judging) -> Judged {
         None => Judged::scored(1.0, "Correct."),
         Some(first) => {
             let mut msg = format!("{right} of {n} components are right. {first}");
-            let rest: Vec<String> = wrong.iter().filter(|c| !explained.contains(c)).map(|c| c.to_string()).collect();
+            let rest: Vec<String> =
+                wrong.iter().filter(|c| !explained.contains(c)).map(std::string::ToString::to_string).collect();
             if !rest.is_empty() {
                 msg.push_str(&format!(" Also wrong: component {}.", rest.join(", ")));
             }

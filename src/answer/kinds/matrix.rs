@@ -105,7 +105,7 @@ impl Kind for Spec {
             "[{}]",
             entries
                 .chunks(self.cols)
-                .map(|r| format!("[{}]", r.iter().map(|e| e.to_string()).collect::<Vec<_>>().join(", ")))
+                .map(|r| format!("[{}]", r.iter().map(std::string::ToString::to_string).collect::<Vec<_>>().join(", ")))
                 .collect::<Vec<_>>()
                 .join(", ")
         );
@@ -119,7 +119,7 @@ impl Kind for Spec {
                 let big = (0..n).max_by(|&a, &b| want[a][i].abs().total_cmp(&want[b][i].abs())).unwrap_or(0);
                 let c = got[big][i] / want[big][i];
                 if c.is_finite() && c != 0.0 {
-                    for w in want.iter_mut() {
+                    for w in &mut want {
                         w[i] *= c;
                     }
                 }

@@ -4,7 +4,6 @@ use super::{App, bar};
 use crate::text::fit;
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
-use ratatui::style::{Modifier, Style};
 use ratatui::text::Line;
 use ratatui::widgets::{Block, List, ListItem, ListState, Paragraph, Wrap};
 
@@ -45,10 +44,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     }
     let mut items = items;
     items.push(ListItem::new(format!("lab  {}", fit("Lagrangian lab: analyse any system", title_width + 19))));
-    let list = List::new(items)
-        .block(block)
-        .highlight_style(Style::new().add_modifier(Modifier::REVERSED))
-        .highlight_symbol("> ");
+    let list = List::new(items).block(block).highlight_style(app.theme.selected).highlight_symbol("> ");
     let mut state = ListState::default().with_selected(Some(app.chapter_cursor));
     frame.render_stateful_widget(list, list_area, &mut state);
     if wide && app.chapter_cursor == app.course.chapters.len() {

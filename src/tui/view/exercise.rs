@@ -6,15 +6,16 @@ use crate::answer::{Outcome, Verdict};
 use crate::course::Exercise;
 use crate::text::{fit, window, wrap};
 use crate::tui::app::{Focus, Study};
+use crate::tui::theme::Theme;
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Position, Rect};
-use ratatui::style::{Color, Modifier, Style};
+use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, List, ListState, Padding, Paragraph};
 use unicode_width::UnicodeWidthStr;
 
 /// The text pane's content, wrapped to `width`.
-fn text_lines(ex: &Exercise, s: &Study, attempts: usize, width: usize) -> Vec<Line<'static>> {
+fn text_lines(ex: &Exercise, s: &Study, attempts: usize, width: usize, theme: &Theme) -> Vec<Line<'static>> {
     let mut out: Vec<Line> = Vec::new();
     let push_wrapped = |out: &mut Vec<Line>, text: &str, style: Style| {
         for l in wrap(text, width) {
@@ -22,8 +23,7 @@ fn text_lines(ex: &Exercise, s: &Study, attempts: usize, width: usize) -> Vec<Li
         }
     };
     let plain = Style::new();
-    let dim = Style::new().add_modifier(Modifier::DIM);
-    let heading = Style::new().add_modifier(Modifier::BOLD);
+    let (dim, heading) = (theme.dim, theme.heading);
     push_wrapped(&mut out, &ex.prompt_text(&s.params), plain);
     out.push(Line::default());
     let vars = ex.variable_lines();
@@ -66,14 +66,14 @@ fn text_lines(ex: &Exercise, s: &Study, attempts: usize, width: usize) -> Vec<Li
     out
 }
 
-fn verdict_lines(v: &Verdict, width: usize) -> Vec<Line<'static>> {
-    let (head, color) = match v.verdict {
-        Outcome::Correct => ("✓ Correct".to_string(), Color::Green),
-        Outcome::Incorrect if v.score > 0.0 => (format!("✗ Not yet: {:.0}% right", v.score * 100.0), Color::Red),
-        Outcome::Incorrect => ("✗ Not yet".to_string(), Color::Red),
-        Outcome::Invalid => ("? Could not read that answer".to_string(), Color::Yellow),
+fn verdict_lines(v: &Verdict, width: usize, theme: &Theme) -> Vec<Line<'static>> {
+    let (head, style) = match v.verdict {
+        Outcome::Correct => ("✓ Correct".to_string(), theme.correct),
+        Outcome::Incorrect if v.score > 0.0 => (format!("✗ Not yet: {:.0}% right", v.score * 100.0), theme.incorrect),
+        Outcome::Incorrect => ("✗ Not yet".to_string(), theme.incorrect),
+        Outcome::Invalid => ("? Could not read that answer".to_string(), theme.invalid),
     };
-    let mut lines = vec![Line::from(Span::styled(head, Style::new().fg(color).add_modifier(Modifier::BOLD)))];
+    let mut lines = vec![Line::from(Span::styled(head, style))];
     if let Some(e) = &v.error {
         // The answer line, windowed so the caret is on screen, then the message.
         let answer = e.display.lines().next().unwrap_or_default();
@@ -83,7 +83,7 @@ fn verdict_lines(v: &Verdict, width: usize) -> Vec<Line<'static>> {
         let carets = e.width.min(width.saturating_sub(col - start).max(1));
         lines.push(Line::from(Span::styled(
             format!("{}{}", " ".repeat(col - start), "^".repeat(carets)),
-            Style::new().fg(Color::Yellow),
+            theme.invalid,
         )));
         let mut msg = e.message.clone();
         if let Some(s) = &e.suggestion {
@@ -96,7 +96,7 @@ fn verdict_lines(v: &Verdict, width: usize) -> Vec<Line<'static>> {
     }
     if let Some(p) = &v.parsed {
         for l in wrap(&format!("read as: {p}"), width) {
-            lines.push(Line::from(Span::styled(l, Style::new().add_modifier(Modifier::DIM))));
+            lines.push(Line::from(Span::styled(l, theme.dim)));
         }
     }
     if v.verdict != Outcome::Correct || v.feedback != "Correct." {
@@ -114,7 +114,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
         let ch = &app.course.chapters[s.chapter];
         let list = List::new(super::exercises::items(app, s.chapter, 32, false))
             .block(Block::bordered().title(format!(" {} ", crate::course::chapter_label(&ch.number))))
-            .highlight_style(Style::new().add_modifier(Modifier::REVERSED))
+            .highlight_style(app.theme.selected)
             .highlight_symbol("> ");
         let mut state = ListState::default().with_selected(Some(s.exercise));
         frame.render_stateful_widget(list, side, &mut state);
@@ -124,7 +124,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     };
     // Borders and one column of padding on each side.
     let inner_width = main.width.saturating_sub(4) as usize;
-    let verdict = s.verdict.as_ref().map(|v| verdict_lines(v, inner_width)).unwrap_or_default();
+    let verdict = s.verdict.as_ref().map(|v| verdict_lines(v, inner_width, &app.theme)).unwrap_or_default();
     // The verdict pane gets what it needs up to a third of the screen.
     let verdict_height = if verdict.is_empty() { 0 } else { (verdict.len() as u16 + 2).min(main.height / 3).max(3) };
     let [text_area, verdict_area, answer_area] =
@@ -132,13 +132,13 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
 
     // Text pane.
     let attempts = app.progress.get(ex.id()).map_or(0, |p| p.attempts.len());
-    let lines = text_lines(ex, s, attempts, inner_width);
+    let lines = text_lines(ex, s, attempts, inner_width, &app.theme);
     let visible = text_area.height.saturating_sub(2);
     let max_scroll = (lines.len() as u16).saturating_sub(visible);
     s.max_scroll.set(max_scroll);
     s.page.set(visible.saturating_sub(1).max(1));
     let scroll = s.scroll.min(max_scroll);
-    let focus_style = |focused: bool| if focused { Style::new().fg(Color::Cyan) } else { Style::new() };
+    let focus_style = |focused: bool| if focused { app.theme.focus } else { Style::new() };
     let title = fit(&format!(" {} · {} ", ex.id(), ex.spec.title), inner_width + 2).trim_end().to_string() + " ";
     let mut block = Block::bordered()
         .title(title)
@@ -176,7 +176,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     let focused = s.focus == Focus::Answer;
     let placeholder = text.is_empty() && !focused;
     let content = if placeholder {
-        Line::from(Span::styled("Tab or i to type an answer", Style::new().add_modifier(Modifier::DIM)))
+        Line::from(Span::styled("Tab or i to type an answer", app.theme.dim))
     } else {
         Line::from(format!("> {shown}"))
     };

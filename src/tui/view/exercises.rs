@@ -4,7 +4,6 @@ use super::{App, mark};
 use crate::text::fit;
 use ratatui::Frame;
 use ratatui::layout::Rect;
-use ratatui::style::{Modifier, Style};
 use ratatui::widgets::{Block, List, ListItem, ListState};
 
 /// The exercise list of a chapter, as list items sized for `width` columns.
@@ -36,7 +35,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     let width = area.width.saturating_sub(4) as usize;
     let list = List::new(items(app, app.chapter_cursor, width, true))
         .block(block)
-        .highlight_style(Style::new().add_modifier(Modifier::REVERSED))
+        .highlight_style(app.theme.selected)
         .highlight_symbol("> ");
     let mut state = ListState::default().with_selected(Some(app.exercise_cursor));
     frame.render_stateful_widget(list, area, &mut state);

@@ -6,7 +6,7 @@ use crate::text::{fit, window, wrap};
 use crate::tui::app::Focus;
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Position, Rect};
-use ratatui::style::{Color, Modifier, Style};
+use ratatui::style::Style;
 use ratatui::text::Line;
 use ratatui::widgets::{Block, List, ListItem, ListState, Paragraph};
 
@@ -27,7 +27,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     items.push(ListItem::new(fit("Your own Lagrangian…", inner)));
     let list = List::new(items)
         .block(Block::bordered().title(" Lagrangian lab "))
-        .highlight_style(Style::new().add_modifier(Modifier::REVERSED))
+        .highlight_style(app.theme.selected)
         .highlight_symbol("> ");
     let mut state = ListState::default().with_selected(Some(lab.cursor));
     frame.render_stateful_widget(list, list_area, &mut state);
@@ -58,7 +58,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
             })
             .map(Line::from)
             .collect();
-        let style = if lab.error { Style::new().fg(Color::Red) } else { Style::new() };
+        let style = if lab.error { app.theme.error } else { Style::new() };
         let max = (lines.len() as u16).saturating_sub(out_area.height.saturating_sub(2));
         let title = if lab.error { " the lab could not analyse this " } else { " analysis " };
         let text =
@@ -80,7 +80,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     let cursor = lab.input.cursor_column();
     let start = cursor.saturating_sub(width.saturating_sub(1));
     let shown = window(&text, start, width);
-    let style = if focused { Style::new() } else { Style::new().add_modifier(Modifier::DIM) };
+    let style = if focused { Style::new() } else { app.theme.dim };
     frame.render_widget(Paragraph::new(Line::styled(format!("L = {shown}"), style)), field);
     if focused {
         let x = field.x + 4 + (cursor - start).min(width) as u16;

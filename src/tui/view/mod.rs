@@ -6,11 +6,11 @@ mod exercise;
 mod exercises;
 mod help;
 mod lab;
+mod search;
 
 use super::app::{App, Screen};
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
-use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Wrap};
 
@@ -34,6 +34,9 @@ pub fn draw(frame: &mut Frame, app: &App) {
         Screen::Lab => lab::draw(frame, body, app),
     }
     draw_footer(frame, footer, app);
+    if app.search.is_some() {
+        search::draw(frame, body, app);
+    }
     if app.help_open {
         help::draw(frame, area, app);
     }
@@ -53,12 +56,13 @@ fn key_hints(app: &App) -> &'static str {
     match app.context() {
         Context::Help => "Esc close help",
         Context::TooSmall => "q quit",
-        Context::Lists if app.screen == Screen::Chapters => "↑↓ move · Enter open · ? help · q quit",
+        Context::Search => "type to search ids and titles · ↑↓ choose · Enter open · Esc cancel",
+        Context::Lists if app.screen == Screen::Chapters => "↑↓ move · Enter open · / search · ? help · q quit",
         Context::Lab => "↑↓ move · Enter analyse · Tab type L · p plot · PgUp/PgDn scroll · Esc back",
         Context::Answer if app.screen == Screen::Lab => {
             "Enter analyse · Ctrl-U clear · Tab/Esc back to the list · ? help"
         }
-        Context::Lists => "↑↓ move · Enter open · Esc back · ? help · q quit",
+        Context::Lists => "↑↓ move · Enter open · Esc back · / search · ? help · q quit",
         Context::Text => "h hint · s solution · p plot · Tab answer · n/N next/prev · Esc back · ? help",
         Context::Answer => "Enter check · ↑↓ history · F2 hint · F3 solution · Tab/Esc keys · ? help",
     }
@@ -66,8 +70,8 @@ fn key_hints(app: &App) -> &'static str {
 
 fn draw_footer(frame: &mut Frame, area: Rect, app: &App) {
     let line = match &app.status {
-        Some(msg) => Line::from(Span::styled(format!(" {msg}"), Style::new().fg(Color::Yellow))),
-        None => Line::from(Span::styled(format!(" {}", key_hints(app)), Style::new().add_modifier(Modifier::DIM))),
+        Some(msg) => Line::from(Span::styled(format!(" {msg}"), app.theme.invalid)),
+        None => Line::from(Span::styled(format!(" {}", key_hints(app)), app.theme.dim)),
     };
     frame.render_widget(Paragraph::new(line), area);
 }

@@ -1,0 +1,51 @@
+//! The `/` search overlay: the query, then every exercise whose id or title matches, across
+//! chapters, with the selected one highlighted.
+
+use super::App;
+use crate::text::{fit, window};
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Flex, Layout, Position, Rect};
+use ratatui::text::Line;
+use ratatui::widgets::{Block, Clear, List, ListItem, ListState, Paragraph};
+
+pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
+    let Some(search) = &app.search else { return };
+    let width = area.width.saturating_sub(4).min(90);
+    let height = area.height.saturating_sub(2).min(22);
+    let [popup] = Layout::horizontal([Constraint::Length(width)]).flex(Flex::Center).areas(area);
+    let [popup] = Layout::vertical([Constraint::Length(height)]).flex(Flex::Center).areas(popup);
+    frame.render_widget(Clear, popup);
+    let matches = app.search_matches();
+    let title = format!(
+        " Search · {} match{} · Enter opens · Esc cancels ",
+        matches.len(),
+        if matches.len() == 1 { "" } else { "es" }
+    );
+    let block = Block::bordered().title(title).border_style(app.theme.focus);
+    let inner = block.inner(popup);
+    frame.render_widget(block, popup);
+    let [query_area, list_area] = Layout::vertical([Constraint::Length(2), Constraint::Min(1)]).areas(inner);
+    let text = search.query.text();
+    let field = (query_area.width as usize).saturating_sub(3);
+    let cursor = search.query.cursor_column();
+    let start = cursor.saturating_sub(field.saturating_sub(1));
+    frame.render_widget(Paragraph::new(Line::from(format!("/ {}", window(&text, start, field)))), query_area);
+    frame.set_cursor_position(Position::new(query_area.x + 2 + (cursor - start).min(field) as u16, query_area.y));
+    if matches.is_empty() {
+        let msg = Line::styled("No exercise id or title contains this.", app.theme.dim);
+        frame.render_widget(Paragraph::new(msg), list_area);
+        return;
+    }
+    let row_width = (list_area.width as usize).saturating_sub(2);
+    let items: Vec<ListItem> = matches
+        .iter()
+        .map(|&(c, e)| {
+            let ex = &app.course.chapters[c].exercises[e];
+            let mark = super::mark(app.progress.status(ex.id()));
+            ListItem::new(fit(&format!("{mark} {}  {}", ex.id(), ex.spec.title), row_width))
+        })
+        .collect();
+    let list = List::new(items).highlight_style(app.theme.selected).highlight_symbol("> ");
+    let mut state = ListState::default().with_selected(Some(search.cursor.min(matches.len() - 1)));
+    frame.render_stateful_widget(list, list_area, &mut state);
+}

@@ -109,7 +109,7 @@ pub struct LabArgs {
 pub enum Command {
     /// Open the study TUI (the default).
     #[command(
-        after_help = "Keys: arrows or j/k move, Enter opens or submits, Esc goes back, Tab switches between the answer field and the text, h hint, s solution, p plot, ? help, q quit.\n\nExample:\n  lagrange study --student ada     your own numbers in every exercise"
+        after_help = "Keys: arrows or j/k move, Enter opens or submits, Esc goes back, Tab switches between the answer field and the text, h hint, s solution, p plot, / search every exercise, g/G first/last, ? help, q quit. The mouse wheel scrolls the text. The TUI reopens the exercise you had open last.\n\nExample:\n  lagrange study --student ada     your own numbers in every exercise"
     )]
     Study {
         /// Study your own variant of every exercise (remembered in the progress file).

@@ -3,8 +3,7 @@
 //! body spinning about its middle axis, the invariant torus of two oscillators in
 //! action-angle variables, and the nodding (nutation) of a heavy symmetric top.
 
-use super::{Params, PlotError, PlotSpec, get, positive};
-use crate::physics::ode::{self, Tolerances};
+use super::{Params, PlotError, PlotSpec, get, positive, short, solve};
 use crate::physics::{catenary, floquet, nutation, rigid_body, shape_cycle};
 use crate::plot::{Layer, Panel, Plot, Style};
 use std::f64::consts::PI;
@@ -74,10 +73,6 @@ pub static PLOTS: &[PlotSpec] = &[
         build: nutation,
     },
 ];
-
-fn short(x: f64) -> String {
-    crate::numbers::short(x)
-}
 
 fn chain(p: &Params) -> Result<Plot, PlotError> {
     let (a, length) = (positive(p, "a")?, positive(p, "length")?);
@@ -169,8 +164,7 @@ fn flip(p: &Params) -> Result<Plot, PlotError> {
     let i = [positive(p, "I1")?, positive(p, "I2")?, positive(p, "I3")?];
     let (w0, eps, t) = (get(p, "omega0"), get(p, "eps0"), positive(p, "t")?.min(10_000.0));
     let m = rigid_body::Moments::distinct(i, 1e-9)?;
-    let tol = Tolerances { rtol: 1e-10, atol: 1e-12, max_step: t / 800.0, max_steps: 2_000_000 };
-    let sol = ode::dopri5(|_, w: &[f64; 3]| rigid_body::euler_rhs(m, *w), 0.0, [eps, w0, 0.0], t, tol)?;
+    let sol = solve(|_, w: &[f64; 3]| rigid_body::euler_rhs(m, *w), [eps, w0, 0.0], t, t / 800.0)?;
     let span = sol.y.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs())) * 1.1;
     let mut panel = Panel::new("", (0.0, t), (-span, span), "t", "omega");
     for (k, glyph) in [(0, '1'), (1, '2'), (2, '3')] {

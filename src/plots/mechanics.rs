@@ -1,7 +1,7 @@
 //! The plots themselves, one builder each.
 
-use super::{Params, PlotError, PlotSpec, get, positive};
-use crate::physics::ode::{self, Tolerances};
+use super::{Params, PlotError, PlotSpec, get, positive, short, solve};
+use crate::physics::ode;
 use crate::plot::{Layer, Panel, Plot, Style};
 use std::f64::consts::PI;
 
@@ -138,21 +138,6 @@ fn levi_civita(_: &Params) -> Result<Plot, PlotError> {
             ("".into(), "pairs in reading order 11, 12, 13, 21, …, 33; the 3×3 panel is 2 δ_km, trace 6".into()),
         ],
     })
-}
-
-fn short(x: f64) -> String {
-    crate::numbers::short(x)
-}
-
-/// Integrates with tight tolerances and a step cap, for smooth curves.
-fn solve<const N: usize>(
-    f: impl Fn(f64, &[f64; N]) -> [f64; N],
-    y0: [f64; N],
-    t: f64,
-    max_step: f64,
-) -> Result<crate::physics::ode::Trajectory<N>, PlotError> {
-    let tol = Tolerances { rtol: 1e-10, atol: 1e-12, max_step, max_steps: 2_000_000 };
-    Ok(ode::dopri5(f, 0.0, y0, t, tol)?)
 }
 
 fn oscillator(p: &Params) -> Result<Plot, PlotError> {

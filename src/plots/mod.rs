@@ -83,6 +83,22 @@ impl PlotSpec {
     }
 }
 
+/// A number for a title or legend: a few significant digits.
+pub(crate) fn short(x: f64) -> String {
+    crate::numbers::short(x)
+}
+
+/// Integrates from t = 0 with tight tolerances and a step cap, for smooth curves.
+pub(crate) fn solve<const N: usize>(
+    f: impl Fn(f64, &[f64; N]) -> [f64; N],
+    y0: [f64; N],
+    t: f64,
+    max_step: f64,
+) -> Result<crate::physics::ode::Trajectory<N>, PlotError> {
+    let tol = crate::physics::ode::Tolerances { rtol: 1e-10, atol: 1e-12, max_step, max_steps: 2_000_000 };
+    Ok(crate::physics::ode::dopri5(f, 0.0, y0, t, tol)?)
+}
+
 pub(crate) fn get(p: &Params, name: &str) -> f64 {
     p.get(name).copied().unwrap_or(f64::NAN)
 }

@@ -129,7 +129,7 @@ fn semantic_problems_are_found_by_check_semantics() {
         let l = load(&json);
         assert!(l.problems.is_empty(), "{want}: loads cleanly first: {:?}", l.problems);
         let ex = l.course.exercises().next().unwrap();
-        let problems = check_semantics(ex);
+        let problems = check_semantics(ex, "1");
         assert!(problems.iter().any(|p| p.contains(want)), "wanted '{want}' in {problems:?}");
     }
     // Examples that hold pass.
@@ -137,7 +137,7 @@ fn semantic_problems_are_found_by_check_semantics() {
         ", \"examples\": {\"accept\": [\"2/3 abs(p)^(3/2)\"], \"reject\": [{\"answer\": \"abs(p)^(3/2)/3\", \"says\": \"1/2 times\"}]}",
     );
     let l = load(&good);
-    assert_eq!(check_semantics(l.course.exercises().next().unwrap()), Vec::<String>::new());
+    assert_eq!(check_semantics(l.course.exercises().next().unwrap(), "1"), Vec::<String>::new());
 }
 
 /// The one test that runs every costly check over the whole bundled course: references at
@@ -149,4 +149,30 @@ fn the_bundled_course_passes_validation() {
     let examples: usize =
         loaded.course.exercises().map(|e| e.spec.examples.accept.len() + e.spec.examples.reject.len()).sum();
     eprintln!("{} exercises, {examples} examples checked", loaded.course.exercises().count());
+}
+
+#[test]
+fn the_manifest_gives_the_version_and_a_foreign_format_loads_nothing() {
+    let chapter =
+        lagrange::course::BUNDLED.iter().find(|(n, _)| *n == "13-euler-equations.json").unwrap().1.to_string();
+    let sources = |manifest: &str| {
+        vec![("c/course.json".to_string(), manifest.to_string()), ("c/13.json".to_string(), chapter.clone())]
+    };
+    let l = load_sources(&sources(r#"{"course_version": "7", "format_version": 1}"#));
+    assert!(l.problems.is_empty(), "{:?}", l.problems);
+    assert_eq!(l.course.version, "7");
+    assert!(!l.course.chapters.is_empty());
+    for (manifest, says) in [
+        (r#"{"course_version": "1", "format_version": 2}"#, "newer than"),
+        (r#"{"course_version": "1", "format_version": 0}"#, "is not the chapter-file format"),
+    ] {
+        let l = load_sources(&sources(manifest));
+        assert!(l.course.chapters.is_empty(), "{manifest}: nothing is loaded");
+        assert!(l.problems.iter().any(|p| p.message.contains(says) && p.file == "c/course.json"), "{:?}", l.problems);
+    }
+    let l = load_sources(&sources(r#"{"course_version": 1}"#));
+    assert!(l.problems.iter().any(|p| p.message.contains("not a valid manifest")), "{:?}", l.problems);
+    // Without a manifest: version "1".
+    let l = load_sources(&[("c/13.json".to_string(), chapter.clone())]);
+    assert_eq!((l.course.version.as_str(), l.problems.len()), ("1", 0));
 }

@@ -322,7 +322,7 @@ fn exercise_file_mistakes_are_reported_against_their_exercise() {
         e["params"][2]["range"] = serde_json::json!([-2, -1]);
         e["params"][2]["default"] = serde_json::json!(-1.5);
     }));
-    let p = lagrange::course::load::check_semantics(l.course.find("8.4-double-pendulum-unequal").unwrap());
+    let p = lagrange::course::load::check_semantics(l.course.find("8.4-double-pendulum-unequal").unwrap(), "1");
     assert!(p.iter().any(|m| m.contains("l1 = l = -1.5 must be positive")), "{p:?}");
     // Control characters in texts students see.
     let p =

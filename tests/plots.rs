@@ -231,7 +231,9 @@ fn the_cat_plot_reports_the_simulated_net_rotation() {
 
 #[test]
 fn the_torus_says_whether_the_orbit_closes_and_marks_the_amplitudes() {
-    for (w1, w2, verdict) in [(1.0, 2.0, "closes (1:2)"), (2.0, 3.0, "closes (2:3)"), (1.0, 1.618, "never closes")] {
+    for (w1, w2, verdict) in
+        [(1.0, 2.0, "closes (1:2)"), (2.0, 3.0, "closes (2:3)"), (1.0, 1.618, "no ratio p:q with q <= 12")]
+    {
         let plot = find("torus").unwrap().build_with(&[format!("omega1={w1}"), format!("omega2={w2}")]).unwrap();
         assert!(plot.title.ends_with(verdict), "{}", plot.title);
         let r = render(&plot, 80, 24, Mode::Ascii);

@@ -19,7 +19,7 @@ fn slash_searches_ids_and_titles_across_chapters() {
     let mut a = app(80, 24);
     press(&mut a, &[K::Text("/")]);
     assert_eq!(a.context(), Context::Search);
-    assert_eq!(a.search_matches().len(), 200, "an empty search lists exercises (up to the limit)");
+    assert_eq!(a.search_matches().len(), a.course.exercises().count(), "an empty search lists every exercise");
     // Incremental: each character narrows the list; ids and titles both count, any case.
     press(&mut a, &[K::Text("Sphere")]);
     let ids: Vec<&str> = a.search_matches().iter().map(|&(c, e)| a.course.chapters[c].exercises[e].id()).collect();
@@ -90,17 +90,18 @@ fn the_mouse_wheel_scrolls_the_text_and_moves_in_lists() {
     assert_eq!(action_for_mouse(Context::Help, MouseEventKind::ScrollDown), None);
     assert_eq!(action_for_mouse(Context::Text, MouseEventKind::Moved), None);
     // While typing, the wheel scrolls the text without touching the answer.
-    let mut a = app(80, 24);
+    let mut a = app(60, 18);
     open(&mut a, "9.2-legendre-power");
     press(&mut a, &[K::Code(KeyCode::F(2)), K::Code(KeyCode::F(2)), K::Text("abs")]);
     let _ = screen_text(&a);
+    let _ = a.update(Action::First);
+    assert_eq!(a.study.as_ref().unwrap().scroll, 0);
+    assert!(a.study.as_ref().unwrap().max_scroll.get() > 0, "the text is longer than its pane");
     let action = action_for_mouse(a.context(), MouseEventKind::ScrollDown).unwrap();
-    let _ = a.update(Action::FocusAnswer);
-    let before = a.study.as_ref().unwrap().scroll.min(a.study.as_ref().unwrap().max_scroll.get());
     let _ = a.update(action);
     let s = a.study.as_ref().unwrap();
     assert_eq!(s.input.text(), "abs");
-    assert!(s.scroll == (before + 1).min(s.max_scroll.get()), "{before} -> {}", s.scroll);
+    assert_eq!(s.scroll, 1, "one wheel step scrolls one line");
 }
 
 #[test]
@@ -118,8 +119,9 @@ fn the_tui_opens_where_the_student_left_off() {
     b.viewport = (80, 24);
     b.resume();
     assert_eq!(id(&b), Some("8.4-double-pendulum-general"));
-    assert!(b.status.as_deref().unwrap().contains("Esc leads to the lists"));
-    press(&mut b, &[K::Code(KeyCode::Tab), K::Code(KeyCode::Esc)]);
+    assert!(b.status.as_deref().unwrap().contains("Esc to the lists"));
+    assert_eq!(b.context(), Context::Text, "the text pane has the keys");
+    press(&mut b, &[K::Code(KeyCode::Esc)]);
     assert_eq!(b.screen, Screen::Exercises);
     assert_eq!(b.course.chapters[b.chapter_cursor].number, "8");
     // Without a record, a student who has started opens at the first unsolved exercise.

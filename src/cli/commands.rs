@@ -50,7 +50,8 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
     let progress_path = cli.global.progress.clone().or_else(progress::default_path);
     match cli.command.unwrap_or(Command::Study { student: None }) {
         Command::Study { student } => {
-            let colored = cli.global.color.colored(std::env::var("NO_COLOR").ok().as_deref());
+            let no_color = std::env::var_os("NO_COLOR").map(|v| v.to_string_lossy().into_owned());
+            let colored = cli.global.color.colored(no_color.as_deref());
             study(loaded, progress_path, student.or(cli.global.student.clone()), colored, err)
         }
         Command::List { json } => list(&loaded.course, progress_path.as_deref(), json, out),
@@ -457,7 +458,7 @@ fn variant(course: &Course, id: &str, student: &str, version: &str, json: bool, 
 pub fn validated(dir: Option<&Path>) -> Result<Loaded, String> {
     let mut loaded = load_course(dir)?;
     for ex in loaded.course.exercises() {
-        for message in course::load::check_semantics(ex) {
+        for message in course::load::check_semantics(ex, &loaded.course.version) {
             loaded.problems.push(course::Problem {
                 file: ex.source.clone(),
                 exercise: Some(ex.id().to_string()),

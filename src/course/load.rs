@@ -381,7 +381,7 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str, systems: &Systems) -> R
 
 /// The checks that compute: the reference at the default parameters and at the sample
 /// points, choice keys, variants for a few students, and the exercise's own examples.
-pub fn check_semantics(ex: &Exercise) -> Vec<String> {
+pub fn check_semantics(ex: &Exercise, course_version: &str) -> Vec<String> {
     let params = ex.default_params();
     let samples = match super::sampling::samples(ex, &params) {
         Ok(s) => s,
@@ -398,8 +398,7 @@ pub fn check_semantics(ex: &Exercise) -> Vec<String> {
     let mut errs = Vec::new();
     if !ex.spec.params.is_empty() {
         for student in ["validate-a", "validate-b", "validate-c"] {
-            // Drawability does not depend on the version: any version string tells.
-            if super::variant::try_params(ex, "validate", student).is_none() {
+            if super::variant::try_params(ex, course_version, student).is_none() {
                 errs.push(format!("no usable variant could be drawn for a sample student ({student})"));
                 break;
             }
@@ -551,13 +550,6 @@ fn read_manifest(files: &[&(String, String)], problems: &mut Vec<Problem>) -> Ma
     let Some((file, text)) = files.first() else { return Manifest::default() };
     let problem = |message: String| Problem { file: file.clone(), exercise: None, message };
     match serde_json::from_str::<Manifest>(text) {
-        Ok(m) if m.format_version > FORMAT_VERSION => {
-            problems.push(problem(format!(
-                "format_version {} is newer than this lagrange reads ({FORMAT_VERSION}); update lagrange",
-                m.format_version
-            )));
-            m
-        }
         Ok(m) if m.course_version.trim().is_empty() || m.course_version.chars().any(crate::text::is_unsafe) => {
             problems.push(problem("course_version must be a non-empty printable string, e.g. \"1\"".into()));
             Manifest { course_version: "1".into(), ..m }
@@ -578,6 +570,20 @@ pub fn load_sources(sources: &[(String, String)]) -> Loaded {
     let mut problems = Vec::new();
     let (manifests, sources): (Vec<_>, Vec<_>) = sources.iter().partition(|(f, _)| is_manifest(f));
     let manifest = read_manifest(&manifests, &mut problems);
+    if manifest.format_version != FORMAT_VERSION {
+        // Chapter files of another format would be misread: load nothing, say why.
+        let file = manifests.first().map_or_else(|| MANIFEST.to_string(), |(f, _)| f.clone());
+        let why = if manifest.format_version > FORMAT_VERSION { "newer than" } else { "not" };
+        problems.push(Problem {
+            file,
+            exercise: None,
+            message: format!(
+                "format_version {} is {why} the chapter-file format this lagrange reads ({FORMAT_VERSION}); nothing was loaded",
+                manifest.format_version
+            ),
+        });
+        return Loaded { course: Course { version: manifest.course_version, ..Course::default() }, problems };
+    }
     let (system_files, chapter_files): (Vec<_>, Vec<_>) = sources.into_iter().partition(|(_, t)| is_systems_file(t));
     let systems = load_systems(&system_files, &mut problems);
     let mut chapters: Vec<Chapter> = Vec::new();

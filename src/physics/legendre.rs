@@ -262,13 +262,14 @@ const BICONJUGATE_GRID: usize = 4001;
 /// there (Theorem 9.4), which is f itself where f is convex and a bitangent line across
 /// each dent.
 ///
-/// The lower hull of f sampled on a grid locates the hull edge over x. When that edge spans
-/// more than one grid cell it is a bitangent; its touching points are then refined, each
-/// by a golden-section minimization of `f(v) − s v` within one cell of the grid vertex, with
-/// s the slope between them, a few rounds in turn. A touching point off by δ moves the
-/// line's value at x only by O(f″ δ²), because the line is tangent there, so the refined
-/// value is good to rounding even though the grid is coarse. Over a single cell f is taken
-/// to be convex and f(x) is returned. `f` must be finite on the interval; the envelope of
+/// The lower hull of f sampled on a grid locates the hull edges near x. An edge that spans
+/// more than one grid cell is a bitangent; its touching points are refined, each by a
+/// golden-section minimization of `f(v) − s v` within one cell of the grid vertex, with s
+/// the slope between them, a few rounds in turn. A touching point off by δ moves the line's
+/// value only by O(f″ δ²), because the line is tangent there, so the refined value is good
+/// to rounding even though the grid is coarse. If x lies under a refined bitangent (the edge
+/// over x or a neighbour, whose ends may have moved across x), the line's value is
+/// returned; otherwise f is convex there and f(x) is. `f` must be finite on the interval; the envelope of
 /// the interval's restriction is what is computed (the ends count as hull points).
 pub fn biconjugate_1d(f: impl Fn(f64) -> f64, x: f64, lo: f64, hi: f64) -> Result<f64, CoreError> {
     if !(lo.is_finite() && hi.is_finite() && lo < hi && (lo..=hi).contains(&x)) {
@@ -281,11 +282,6 @@ pub fn biconjugate_1d(f: impl Fn(f64) -> f64, x: f64, lo: f64, hi: f64) -> Resul
     check_samples(&vs, &fs)?;
     let hull = lower_hull(&vs, &fs);
     let k = hull.windows(2).position(|w| vs[w[1]] >= x).unwrap_or(hull.len() - 2);
-    let (ia, ib) = (hull[k], hull[k + 1]);
-    if ib == ia + 1 {
-        let fx = f(x);
-        return if fx.is_finite() { Ok(fx) } else { Err(CoreError::Domain(format!("f({x}) is not finite"))) };
-    }
     // A touching point at an end of the interval stays there; an inner one moves within a cell.
     let refine = |v0: usize, s: f64| -> f64 {
         if v0 == 0 || v0 == n - 1 {
@@ -293,15 +289,32 @@ pub fn biconjugate_1d(f: impl Fn(f64) -> f64, x: f64, lo: f64, hi: f64) -> Resul
         }
         golden_min(|v| f(v) - s * v, vs[v0] - h, vs[v0] + h)
     };
-    let (mut a, mut b) = (vs[ia], vs[ib]);
-    for _ in 0..4 {
-        let s = (f(b) - f(a)) / (b - a);
-        a = refine(ia, s);
-        b = refine(ib, s);
+    // The bitangents near x: the hull edge over it and its neighbours that span more than one
+    // cell, since refining moves their touching points by up to a cell, possibly across x.
+    for e in [k.checked_sub(1), Some(k), Some(k + 1)].into_iter().flatten().filter(|&e| e + 1 < hull.len()) {
+        let (ia, ib) = (hull[e], hull[e + 1]);
+        if ib == ia + 1 {
+            continue;
+        }
+        let (mut a, mut b) = (vs[ia], vs[ib]);
+        for _ in 0..4 {
+            let s = (f(b) - f(a)) / (b - a);
+            a = refine(ia, s);
+            b = refine(ib, s);
+        }
+        if (a..=b).contains(&x) {
+            let (fa, fb) = (f(a), f(b));
+            let value = fa + (x - a) * (fb - fa) / (b - a);
+            return if value.is_finite() {
+                Ok(value)
+            } else {
+                Err(CoreError::Domain(format!("the envelope at {x} is not finite")))
+            };
+        }
     }
-    let (fa, fb) = (f(a), f(b));
-    let value = fa + (x - a) * (fb - fa) / (b - a);
-    if value.is_finite() { Ok(value) } else { Err(CoreError::Domain(format!("the envelope at {x} is not finite"))) }
+    // Under no bitangent: f is its own envelope here.
+    let fx = f(x);
+    if fx.is_finite() { Ok(fx) } else { Err(CoreError::Domain(format!("f({x}) is not finite"))) }
 }
 
 /// The minimizer of a unimodal `g` on `[a, b]` by golden sections, to rounding.
@@ -381,6 +394,12 @@ mod tests {
             let inside = rng.uniform(-edge, edge);
             let got = biconjugate_1d(f, inside, -3.0, 3.0).unwrap();
             assert!((got + a * a / 4.0).abs() < 1e-13 * (a * a).max(1.0), "a = {a}, x = {inside}: {got}");
+            // Right at the touching points, within a grid cell (1.5e-3) on either side.
+            for near in [edge - 1e-4, edge + 1e-4, -edge + 3e-4, -edge - 7e-4] {
+                let want = if near.abs() < edge { -a * a / 4.0 } else { f(near) };
+                let got = biconjugate_1d(f, near, -3.0, 3.0).unwrap();
+                assert!((got - want).abs() < 1e-13 * (a * a).max(1.0), "a = {a}, x = {near}: {got} vs {want}");
+            }
             let outside = edge + rng.uniform(0.01, 1.0);
             let got = biconjugate_1d(f, outside, -3.0, 3.0).unwrap();
             assert!((got - f(outside)).abs() < 1e-13 * f(outside).abs().max(1.0), "{got} vs {}", f(outside));

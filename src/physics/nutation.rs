@@ -46,6 +46,9 @@ impl HeavyTop {
                 "the top needs finite I1 > 0, I3 > 0, m g l ≥ 0, spin, tilt and precession rate".into(),
             ));
         }
+        if !(theta0 > 0.0 && theta0 < std::f64::consts::PI) {
+            return Err(CoreError::Domain(format!("the tilt θ0 = {theta0} must lie strictly between 0 and π")));
+        }
         if theta0.sin() < MIN_SIN {
             return Err(CoreError::Domain(format!(
                 "tilt {theta0} is on the vertical, where the Euler angles φ and ψ are not separate"

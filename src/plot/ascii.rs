@@ -129,11 +129,6 @@ fn dotted(c: char) -> Option<(char, usize)> {
         'ṡ' => ('s', 1),
         'ṫ' => ('t', 1),
         'ẍ' => ('x', 2),
-        'ÿ' => ('y', 2),
-        'ä' => ('a', 2),
-        'ë' => ('e', 2),
-        'ö' => ('o', 2),
-        'ü' => ('u', 2),
         _ => return None,
     })
 }
@@ -192,6 +187,10 @@ pub fn to_ascii(s: &str) -> String {
             j += 1;
         }
         if !is_combining(letter) {
+            // A time derivative is a word of its own: `2θ̇` → `2 dtheta`.
+            if dots > 0 && out.ends_with(|c: char| c.is_ascii_alphanumeric() || c == ')') {
+                out.push(' ');
+            }
             out.push_str(&"d".repeat(dots));
             base(letter, chars.get(j).copied(), dots > 0, &mut out);
         }
@@ -218,6 +217,7 @@ mod tests {
         assert_eq!(to_ascii("M⁻¹ p₁ − δε"), "M^-1 p1 - delta eps");
         assert_eq!(to_ascii("cut …"), "cut ...");
         assert_eq!(to_ascii("3×3, a × b"), "3x3, a x b");
+        assert_eq!(to_ascii("2θ̇, ∂L/∂θ̇, Schrödinger"), "2 dtheta, dL/d dtheta, Schr?dinger");
         assert_eq!(to_ascii("plain"), "plain");
     }
 

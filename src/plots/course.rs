@@ -197,7 +197,9 @@ fn small_ratio(w1: f64, w2: f64) -> Option<(u32, u32)> {
 fn torus(p: &Params) -> Result<Plot, PlotError> {
     let (w1, w2) = (positive(p, "omega1")?, positive(p, "omega2")?);
     let (j1, j2, t) = (positive(p, "J1")?, positive(p, "J2")?, positive(p, "t")?.min(10_000.0));
-    let n = 4000;
+    // At least 200 samples per turn of the faster angle, so no wrap of the square is missed.
+    let turns = t * w1.max(w2) / (2.0 * PI);
+    let n = (200.0 * turns).clamp(4000.0, 200_000.0) as u32;
     let ts: Vec<f64> = (0..=n).map(|i| t * f64::from(i) / f64::from(n)).collect();
     // θ_i = ω_i t on the square [0, 2π)² with opposite edges glued: one curve per stretch
     // between two crossings of an edge, so no line is drawn across the square.
@@ -224,7 +226,7 @@ fn torus(p: &Params) -> Result<Plot, PlotError> {
     right.equal_aspect = true;
     let closes = match small_ratio(w1, w2) {
         Some((p, q)) => format!("closes ({p}:{q})"),
-        None => "never closes".to_string(),
+        None => "no ratio p:q with q <= 12".to_string(),
     };
     Ok(Plot {
         title: format!("Torus J = ({}, {}), omega = ({}, {}): {closes}", short(j1), short(j2), short(w1), short(w2)),
@@ -244,8 +246,7 @@ fn nutation(p: &Params) -> Result<Plot, PlotError> {
     let (lo, hi) = path.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), s| (l.min(s.theta), h.max(s.theta)));
     // The axis traced against the precession angle: at the tilt it was released at, φ̇ = 0
     // and the path has cusps; in time (right) the same nodding is smooth.
-    let phi_end = path.last().map_or(0.0, |s| s.phi);
-    let (p_lo, p_hi) = (path.iter().fold(0.0f64, |m, s| m.min(s.phi)), phi_end.max(1e-3));
+    let (p_lo, p_hi) = path.iter().fold((0.0f64, 1e-3f64), |(l, h), s| (l.min(s.phi), h.max(s.phi)));
     let pad = 0.1 * (hi - lo).max(1e-3);
     let line = |th: f64| vec![(p_lo, th), (p_hi, th)];
     let left = Panel::new("axis path, theta against phi", (p_lo, p_hi), (lo - pad, hi + pad), "phi", "theta")

@@ -138,9 +138,6 @@ pub struct Search {
     pub cursor: usize,
 }
 
-/// Most matches a search lists.
-pub const SEARCH_LIMIT: usize = 200;
-
 /// The lab screen: a list of preset systems and a last row to type one's own Lagrangian;
 /// the analysis of the chosen one, and its phase plot.
 #[derive(Debug, Clone)]
@@ -196,9 +193,6 @@ impl App {
             for (e, ex) in ch.exercises.iter().enumerate() {
                 if q.is_empty() || ex.id().to_lowercase().contains(&q) || ex.spec.title.to_lowercase().contains(&q) {
                     out.push((c, e));
-                    if out.len() == SEARCH_LIMIT {
-                        return out;
-                    }
                 }
             }
         }
@@ -231,8 +225,12 @@ impl App {
         };
         if let Some((c, e)) = target {
             self.open_exercise(c, e);
+            // The text pane takes the keys, so Esc goes straight back to the list.
+            if let Some(s) = self.study.as_mut() {
+                s.focus = Focus::Text;
+            }
             if self.status.is_none() {
-                self.status = Some(format!("Back at {why}; Esc leads to the lists."));
+                self.status = Some(format!("Back at {why}; Tab to answer, Esc to the lists."));
             }
         }
     }

@@ -52,6 +52,13 @@ pub static BINDINGS: &[Binding] = &[
     },
     Binding {
         contexts: &[Search],
+        keys: &[Code(KeyCode::F(1))],
+        action: Action::ToggleHelp,
+        label: "F1",
+        help: "this help (? is typed)",
+    },
+    Binding {
+        contexts: &[Search],
         keys: &[Code(KeyCode::Esc)],
         action: Action::Back,
         label: "Esc",

@@ -35,7 +35,35 @@ const GREEK: &[(char, &str)] = &[
     ('Φ', "Phi"),
     ('Ψ', "Psi"),
     ('Ω', "Omega"),
+    ('υ', "upsilon"),
+    ('µ', "mu"),
+    ('Ξ', "Xi"),
+    ('Π', "Pi"),
+    ('Σ', "Sigma"),
 ];
+
+/// The ASCII name of a Greek letter (`ω` → `omega`), as formulas and plain-text plots spell it.
+pub fn greek(c: char) -> Option<&'static str> {
+    GREEK.iter().find(|(g, _)| *g == c).map(|(_, n)| *n)
+}
+
+/// A precomposed Latin letter with dots above (`ẋ`, `ẍ`), as its base letter and the dots.
+pub fn dotted(c: char) -> Option<(char, usize)> {
+    if c == 'ẍ' {
+        return Some(('x', 2));
+    }
+    let base = match c {
+        'ẋ' => 'x',
+        'ẏ' => 'y',
+        'ż' => 'z',
+        'ṙ' => 'r',
+        'ṗ' => 'p',
+        'ṡ' => 's',
+        'ṫ' => 't',
+        _ => return None,
+    };
+    Some((base, 1))
+}
 
 /// Folds a name to its ASCII spelling: Greek letters to their names, subscript digits to
 /// digits, and a combining dot over a name to a `d` prefix (`θ̇` → `dtheta`, `ẋ` → `dx`;
@@ -52,35 +80,17 @@ pub fn fold(name: &str) -> String {
             '\u{0307}' => dots += 1,
             '\u{0308}' => dots += 2,
             '₀'..='₉' => base.push(char::from(b'0' + (c as u32 - '₀' as u32) as u8)),
-            // Precomposed dotted Latin letters.
-            'ẋ' => {
-                base.push('x');
-                dots += 1;
+            _ => {
+                if let Some((letter, n)) = dotted(c) {
+                    base.push(letter);
+                    dots += n;
+                } else {
+                    match greek(c) {
+                        Some(ascii) => base.push_str(ascii),
+                        None => base.push(c),
+                    }
+                }
             }
-            'ẏ' => {
-                base.push('y');
-                dots += 1;
-            }
-            'ż' => {
-                base.push('z');
-                dots += 1;
-            }
-            'ṙ' => {
-                base.push('r');
-                dots += 1;
-            }
-            'ṗ' => {
-                base.push('p');
-                dots += 1;
-            }
-            'ṫ' => {
-                base.push('t');
-                dots += 1;
-            }
-            _ => match GREEK.iter().find(|(g, _)| *g == c) {
-                Some((_, ascii)) => base.push_str(ascii),
-                None => base.push(c),
-            },
         }
     }
     let mut out = "d".repeat(dots);
@@ -318,6 +328,7 @@ mod tests {
         assert_eq!(fold("θ̇"), "dtheta");
         assert_eq!(fold("φ̇"), "dphi");
         assert_eq!(fold("ẋ"), "dx");
+        assert_eq!(fold("ẍ"), "ddx");
         assert_eq!(fold("I1"), "I1");
         assert_eq!(fold("M"), "M");
     }

@@ -5,50 +5,14 @@
 //! Greek letters become their names (`omega`), a dot or two over a letter become a `d` or
 //! `dd` in front (`θ̇` → `dtheta`), superscripts a `^` group (`⁻¹` → `^-1`), subscripts plain
 //! digits, and operators their usual ASCII forms (`±` → `+/-`, `√` → `sqrt`, `·` → `*`).
-//! Anything left over becomes `?`, so the output is always ASCII.
+//! Anything left over becomes `?`, so the output is always ASCII. Greek names and dotted
+//! letters come from `expr::names`, the same tables formulas are folded with.
+
+use crate::expr::names::{dotted, greek};
 
 /// Combining dot above (first time derivative) and diaeresis (second).
 const DOT: char = '\u{307}';
 const DOUBLE_DOT: char = '\u{308}';
-
-fn greek(c: char) -> Option<&'static str> {
-    Some(match c {
-        'α' => "alpha",
-        'β' => "beta",
-        'γ' => "gamma",
-        'δ' => "delta",
-        'ε' | 'ϵ' => "eps",
-        'ζ' => "zeta",
-        'η' => "eta",
-        'θ' | 'ϑ' => "theta",
-        'ι' => "iota",
-        'κ' => "kappa",
-        'λ' => "lambda",
-        'μ' | 'µ' => "mu",
-        'ν' => "nu",
-        'ξ' => "xi",
-        'π' => "pi",
-        'ρ' => "rho",
-        'σ' => "sigma",
-        'τ' => "tau",
-        'υ' => "upsilon",
-        'φ' | 'ϕ' => "phi",
-        'χ' => "chi",
-        'ψ' => "psi",
-        'ω' => "omega",
-        'Γ' => "Gamma",
-        'Δ' => "Delta",
-        'Θ' => "Theta",
-        'Λ' => "Lambda",
-        'Ξ' => "Xi",
-        'Π' => "Pi",
-        'Σ' => "Sigma",
-        'Φ' => "Phi",
-        'Ψ' => "Psi",
-        'Ω' => "Omega",
-        _ => return None,
-    })
-}
 
 fn symbol(c: char) -> Option<&'static str> {
     Some(match c {
@@ -116,21 +80,6 @@ fn superscript(c: char) -> Option<char> {
 fn subscript(c: char) -> Option<char> {
     let digits = "₀₁₂₃₄₅₆₇₈₉";
     digits.chars().position(|d| d == c).and_then(|i| char::from_digit(i as u32, 10))
-}
-
-/// Precomposed letters with a dot above or a diaeresis: (base, dots).
-fn dotted(c: char) -> Option<(char, usize)> {
-    Some(match c {
-        'ẋ' => ('x', 1),
-        'ẏ' => ('y', 1),
-        'ż' => ('z', 1),
-        'ṙ' => ('r', 1),
-        'ṗ' => ('p', 1),
-        'ṡ' => ('s', 1),
-        'ṫ' => ('t', 1),
-        'ẍ' => ('x', 2),
-        _ => return None,
-    })
 }
 
 /// One base character in ASCII (no combining marks). A spelled-out name (`omega`, `sqrt`)

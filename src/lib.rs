@@ -2,10 +2,12 @@
 #![forbid(unsafe_code)]
 pub mod answer;
 pub mod cli;
+pub mod clock;
 pub mod course;
 pub mod expr;
 pub mod files;
 pub mod grade;
+pub mod json;
 pub mod lab;
 pub mod models;
 pub mod numbers;

@@ -148,7 +148,7 @@ fn normal_mode_family() {
         &c,
         "8.4-double-pendulum-frequencies",
         &[
-            ("(g/l)(2-sqrt(2)), 2 g/l", "1 of 2 elements are right"),
+            ("(g/l)(2-sqrt(2)), 2 g/l", "1 of 2 elements is right"),
             ("(g/l)(2-sqrt(2))/2, (g/l)(2+sqrt(2))/2", "0 of 2"),
             ("(g/l)(2-sqrt(2)), (g/(m l))(2+sqrt(2))", "depends on m"),
             ("(l/g)(2-sqrt(2)), (g/l)(2+sqrt(2))", "1 of 2"),
@@ -212,7 +212,7 @@ fn principal_axis_family() {
     let c = common::bundled();
     // I1 = 2, I2 = 4.5, I3 = 3: the middle moment is I3.
     accepts(&c, "13.2-unstable-axis", &["3", "axis 3", "I3", " e3 "]);
-    rejects(&c, "13.2-unstable-axis", &[("2", "Not axis 2"), ("1", "Not axis 1")]);
+    rejects(&c, "13.2-unstable-axis", &[("2", "not the right option"), ("1", "not the right option")]);
     invalid(&c, "13.2-unstable-axis", &[("4", "not an option"), ("", "empty")]);
     accepts(
         &c,

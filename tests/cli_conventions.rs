@@ -77,11 +77,13 @@ fn gradescope_takes_one_submission_and_color_is_parsed() {
     let v: serde_json::Value = serde_json::from_slice(&one.stdout).unwrap();
     let tests = v["tests"].as_array().unwrap();
     let lagrange_course = lagrange::course::bundled().course;
-    assert_eq!(tests.len(), lagrange_course.exercises().count(), "one test per exercise, unanswered ones failed");
-    let answered: Vec<&serde_json::Value> = tests.iter().filter(|t| t["status"] == "passed").collect();
-    assert_eq!(answered.len(), 1);
-    assert_eq!(answered[0]["name"], "2.10-eps-contract-all");
+    // Without an assignment only what was answered is graded, out of the whole course.
+    assert_eq!(tests.len(), 1, "one test per answered exercise");
+    assert_eq!(tests[0]["name"], "2.10-eps-contract-all");
+    assert_eq!(tests[0]["status"], "passed");
     assert_eq!(v["score"], 1.0);
+    let total: f64 = lagrange_course.exercises().map(lagrange::course::Exercise::points).sum();
+    assert_eq!(v["extra_data"]["max_score"], total);
     let folder = grade(dir.path());
     assert_eq!(folder.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&folder.stderr).contains("results.json of one submission"));

@@ -144,7 +144,7 @@ fn semantic_problems_are_found_by_check_semantics() {
 /// the samples, variants, plot links and every exercise's own examples.
 #[test]
 fn the_bundled_course_passes_validation() {
-    let loaded = lagrange::cli::validated(None).unwrap();
+    let loaded = lagrange::cli::validated(None, false).unwrap();
     assert!(loaded.problems.is_empty(), "{:#?}", loaded.problems);
     let examples: usize =
         loaded.course.exercises().map(|e| e.spec.examples.accept.len() + e.spec.examples.reject.len()).sum();

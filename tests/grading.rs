@@ -12,8 +12,9 @@ use std::process::Command;
 fn write_class(dir: &std::path::Path) {
     let class = dir.join("class");
     std::fs::create_dir_all(&class).unwrap();
-    let course = common::bundled();
-    // ada answers her own variant of 9.2 correctly: β from her parameters.
+    // The class is graded on the fixture course: ada answers her own variant of 9.2
+    // correctly, β from her parameters under the fixture's course version.
+    let course = common::fixture();
     let ex = course.find("9.2-legendre-power").unwrap();
     let beta = params_for(ex, &course.version, "ada")[0];
     let alpha = beta / (beta - 1.0);
@@ -54,6 +55,11 @@ fn write_class(dir: &std::path::Path) {
         ("nameless.json", br#"{"answers": {"2.10-eps-contract-all": "6"}}"#.to_vec()),
         ("latin1.json", b"{\"student\": \"\xe9ve\", \"answers\": {}}".to_vec()),
         ("array.json", b"[1, 2, 3]".to_vec()),
+        // Numbers of another course version would not be this student's: not graded.
+        (
+            "old.json",
+            br#"{"student": "old", "course_version": "0", "answers": {"2.10-eps-contract-all": "6"}}"#.to_vec(),
+        ),
     ];
     for (name, bytes) in files {
         std::fs::write(class.join(name), bytes).unwrap();
@@ -68,13 +74,14 @@ fn every_report_format_on_a_class_with_bad_input() {
     // should not rewrite these snapshots.
     let course = common::fixture();
     let files = submission_files(&dir.path().join("class")).unwrap();
-    assert_eq!(files.len(), 7);
+    assert_eq!(files.len(), 8);
     let mut report = grade_files(&course, &files, 2);
     // Paths relative to the temporary folder keep the reports reproducible.
     let prefix = format!("{}/", dir.path().display());
     for s in &mut report.students {
         s.file = s.file.trim_start_matches(&prefix).to_string();
     }
+    // The reports as the CLI streams them, paths made relative.
     snapshot_settings().bind(|| {
         for (format, name) in [
             (Format::Table, "grade_table"),
@@ -83,7 +90,10 @@ fn every_report_format_on_a_class_with_bad_input() {
             (Format::Junit, "grade_junit"),
             (Format::Markdown, "grade_markdown"),
         ] {
-            insta::assert_snapshot!(name, render(&report, format));
+            let opts = lagrange::grade::Options { jobs: 2, ..Default::default() };
+            let mut writer = lagrange::grade::report::writer(format);
+            let (text, _) = lagrange::grade::grade_to_string(&course, &files, &opts, writer.as_mut());
+            insta::assert_snapshot!(name, text.replace(&prefix, ""));
         }
     });
     gradescope_results_follow_the_published_fields(&course, &report);
@@ -119,7 +129,8 @@ fn every_report_format_on_a_class_with_bad_input() {
     let huge = carol.entries.iter().find(|e| e.id == "9.2-legendre-exp").unwrap();
     assert_eq!(huge.status, Status::Invalid);
     assert!(huge.answer.as_ref().unwrap().chars().count() <= 201);
-    for f in ["broken.json", "nameless.json", "latin1.json", "array.json"] {
+    assert!(by("old.json").problems[0].contains("course version \"0\""), "{:?}", by("old.json").problems);
+    for f in ["broken.json", "nameless.json", "latin1.json", "array.json", "old.json"] {
         assert!(!by(f).problems.is_empty(), "{f}");
         assert_eq!(by(f).score, 0.0);
     }
@@ -147,7 +158,7 @@ fn reports_are_byte_identical_whatever_the_thread_count() {
 fn variants_are_pinned() {
     let course = common::bundled();
     let pinned: &[(&str, &str, &[f64])] = &[
-        ("ada", "9.2-legendre-power", &[2.88]),
+        ("ada", "9.2-legendre-power", &[5.5]),
         ("ada", "13.2-unstable-axis", &PINNED_ADA_AXIS),
         ("bob", "9.1-legendre-quadratic", &PINNED_BOB_QUAD),
         ("s1234567", "8.4-double-pendulum-unequal", &PINNED_S_UNEQUAL),
@@ -157,16 +168,21 @@ fn variants_are_pinned() {
         let ex = course.find(id).unwrap();
         assert_eq!(params_for(ex, &course.version, student), want.to_vec(), "{student} {id}");
     }
+    assert_eq!(format!("{:016x}", seed("2", "ada", "9.2-legendre-power")), "e6809a2d6c5b9fb2");
+    // Course version 1 predates the normalization of identities: its seeds are as they were.
     assert_eq!(format!("{:016x}", seed("1", "ada", "9.2-legendre-power")), "971a9f8b9b95182d");
-    // Surrounding spaces do not change the student.
-    assert_eq!(seed("1", "  ada ", "x"), seed("1", "ada", "x"));
+    assert_ne!(seed("1", "Ada", "x"), seed("1", "ada", "x"));
+    // From version 2 an identity is trimmed, its spaces collapsed, its case folded.
+    assert_eq!(seed("2", "  ada ", "x"), seed("2", "ada", "x"));
+    assert_eq!(seed("2", " Ada@Uni.edu", "x"), seed("2", "ada@uni.edu", "x"));
+    assert_eq!(seed("2", "Zoë  ÅNGSTRÖM", "x"), seed("2", "zoë ångström", "x"));
     assert_ne!(seed("2", "ada", "x"), seed("1", "ada", "x"));
 }
 
-const PINNED_ADA_AXIS: [f64; 3] = [5.47, 6.21, 5.12];
-const PINNED_BOB_QUAD: [f64; 3] = [3.88, 1.52, 4.13];
-const PINNED_S_UNEQUAL: [f64; 4] = [7.42, 2.31, 2.25, 9.44];
-const PINNED_ZOE_ABS: [f64; 1] = [2.62];
+const PINNED_ADA_AXIS: [f64; 3] = [0.71, 2.93, 3.01];
+const PINNED_BOB_QUAD: [f64; 3] = [1.66, -1.73, 2.01];
+const PINNED_S_UNEQUAL: [f64; 4] = [9.08, 8.82, 0.64, 9.85];
+const PINNED_ZOE_ABS: [f64; 1] = [1.48];
 
 #[test]
 fn every_variant_is_usable_and_physical() {
@@ -249,13 +265,13 @@ fn variant_command_and_student_tui() {
     let (mut app, _) = lagrange::tui::build_app_for(lagrange::course::bundled(), Some(&path), Some("ada".into()));
     app.viewport = (80, 24);
     common::open(&mut app, "9.2-legendre-power");
-    assert!(common::screen_text(&app).contains("β = 2.88"));
+    assert!(common::screen_text(&app).contains("β = 5.5"));
     lagrange::progress::save(&path, &app.progress).unwrap();
     // Remembered: the next start without --student shows the same variant.
     let mut again = lagrange::tui::build_app(lagrange::course::bundled(), Some(&path));
     again.viewport = (80, 24);
     common::open(&mut again, "9.2-legendre-power");
-    assert!(common::screen_text(&again).contains("β = 2.88"));
+    assert!(common::screen_text(&again).contains("β = 5.5"));
     let _ = grade_bytes;
 }
 

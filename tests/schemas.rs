@@ -48,7 +48,7 @@ fn undeclared(schema: &Value, value: &Value, path: &str, out: &mut Vec<String>) 
 /// A class with right, wrong, unreadable and missing answers and broken files.
 fn class(course: &lagrange::course::Course) -> ClassReport {
     let files: Vec<(&str, Vec<u8>)> = vec![
-        ("ada.json", br#"{"student": "ada", "course_version": "1", "answers": {"2.10-eps-contract-all": "6", "2.10-eps-delta": "delta(j,l) delta(k,m) - delta(j,m) delta(k,l)", "8.4-double-pendulum-modes": "1, sqrt(2"}}"#.to_vec()),
+        ("ada.json", br#"{"student": "ada", "answers": {"2.10-eps-contract-all": "6", "2.10-eps-delta": "delta(j,l) delta(k,m) - delta(j,m) delta(k,l)", "8.4-double-pendulum-modes": "1, sqrt(2"}}"#.to_vec()),
         ("bob.json", br#"{"student": "bob", "answers": {"2.10-eps-contract-all": 5, "9.9-no-such": "1", "2.10-delta-trace": ["3"]}}"#.to_vec()),
         ("broken.json", b"{\"student\": ".to_vec()),
         ("nameless.json", br#"{"answers": {}}"#.to_vec()),
@@ -56,6 +56,47 @@ fn class(course: &lagrange::course::Course) -> ClassReport {
     ];
     let students = files.iter().map(|(f, b)| grade_bytes(course, f, b)).collect();
     ClassReport { schema_version: 1, students }
+}
+
+/// A class graded on an assignment: unanswered exercises, an answer outside the assignment,
+/// and a wrong answer that is another student's right one. Returns the JSON report.
+fn assignment_class(course: &lagrange::course::Course) -> Value {
+    let dir = tempfile::tempdir().unwrap();
+    let ex = course.find("8.4-double-pendulum-unequal").unwrap();
+    let ada = lagrange::course::variant::params_for(ex, &course.version, "ada@uni.edu");
+    let Ok(lagrange::models::Value::Numbers(v)) = ex.reference(&ada, &[]) else { panic!("a reference") };
+    let adas: Vec<String> = v.iter().map(|x| format!("{x:e}")).collect();
+    let a = lagrange::course::Assignment::parse(
+        &format!(
+            r#"{{"assignment": "hw1", "course_version": "{}", "exercises": [{{"id": "8.4-double-pendulum-unequal", "points": 2}}, {{"id": "2.10-eps-contract-two"}}]}}"#,
+            course.version
+        ),
+        course,
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("ada.json"),
+        format!(r#"{{"student": "ada@uni.edu", "answers": {{"8.4-double-pendulum-unequal": "{}"}}}}"#, adas.join(", ")),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("bob.json"),
+        format!(
+            r#"{{"student": "bob@uni.edu", "answers": {{"8.4-double-pendulum-unequal": "{}", "2.10-delta-trace": "3"}}}}"#,
+            adas.join(", ")
+        ),
+    )
+    .unwrap();
+    let files = lagrange::grade::submission_files(dir.path()).unwrap();
+    let opts = lagrange::grade::Options { assignment: Some(&a), ..Default::default() };
+    let mut json = lagrange::grade::report::writer(Format::Json);
+    let (text, _) = lagrange::grade::grade_to_string(course, &files, &opts, json.as_mut());
+    let v: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["assignment"], "hw1");
+    let bob = &v["students"][1];
+    assert_eq!(bob["entries"][0]["status"], "incorrect", "{bob}");
+    assert_eq!(bob["entries"][0]["matches_variant_of"], json!(["ada@uni.edu"]), "{bob}");
+    v
 }
 
 #[test]
@@ -72,14 +113,18 @@ fn every_report_the_grader_writes_validates_and_names_only_declared_fields() {
     let s = schema("report.schema.json");
     for course in [common::fixture(), common::bundled()] {
         let report: Value = serde_json::from_str(&render(&class(&course), Format::Json)).unwrap();
-        let errs = errors(&s, &report);
-        assert!(errs.is_empty(), "{errs:#?}");
-        let mut extra = Vec::new();
-        undeclared(&s, &report, "", &mut extra);
-        assert!(extra.is_empty(), "written but not in the schema: {extra:?}");
+        let with_assignment = assignment_class(&course);
+        let mut text = String::new();
+        for report in [&report, &with_assignment] {
+            let errs = errors(&s, report);
+            assert!(errs.is_empty(), "{errs:#?}");
+            let mut extra = Vec::new();
+            undeclared(&s, report, "", &mut extra);
+            assert!(extra.is_empty(), "written but not in the schema: {extra:?}");
+            text.push_str(&report.to_string());
+        }
         // Every status the schema names shows up, so the enum is exercised.
-        let text = report.to_string();
-        for status in ["correct", "incorrect", "invalid", "unanswered", "ungraded"] {
+        for status in ["correct", "incorrect", "invalid", "unanswered", "ungraded", "not_assigned"] {
             assert!(text.contains(&format!("\"status\":\"{status}\"")), "no {status} entry");
         }
     }

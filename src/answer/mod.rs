@@ -11,7 +11,10 @@
 pub mod feedback;
 pub mod index;
 pub mod kinds;
+pub mod message;
 mod values;
+
+pub use message::{Disclosure, Message, Reveal};
 
 use crate::expr::{ParseError, Scope};
 use crate::models::{System, Value};
@@ -58,6 +61,8 @@ impl Serialize for Named {
 pub struct SamplePoint {
     /// Variable values (or free-index values) at this point, in declaration order.
     pub at: Named,
+    /// The reference's values: left out below [`Disclosure::Values`].
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub expected: Vec<Num>,
     pub got: Vec<Num>,
 }
@@ -79,8 +84,14 @@ pub struct InputError {
 pub struct Verdict {
     pub id: String,
     pub verdict: Outcome,
-    /// What to tell the student.
+    /// What to tell the student: [`Verdict::message`] rendered at [`Verdict::disclosure`].
     pub feedback: String,
+    /// How much `feedback` discloses.
+    pub disclosure: Disclosure,
+    /// The feedback in pieces, to render again at another disclosure (the TUI, when the
+    /// worked solution is unlocked).
+    #[serde(skip)]
+    pub message: Message,
     /// The answer as the tool read it, in canonical form.
     pub parsed: Option<String>,
     pub error: Option<InputError>,
@@ -90,6 +101,29 @@ pub struct Verdict {
     /// Parameter values the reference was computed with.
     pub params: Named,
     pub samples: Vec<SamplePoint>,
+}
+
+impl Verdict {
+    /// The feedback at another disclosure: the message rendered again, or the outcome in
+    /// words where nothing of it may be shown.
+    pub fn feedback_at(&self, d: Disclosure) -> String {
+        let text = self.message.render(d);
+        if !text.is_empty() {
+            return text;
+        }
+        match self.verdict {
+            Outcome::Correct => "Correct.",
+            Outcome::Incorrect => "Not correct.",
+            Outcome::Invalid => "The answer could not be read.",
+        }
+        .to_string()
+    }
+
+    /// Renders the feedback at `d` (and records that it did).
+    pub fn disclose(&mut self, d: Disclosure) {
+        self.feedback = self.feedback_at(d);
+        self.disclosure = d;
+    }
 }
 
 /// How the points an answer is compared at are chosen.
@@ -123,7 +157,7 @@ pub struct Judging<'a> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Judged {
     pub outcome: Outcome,
-    pub feedback: String,
+    pub feedback: Message,
     pub parsed: Option<String>,
     pub error: Option<InputError>,
     pub score: f64,
@@ -132,10 +166,12 @@ pub struct Judged {
 }
 
 impl Judged {
+    /// An answer that cannot be judged (its form is wrong): the message is format words,
+    /// shown at every disclosure.
     pub fn invalid(message: impl Into<String>) -> Self {
         Judged {
             outcome: Outcome::Invalid,
-            feedback: message.into(),
+            feedback: Message::format(message),
             parsed: None,
             error: None,
             score: 0.0,
@@ -162,10 +198,10 @@ impl Judged {
     }
 
     /// A judged answer: correct when the score is 1.
-    pub fn scored(score: f64, feedback: impl Into<String>) -> Self {
+    pub fn scored(score: f64, feedback: Message) -> Self {
         Judged {
             outcome: if score >= 1.0 { Outcome::Correct } else { Outcome::Incorrect },
-            feedback: feedback.into(),
+            feedback,
             score,
             ..Judged::invalid("")
         }
@@ -210,6 +246,11 @@ pub trait Kind {
     }
     /// Reads and judges one answer.
     fn judge(&self, input: &str, cx: &Judging) -> Judged;
+    /// Whether the answer is a value (a number, a list, a set, a matrix, a choice …), so
+    /// that the reference's value is the answer itself and study mode keeps it back.
+    fn value_answer(&self) -> bool {
+        false
+    }
     /// Options to list with the prompt (choices).
     fn options(&self) -> &[kinds::choice::ChoiceOption] {
         &[]

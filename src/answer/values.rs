@@ -1,8 +1,8 @@
 //! What the numeric kinds share: evaluating formulas at the points, explaining a wrong
 //! component, and noticing a variable the answer wrongly uses or leaves out.
 
-use super::Judging;
 use super::feedback::{Diagnosis, diagnose, factor_message};
+use super::{Judging, Message};
 use crate::expr::{Expr, NonFinite};
 use crate::models::Value;
 use crate::numbers::{close, short};
@@ -26,27 +26,32 @@ pub fn evaluate(exprs: &[Expr], points: &[Vec<f64>]) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// Why formula `e` has no value at point `i`, in words, for a NaN or infinite value there.
-fn undefined_why(cx: &Judging, e: &Expr, i: usize, want: f64) -> String {
+/// Why formula `e` has no value at point `i`, in words, for a NaN or infinite value there;
+/// the correct value there is a value piece.
+fn undefined_why(cx: &Judging, e: &Expr, i: usize, want: f64) -> Message {
     let at = at_point(cx, &cx.points[i]);
     let correct = short(want);
     match e.non_finite_cause(&cx.points[i]) {
-        Some(NonFinite::Overflow) => format!(
-            "your answer overflows{at}: it exceeds about 1.8e308, the largest number the checker can hold; if you mean infinity, write inf (the correct value is {correct})"
-        ),
-        Some(NonFinite::DivisionByZero) => format!(
-            "your answer divides by zero{at}, which is undefined, not infinite (if you mean infinity, write inf); the correct value is {correct}"
-        ),
-        Some(NonFinite::Domain(what)) => {
-            format!("your answer is undefined{at}: it takes {what}; the correct value is {correct}")
-        }
-        Some(NonFinite::Indeterminate) => format!(
-            "your answer is undefined{at}: it combines infinities into something with no value (inf - inf, 0·inf, inf/inf); the correct value is {correct}"
-        ),
+        Some(NonFinite::Overflow) => Message::words(format!(
+            "your answer overflows{at}: it exceeds about 1.8e308, the largest number the checker can hold; if you mean infinity, write inf"
+        ))
+        .and_value(format!(" (the correct value is {correct})")),
+        Some(NonFinite::DivisionByZero) => Message::words(format!(
+            "your answer divides by zero{at}, which is undefined, not infinite (if you mean infinity, write inf)"
+        ))
+        .and_value(format!("; the correct value is {correct}")),
+        Some(NonFinite::Domain(what)) => Message::words(format!("your answer is undefined{at}: it takes {what}"))
+            .and_value(format!("; the correct value is {correct}")),
+        Some(NonFinite::Indeterminate) => Message::words(format!(
+            "your answer is undefined{at}: it combines infinities into something with no value (inf - inf, 0·inf, inf/inf)"
+        ))
+        .and_value(format!("; the correct value is {correct}")),
         None if want.is_finite() => {
-            format!("your answer is infinite{at} but the correct value is finite ({correct})")
+            Message::words(format!("your answer is infinite{at} but the correct value is finite"))
+                .and_value(format!(" ({correct})"))
         }
-        None => format!("your answer is undefined{at} where the correct value is {correct}"),
+        None => Message::words(format!("your answer is undefined{at} where the correct value is not"))
+            .and_value(format!(" (it is {correct})")),
     }
 }
 
@@ -79,27 +84,43 @@ pub fn close_message(cx: &Judging) -> String {
     }
 }
 
-/// Explains a wrong component (formula `e`) given its diagnosis.
-pub fn explain(d: &Diagnosis, cx: &Judging, e: &Expr, got: &[f64], want: &[f64]) -> String {
-    match *d {
-        Diagnosis::Correct => "correct".into(),
-        Diagnosis::Undefined(i) => undefined_why(cx, e, i, want[i]),
-        Diagnosis::Sign => "the sign is wrong".into(),
-        Diagnosis::Reciprocal => "your answer is the reciprocal of the correct one".into(),
+/// The named slips of a diagnosis, as a message (None for the others).
+pub fn slip_message(d: &Diagnosis) -> Option<Message> {
+    Some(match *d {
+        Diagnosis::Sign => Message::simple_slip("the sign is wrong"),
+        Diagnosis::Reciprocal => Message::simple_slip("your answer is the reciprocal of the correct one"),
         Diagnosis::SquareRoot => {
-            "your answer is the square root of the correct one (ω given where ω² is asked?)".into()
+            Message::simple_slip("your answer is the square root of the correct one (ω given where ω² is asked?)")
         }
-        Diagnosis::Square => "your answer is the square of the correct one (ω² given where ω is asked?)".into(),
-        Diagnosis::Factor(c) => factor_message(c),
-        Diagnosis::Close(_) => close_message(cx),
-        Diagnosis::Differs(i) => {
-            let (yours, correct) = distinct_pair(got[i], want[i]);
-            format!(
-                "it differs from the correct value{}: yours is {yours}, the correct one {correct}",
-                at_point(cx, &cx.points[i])
-            )
+        Diagnosis::Square => {
+            Message::simple_slip("your answer is the square of the correct one (ω² given where ω is asked?)")
         }
+        Diagnosis::Factor(c) => Message::slip(
+            Message::words(factor_message(c)),
+            Message::words("your answer is off by a constant factor (a slip in a numerical factor such as 2, ½ or π?)"),
+        ),
+        _ => return None,
+    })
+}
+
+/// Explains a wrong component (formula `e`) given its diagnosis.
+pub fn explain(d: &Diagnosis, cx: &Judging, e: &Expr, got: &[f64], want: &[f64]) -> Message {
+    if let Some(m) = slip_message(d) {
+        return m;
     }
+    match *d {
+        Diagnosis::Undefined(i) => undefined_why(cx, e, i, want[i]),
+        Diagnosis::Close(_) => Message::words(close_message(cx)),
+        Diagnosis::Differs(i) => differs(cx, i, got[i], want[i]),
+        _ => Message::words("correct"),
+    }
+}
+
+/// "it differs from the correct value at x = 1", then the two values.
+pub fn differs(cx: &Judging, i: usize, got: f64, want: f64) -> Message {
+    let (yours, correct) = distinct_pair(got, want);
+    Message::words(format!("it differs from the correct value{}", at_point(cx, &cx.points[i])))
+        .and_value(format!(": yours is {yours}, the correct one {correct}"))
 }
 
 /// Two values in the short display, with more digits when the short forms would read alike
@@ -162,12 +183,17 @@ pub fn dependency_note(cx: &Judging, expr: &Expr, component: usize) -> Option<St
 
 /// Explains component `c` (answer `e`), adding a note on variable dependence when the
 /// values alone do not tell the story.
-pub fn explain_component(cx: &Judging, e: &Expr, c: usize, got: &[f64], want: &[f64]) -> String {
+pub fn explain_component(cx: &Judging, e: &Expr, c: usize, got: &[f64], want: &[f64]) -> Message {
     let d = diagnose(got, want, cx.tolerance);
-    let base = explain(&d, cx, e, got, want);
+    with_dependency(cx, e, c, &d, explain(&d, cx, e, got, want))
+}
+
+/// `base` with the note on variable dependence in front, for the diagnoses whose values
+/// alone do not tell the story.
+pub fn with_dependency(cx: &Judging, e: &Expr, c: usize, d: &Diagnosis, base: Message) -> Message {
     match d {
         Diagnosis::Differs(_) | Diagnosis::Factor(_) => match dependency_note(cx, e, c) {
-            Some(note) => format!("{note}; {base}"),
+            Some(note) => Message::words(format!("{note}; ")).and(base),
             None => base,
         },
         _ => base,

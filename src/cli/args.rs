@@ -23,9 +23,13 @@ pub struct Cli {
 
 #[derive(Debug, Args)]
 pub struct Global {
-    /// Read chapter files from this folder instead of the bundled exercises.
+    /// Add the chapters and systems of this folder to the bundled course (an instructor's
+    /// private exercises may use the bundled systems); with --no-bundled, use it alone.
     #[arg(long, global = true, value_name = "DIR", env = "LAGRANGE_EXERCISES", hide_env_values = true)]
     pub exercises: Option<PathBuf>,
+    /// With --exercises: the folder's course alone, without the bundled exercises.
+    #[arg(long, global = true)]
+    pub no_bundled: bool,
     /// Where study progress is kept [default: $XDG_DATA_HOME/lagrange/progress.json].
     #[arg(long, global = true, value_name = "PATH", env = "LAGRANGE_PROGRESS", hide_env_values = true)]
     pub progress: Option<PathBuf>,
@@ -42,9 +46,29 @@ pub struct Global {
 pub struct GradeArgs {
     /// A submission file, or a folder of them (every *.json inside).
     pub path: PathBuf,
+    /// Grade on this assignment's exercises only, out of its points (schemas/assignment.schema.json).
+    #[arg(long, short, value_name = "FILE")]
+    pub assignment: Option<PathBuf>,
     /// Report format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: crate::grade::report::Format,
+    /// What the messages show [default: the assignment's reveal, else feedback].
+    #[arg(long, value_enum, value_name = "LEVEL")]
+    pub reveal: Option<crate::answer::Reveal>,
+    /// Two files of one student: report both and grade neither, or grade the first or the
+    /// latest (by submitted_at, else the file's modification time).
+    #[arg(long, value_enum, default_value = "report", value_name = "HOW")]
+    pub duplicates: crate::grade::Duplicates,
+    /// Gradescope's submission_metadata.json: the student is users[0]'s email, sid or name
+    /// (as the assignment's identity says); the files' own "student" fields are ignored.
+    #[arg(long, value_name = "FILE")]
+    pub metadata: Option<PathBuf>,
+    /// With --format canvas: the course's Canvas gradebook export to fill in.
+    #[arg(long, value_name = "CSV")]
+    pub roster: Option<PathBuf>,
+    /// With --format canvas: the gradebook column [default: the assignment's title].
+    #[arg(long, value_name = "NAME")]
+    pub column: Option<String>,
     /// Shorthand for --format json.
     #[arg(long)]
     pub json: bool,
@@ -109,12 +133,18 @@ pub struct LabArgs {
 pub enum Command {
     /// Open the study TUI (the default).
     #[command(
-        after_help = "Keys: arrows or j/k move, Enter opens or submits, Esc goes back, Tab switches between the answer field and the text, h hint, s solution, p plot, / search every exercise, g/G first/last, ? help, q quit. The mouse wheel scrolls the text. The TUI reopens the exercise you had open last.\n\nExample:\n  lagrange study --student ada     your own numbers in every exercise"
+        after_help = "Keys: arrows or j/k move, Enter opens or submits, Esc goes back, Tab switches between the answer field and the text, h hint, s solution, p plot, / search every exercise, g/G first/last, ? help, q quit. The mouse wheel scrolls the text. The TUI reopens the exercise you had open last.\n\nWith --assignment the TUI shows only the assignment's exercises, with their points and the due date, and w writes your submission (your last answer to each).\n\nExamples:\n  lagrange study --student ada@uni.edu           your own numbers in every exercise\n  lagrange study --assignment hw1.json --student ada@uni.edu"
     )]
     Study {
         /// Study your own variant of every exercise (remembered in the progress file).
         #[arg(long, value_name = "NAME")]
         student: Option<String>,
+        /// Work on this assignment: its exercises only, with points and due date.
+        #[arg(long, value_name = "FILE")]
+        assignment: Option<PathBuf>,
+        /// Where the w key writes the submission [default: <assignment>-submission.json].
+        #[arg(long, value_name = "FILE", requires = "assignment")]
+        out: Option<PathBuf>,
     },
     /// List chapters and exercises with id, title, answer kind and status.
     #[command(
@@ -136,7 +166,7 @@ pub enum Command {
     },
     /// Grade one answer. Exit status: 0 correct, 1 incorrect, 2 unreadable answer or unknown id.
     #[command(
-        after_help = "Examples:\n  lagrange check 2.10-eps-delta 'delta(j,l) delta(k,m) - delta(j,m) delta(k,l)'\n  lagrange check 8.4-double-pendulum-frequencies '(g/l)(2-√2), (g/l)(2+√2)'\n  lagrange check 12.7-euler-omega 'θ̇ cos ψ, …' --json\n  lagrange check 9.3-legendre-abs inf --param p=3\n\nQuote the answer so the shell passes it as one argument."
+        after_help = "Examples:\n  lagrange check 2.10-eps-delta 'delta(j,l) delta(k,m) - delta(j,m) delta(k,l)'\n  lagrange check 8.4-double-pendulum-frequencies '(g/l)(2-√2), (g/l)(2+√2)'\n  lagrange check 12.7-euler-omega 'θ̇ cos ψ, …' --json\n  lagrange check 9.3-legendre-abs inf --param p=3\n  lagrange check 1.3-pendulum-period-ratio 1.2 --assignment hw1.json --student ada@uni.edu\n\nQuote the answer so the shell passes it as one argument.\n\nWhat the feedback shows: for a value answer (a number, list, set, matrix, choice …) it\nnever states the correct value, nor a slip it follows from; formula answers may show the\nreference at a sample point. With --assignment the assignment's reveal decides;\n--reveal shows everything (for instructors)."
     )]
     Check {
         /// Exercise id.
@@ -150,10 +180,19 @@ pub enum Command {
         /// Override a parameter, e.g. --param beta=4 (repeatable).
         #[arg(long = "param", value_name = "NAME=VALUE")]
         params: Vec<String>,
+        /// Check against this student's variant.
+        #[arg(long, value_name = "ID")]
+        student: Option<String>,
+        /// Show what this assignment's reveal allows (and check its variants).
+        #[arg(long, value_name = "FILE")]
+        assignment: Option<PathBuf>,
+        /// Show everything, the correct values included (for instructors).
+        #[arg(long)]
+        reveal: bool,
     },
     /// Grade a submission file or a folder of them, each against the student's own variant.
     #[command(
-        after_help = "A submission: {\"student\": \"ada\", \"course_version\": \"1\", \"answers\": {\"2.10-eps-contract-all\": \"6\", ...}}\n(schema: schemas/submission.schema.json)\n\nExamples:\n  lagrange grade ada.json\n  lagrange grade submissions/ --format junit --output grades.xml\n  lagrange grade submissions/ --format csv > gradebook.csv\n  lagrange grade submissions/ --fail-under 50\n\nExit status: 0 graded (whatever the scores), 1 some entries could not be graded or a student is below --fail-under, 2 usage errors."
+        after_help = "A submission: {\"student\": \"ada@uni.edu\", \"course_version\": \"2\", \"answers\": {\"2.10-eps-contract-all\": \"6\", ...}}\n(schema: schemas/submission.schema.json; `lagrange submit` writes them)\n\nExamples:\n  lagrange grade ada.json\n  lagrange grade submissions/ --assignment hw1.json\n  lagrange grade submissions/ --assignment hw1.json --format canvas --roster export.csv > canvas.csv\n  lagrange grade submissions/ --format junit --output grades.xml\n  lagrange grade submissions/ --format csv > gradebook.csv\n  lagrange grade submissions/ --fail-under 50\n\nWithout --assignment every answered exercise is graded, out of the whole course.\nA report is written while the class is graded, in file-name order, the same for any --jobs.\n\nExit status: 0 graded (whatever the scores), 1 some entries could not be graded, two files\nof one student (--duplicates report), or a student is below --fail-under, 2 usage errors."
     )]
     Grade(GradeArgs),
     /// Print one student's variant of an exercise (their own parameter values).
@@ -192,6 +231,79 @@ pub enum Command {
         /// Print JSON: {"id", "params", "kind", "reference"} per exercise.
         #[arg(long)]
         json: bool,
+    },
+    /// Class statistics of an assignment: per exercise submitted, correct, mean score and
+    /// the most frequent wrong answers; the score distribution.
+    #[command(
+        after_help = "Examples:\n  lagrange stats submissions/ --assignment hw1.json\n  lagrange stats submissions/ --assignment hw1.json --json | jq '.exercises[] | {id, correct}'"
+    )]
+    Stats {
+        /// A submission file, or a folder of them.
+        path: PathBuf,
+        /// The assignment graded [default: every answered exercise of the course].
+        #[arg(long, short, value_name = "FILE")]
+        assignment: Option<PathBuf>,
+        /// Print JSON: {"exercises": [{"id", "submitted", "correct", "mean_score", "common_wrong": […]}, …]}.
+        #[arg(long)]
+        json: bool,
+        /// Two files of one student (see `grade --help`).
+        #[arg(long, value_enum, default_value = "report", value_name = "HOW")]
+        duplicates: crate::grade::Duplicates,
+        /// Threads to grade with [default: the number of cores].
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
+    },
+    /// An assignment as one student gets it: each exercise with their numbers, how to answer,
+    /// the points; no hints, no solutions.
+    #[command(
+        after_help = "Examples:\n  lagrange handout hw1.json --student ada@uni.edu\n  lagrange handout hw1.json --student ada@uni.edu --format markdown > ada.md\n  lagrange handout hw1.json --roster export.csv --out handouts/     one file per student"
+    )]
+    Handout {
+        /// The assignment file.
+        assignment: PathBuf,
+        /// The student (their email, sid or name, as the assignment's identity says).
+        #[arg(long, value_name = "ID", required_unless_present = "roster", conflicts_with = "roster")]
+        student: Option<String>,
+        /// A roster (a Canvas gradebook export, or a CSV with an email, sid or name column):
+        /// one handout per student, written into --out.
+        #[arg(long, value_name = "CSV", requires = "out")]
+        roster: Option<PathBuf>,
+        /// The folder --roster writes into (created if needed).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// text or markdown.
+        #[arg(long, value_enum, default_value = "text")]
+        format: HandoutFormat,
+    },
+    /// Write a submission of an assignment from your progress: the last answer you gave to
+    /// each of its exercises in the TUI.
+    #[command(
+        after_help = "Examples:\n  lagrange submit hw1.json --student ada@uni.edu --out ada.json\n  lagrange submit hw1.json --progress ~/hw1-progress.json --out ada.json\n\nUpload the file it writes (to Gradescope, or wherever your instructor collects them)."
+    )]
+    Submit {
+        /// The assignment file.
+        assignment: PathBuf,
+        /// The student whose variants the answers were given for [default: the progress file's].
+        #[arg(long, value_name = "ID")]
+        student: Option<String>,
+        /// The submission file to write [default: <assignment>-submission.json].
+        #[arg(long, short, value_name = "FILE")]
+        out: Option<PathBuf>,
+    },
+    /// Build a Gradescope autograder bundle: setup.sh, run_autograder, this lagrange and the
+    /// assignment (and --exercises DIR) in one zip to upload.
+    #[command(
+        after_help = "Examples:\n  lagrange autograder hw1.json --out autograder.zip\n  lagrange autograder hw1.json --exercises private/ --out autograder.zip\n\nOn Gradescope, run_autograder grades the uploaded file with the identity Gradescope gives\n(submission_metadata.json), not the file's own \"student\" field, and writes\nresults/results.json. The binary must run on Gradescope's image: build it there, or pass a\nstatically linked one with --binary."
+    )]
+    Autograder {
+        /// The assignment file.
+        assignment: PathBuf,
+        /// The zip to write.
+        #[arg(long, short, value_name = "ZIP", default_value = "autograder.zip")]
+        out: PathBuf,
+        /// The lagrange binary to bundle [default: this one].
+        #[arg(long, value_name = "PATH")]
+        binary: Option<PathBuf>,
     },
     /// Draw a plot in plain characters: phase portraits, orbits, modes, transforms.
     #[command(
@@ -246,4 +358,11 @@ pub enum Command {
         after_help = "Install:\n  mkdir -p ~/.local/share/man/man1 && lagrange man > ~/.local/share/man/man1/lagrange.1\n  man lagrange"
     )]
     Man,
+}
+
+/// How a handout is written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum HandoutFormat {
+    Text,
+    Markdown,
 }

@@ -1,8 +1,8 @@
 //! One function per subcommand. Each writes to the given writers and returns an exit code.
 
-use super::args::{Cli, Command, GradeArgs, LabArgs};
+use super::args::{Cli, Command, LabArgs};
 use crate::answer::{Outcome, Verdict};
-use crate::course::{self, Course, Exercise, Loaded, check};
+use crate::course::{self, Course, Exercise, Loaded};
 use crate::progress::{self, Progress, Status};
 use crate::text::{clean, fit, wrap};
 use serde::Serialize;
@@ -24,7 +24,7 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
         }
         Some(Command::Validate { dir, json, models }) => {
             let dir = dir.clone().or(cli.global.exercises.clone());
-            return validate(dir.as_deref(), *json, *models, out, err);
+            return validate(dir.as_deref(), cli.global.no_bundled, *json, *models, out, err);
         }
         Some(Command::Completions { shell }) => return completions(*shell, out, err),
         Some(Command::Man) => return man_page(out, err),
@@ -33,7 +33,11 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
     if let Some(c) = code {
         return c;
     }
-    let loaded = match load_course(cli.global.exercises.as_deref()) {
+    if cli.global.no_bundled && cli.global.exercises.is_none() {
+        let _ = writeln!(err, "lagrange: --no-bundled needs --exercises DIR (the course to use instead)");
+        return USAGE;
+    }
+    let loaded = match load_course(cli.global.exercises.as_deref(), cli.global.no_bundled) {
         Ok(l) => l,
         Err(e) => {
             let _ = writeln!(err, "lagrange: {}", clean(&e.clone()));
@@ -48,16 +52,61 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
         );
     }
     let progress_path = cli.global.progress.clone().or_else(progress::default_path);
-    match cli.command.unwrap_or(Command::Study { student: None }) {
-        Command::Study { student } => {
+    match cli.command.unwrap_or(Command::Study { student: None, assignment: None, out: None }) {
+        Command::Study { student, assignment, out: submission } => {
             let no_color = std::env::var_os("NO_COLOR").map(|v| v.to_string_lossy().into_owned());
             let colored = cli.global.color.colored(no_color.as_deref());
-            study(loaded, progress_path, student.or(cli.global.student.clone()), colored, err)
+            let assignment = match assignment.map(|a| super::coursework::load_assignment(&a, &loaded.course, err)) {
+                Some(Ok(a)) => Some(a),
+                Some(Err(code)) => return code,
+                None => None,
+            };
+            let session = crate::tui::Session {
+                student: student.or(cli.global.student.clone()),
+                assignment,
+                submission,
+                colored,
+            };
+            study(loaded, progress_path, session, err)
         }
         Command::List { json } => list(&loaded.course, progress_path.as_deref(), json, out),
         Command::Show { id, json } => show(&loaded.course, &id, json, out, err),
-        Command::Check { id, answer, json, params } => check_one(&loaded.course, &id, &answer, &params, json, out, err),
-        Command::Grade(g) => grade(&loaded.course, &g, out, err),
+        Command::Check { id, answer, json, params, student, assignment, reveal } => {
+            let how = CheckHow { student: student.as_deref(), assignment: assignment.as_deref(), reveal, json };
+            check_one(&loaded.course, &id, &answer, &params, &how, out, err)
+        }
+        Command::Grade(g) => super::coursework::grade(&loaded.course, &g, out, err),
+        Command::Stats { path, assignment, json, duplicates, jobs } => {
+            super::coursework::stats(&loaded.course, &path, assignment.as_deref(), json, duplicates, jobs, out, err)
+        }
+        Command::Handout { assignment, student, roster, out: dir, format } => super::coursework::handout(
+            &loaded.course,
+            &assignment,
+            student.as_deref(),
+            roster.as_deref(),
+            dir.as_deref(),
+            format,
+            out,
+            err,
+        ),
+        Command::Submit { assignment, student, out: file } => super::coursework::submit(
+            &loaded.course,
+            &assignment,
+            student.as_deref(),
+            progress_path.as_deref(),
+            file.as_deref(),
+            out,
+            err,
+        ),
+        Command::Autograder { assignment, out: zip, binary } => super::coursework::autograder(
+            &loaded.course,
+            &assignment,
+            cli.global.exercises.as_deref(),
+            &zip,
+            binary.as_deref(),
+            out,
+            err,
+        ),
         Command::Variant { id, student, course_version, json } => {
             let version = course_version.unwrap_or_else(|| loaded.course.version.clone());
             variant(&loaded.course, &id, &student, &version, json, out, err)
@@ -73,14 +122,23 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
     }
 }
 
-fn load_course(dir: Option<&Path>) -> Result<Loaded, String> {
+/// The course: the bundled one, with `--exercises DIR` added to it. A folder that is a
+/// course of its own (it has a `course.json` manifest), or any folder with `--no-bundled`,
+/// is used instead of the bundled exercises.
+pub(super) fn load_course(dir: Option<&Path>, no_bundled: bool) -> Result<Loaded, String> {
     match dir {
-        Some(d) => course::load::load_dir(d),
+        Some(d) if no_bundled || d.join(course::load::MANIFEST).is_file() => course::load::load_dir(d),
+        Some(d) => course::load::load_dir_over(d, &course::load::bundled_sources()),
         None => Ok(course::bundled()),
     }
 }
 
-fn study(loaded: Loaded, progress_path: Option<PathBuf>, student: Option<String>, colored: bool, err: Out) -> i32 {
+/// Whether a folder adds to the bundled course (rather than being a course of its own).
+fn adds_to_bundled(dir: Option<&Path>, no_bundled: bool) -> bool {
+    dir.is_some_and(|d| !no_bundled && !d.join(course::load::MANIFEST).is_file())
+}
+
+fn study(loaded: Loaded, progress_path: Option<PathBuf>, session: crate::tui::Session, err: Out) -> i32 {
     use std::io::IsTerminal;
     if !std::io::stdin().is_terminal() || !std::io::stdout().is_terminal() {
         let _ = writeln!(
@@ -89,7 +147,7 @@ fn study(loaded: Loaded, progress_path: Option<PathBuf>, student: Option<String>
         );
         return USAGE;
     }
-    match crate::tui::run(loaded, progress_path, student, crate::tui::theme::Theme::new(colored)) {
+    match crate::tui::run(loaded, progress_path, session) {
         Ok(()) => OK,
         Err(e) => {
             let _ = writeln!(err, "lagrange: {}", clean(&e.to_string()));
@@ -144,7 +202,7 @@ fn list(course: &Course, progress_path: Option<&Path>, json: bool, out: Out) -> 
                 status: progress.status(e.id()),
             })
             .collect();
-        let _ = writeln!(out, "{}", serde_json::to_string_pretty(&rows).unwrap_or_default());
+        let _ = writeln!(out, "{}", crate::json::to_string(&rows));
         return OK;
     }
     for ch in &course.chapters {
@@ -198,7 +256,7 @@ fn show(course: &Course, id: &str, json: bool, out: Out, err: Out) -> i32 {
             variables: ex.spec.variables.iter().map(|v| v.name.clone()).collect(),
             hints: ex.spec.hints.len(),
         };
-        let _ = writeln!(out, "{}", serde_json::to_string_pretty(&j).unwrap_or_default());
+        let _ = writeln!(out, "{}", crate::json::to_string(&j));
         return OK;
     }
     let _ = write!(out, "{}", show_text(course, ex));
@@ -275,6 +333,20 @@ fn apply_params(ex: &Exercise, overrides: &[String]) -> Result<Vec<f64>, String>
     Ok(params)
 }
 
+/// `base` (a student's variant, or the defaults) with the `--param` overrides on top.
+fn with_overrides(ex: &Exercise, base: Vec<f64>, overrides: &[String]) -> Result<Vec<f64>, String> {
+    if overrides.is_empty() {
+        return Ok(base);
+    }
+    let mut p = apply_params(ex, overrides)?;
+    for (i, spec) in ex.spec.params.iter().enumerate() {
+        if !overrides.iter().any(|o| o.split_once('=').is_some_and(|(n, _)| n.trim() == spec.name)) {
+            p[i] = base[i];
+        }
+    }
+    Ok(p)
+}
+
 /// The human-readable report of one verdict.
 pub fn verdict_text(v: &Verdict) -> String {
     let word = match v.verdict {
@@ -302,18 +374,53 @@ pub fn verdict_text(v: &Verdict) -> String {
     s
 }
 
-fn check_one(course: &Course, id: &str, answer: &str, overrides: &[String], json: bool, out: Out, err: Out) -> i32 {
+/// How `check` judges and what it shows.
+struct CheckHow<'a> {
+    student: Option<&'a str>,
+    assignment: Option<&'a Path>,
+    reveal: bool,
+    json: bool,
+}
+
+fn check_one(course: &Course, id: &str, answer: &str, overrides: &[String], how: &CheckHow, out: Out, err: Out) -> i32 {
     let Some(ex) = course.find(id) else { return unknown_id(course, id, err) };
-    let params = match apply_params(ex, overrides) {
+    let assignment = match how.assignment.map(|a| super::coursework::load_assignment(a, course, err)).transpose() {
+        Ok(a) => a,
+        Err(code) => return code,
+    };
+    if let Some(a) = &assignment
+        && a.position(ex.id()).is_none()
+    {
+        let _ = writeln!(err, "lagrange: {} is not part of the assignment {} ({})", ex.id(), a.id, a.title);
+        return USAGE;
+    }
+    if how.student.is_some_and(|s| s.trim().is_empty()) {
+        let _ = writeln!(err, "lagrange: --student must not be empty");
+        return USAGE;
+    }
+    let version = assignment.as_ref().map_or(course.version.as_str(), |a| a.course_version.as_str());
+    let base = match how.student {
+        Some(s) => crate::course::variant::params_for(ex, version, s),
+        None => ex.default_params(),
+    };
+    let params = match with_overrides(ex, base, overrides) {
         Ok(p) => p,
         Err(e) => {
             let _ = writeln!(err, "lagrange: {}", clean(&e.clone()));
             return USAGE;
         }
     };
-    let v = check(ex, &params, answer);
+    let disclosure = if how.reveal {
+        crate::answer::Disclosure::Values
+    } else if let Some(a) = &assignment {
+        a.reveal.disclosure()
+    } else {
+        crate::answer::message::study_disclosure(ex.value_answer(), false)
+    };
+    let v = crate::course::check_with(ex, &params, answer, disclosure);
+    let json = how.json;
     if json {
-        let _ = writeln!(out, "{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        let _ = writeln!(out, "{}", crate::json::to_string(&v));
     } else {
         let _ = write!(out, "{}", verdict_text(&v));
     }
@@ -322,88 +429,6 @@ fn check_one(course: &Course, id: &str, answer: &str, overrides: &[String], json
         Outcome::Incorrect => FAILED,
         Outcome::Invalid => USAGE,
     }
-}
-
-fn grade(course: &Course, g: &GradeArgs, out: Out, err: Out) -> i32 {
-    let files = match crate::grade::submission_files(&g.path) {
-        Ok(f) => f,
-        Err(e) => {
-            let _ = writeln!(err, "lagrange: {}", clean(&e.clone()));
-            return USAGE;
-        }
-    };
-    if files.is_empty() {
-        let _ = writeln!(err, "lagrange: no submission files (*.json) in {}", clean(&g.path.display().to_string()));
-        return USAGE;
-    }
-    if g.format == crate::grade::report::Format::Gradescope && !g.json && files.len() != 1 {
-        let _ = writeln!(
-            err,
-            "lagrange: --format gradescope writes the results.json of one submission; {} holds {} (grade each file, or use --format json)",
-            clean(&g.path.display().to_string()),
-            files.len()
-        );
-        return USAGE;
-    }
-    if let Some(out_path) = &g.output
-        && let Some(why) = overwrites_graded(&g.path, out_path, &files)
-    {
-        let _ = writeln!(err, "lagrange: refusing to write the report to {}: {why}", out_path.display());
-        return USAGE;
-    }
-    let jobs = g.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
-    let report = crate::grade::grade_files(course, &files, jobs);
-    let format = if g.json { crate::grade::report::Format::Json } else { g.format };
-    let text = crate::grade::report::render(&report, format);
-    match &g.output {
-        Some(path) => {
-            if let Err(e) = std::fs::write(path, &text) {
-                let _ = writeln!(err, "lagrange: cannot write {}: {e}", path.display());
-                return USAGE;
-            }
-        }
-        None => {
-            let _ = write!(out, "{text}");
-        }
-    }
-    let ungraded = report.students.iter().filter(|s| s.has_ungraded()).count();
-    if ungraded > 0 {
-        let _ =
-            writeln!(err, "lagrange: {ungraded} submission(s) had entries that could not be graded (see the report)");
-        return FAILED;
-    }
-    if let Some(min) = g.fail_under {
-        let below: Vec<String> = report
-            .students
-            .iter()
-            .filter(|s| s.percent < min)
-            .map(|s| format!("{} ({:.1}%)", clean(s.student.as_deref().unwrap_or(&s.file)), s.percent))
-            .collect();
-        if !below.is_empty() {
-            let _ = writeln!(err, "lagrange: below {min}%: {}", below.join(", "));
-            return FAILED;
-        }
-    }
-    OK
-}
-
-/// Why writing the report to `output` would clobber what is being graded, if it would: a
-/// submission itself, or any file inside the graded folder (the next run would read it).
-fn overwrites_graded(graded: &Path, output: &Path, files: &[PathBuf]) -> Option<String> {
-    // The output may not exist yet: resolve its folder, then add the name.
-    let resolved = std::fs::canonicalize(output).ok().or_else(|| {
-        let parent = output.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        Some(std::fs::canonicalize(parent).ok()?.join(output.file_name()?))
-    })?;
-    let graded = std::fs::canonicalize(graded).ok()?;
-    if graded.is_dir() && resolved.starts_with(&graded) {
-        return Some(format!("it is inside the folder being graded ({}); write it elsewhere", graded.display()));
-    }
-    files
-        .iter()
-        .filter_map(|f| std::fs::canonicalize(f).ok())
-        .any(|f| f == resolved)
-        .then(|| "it is a submission being graded".to_string())
 }
 
 fn variant(course: &Course, id: &str, student: &str, version: &str, json: bool, out: Out, err: Out) -> i32 {
@@ -432,7 +457,7 @@ fn variant(course: &Course, id: &str, student: &str, version: &str, json: bool, 
             params: crate::answer::Named { names: ex.param_names(), values: params.clone() },
             prompt: ex.prompt_text(&params),
         };
-        let _ = writeln!(out, "{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        let _ = writeln!(out, "{}", crate::json::to_string(&v));
         return OK;
     }
     let _ = writeln!(out, "student: {} · course version {} · seed {seed}", clean(student.trim()), clean(version));
@@ -455,9 +480,12 @@ fn variant(course: &Course, id: &str, student: &str, version: &str, json: bool, 
 
 /// Loads a course and runs every check: the loader's, then the semantic ones (references
 /// at the samples, variants, examples) and the plot links.
-pub fn validated(dir: Option<&Path>) -> Result<Loaded, String> {
-    let mut loaded = load_course(dir)?;
-    for ex in loaded.course.exercises() {
+/// With a folder that adds to the bundled course, only its own exercises get the semantic
+/// checks (the bundled ones are checked by the test suite).
+pub fn validated(dir: Option<&Path>, no_bundled: bool) -> Result<Loaded, String> {
+    let mut loaded = load_course(dir, no_bundled)?;
+    let own = |ex: &Exercise| !adds_to_bundled(dir, no_bundled) || !ex.source.starts_with("exercises/");
+    for ex in loaded.course.exercises().filter(|e| own(e)) {
         for message in course::load::check_semantics(ex, &loaded.course.version) {
             loaded.problems.push(course::Problem {
                 file: ex.source.clone(),
@@ -473,9 +501,9 @@ pub fn validated(dir: Option<&Path>) -> Result<Loaded, String> {
     Ok(loaded)
 }
 
-fn validate(dir: Option<&Path>, json: bool, models: bool, out: Out, err: Out) -> i32 {
+fn validate(dir: Option<&Path>, no_bundled: bool, json: bool, models: bool, out: Out, err: Out) -> i32 {
     if models {
-        return match load_course(dir) {
+        return match load_course(dir, no_bundled) {
             Ok(l) => list_models(&l.course, out),
             Err(e) => {
                 let _ = writeln!(err, "lagrange: {}", clean(&e));
@@ -483,7 +511,7 @@ fn validate(dir: Option<&Path>, json: bool, models: bool, out: Out, err: Out) ->
             }
         };
     }
-    let loaded = match validated(dir) {
+    let loaded = match validated(dir, no_bundled) {
         Ok(l) => l,
         Err(e) => {
             let _ = writeln!(err, "lagrange: {}", clean(&e.clone()));
@@ -500,7 +528,7 @@ fn validate(dir: Option<&Path>, json: bool, models: bool, out: Out, err: Out) ->
             problems: &'a [course::Problem],
         }
         let v = V { exercises: count, chapters, problems: &loaded.problems };
-        let _ = writeln!(out, "{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        let _ = writeln!(out, "{}", crate::json::to_string(&v));
     } else {
         for p in &loaded.problems {
             let _ = writeln!(out, "{}", clean(&p.to_string()));
@@ -649,7 +677,7 @@ fn lab(course: &Course, a: &LabArgs, out: Out, err: Out) -> i32 {
         Err(e) => return fail(err, &e),
     };
     if a.json {
-        let _ = writeln!(out, "{}", serde_json::to_string_pretty(&analysis.json()).unwrap_or_default());
+        let _ = writeln!(out, "{}", crate::json::to_string(&analysis.json()));
         return OK;
     }
     for line in analysis.text() {
@@ -814,32 +842,19 @@ fn key(
             Some(s) => crate::course::variant::params_for(ex, version, s.trim()),
             None => ex.default_params(),
         };
-        let params = if overrides.is_empty() {
-            base
-        } else {
-            match apply_params(ex, overrides) {
-                Ok(mut p) => {
-                    // Overrides on top of the student's variant.
-                    for (i, spec) in ex.spec.params.iter().enumerate() {
-                        if !overrides.iter().any(|o| o.split_once('=').is_some_and(|(n, _)| n.trim() == spec.name)) {
-                            p[i] = base[i];
-                        }
-                    }
-                    p
-                }
-                Err(e) => {
-                    let _ = writeln!(err, "lagrange: {e}");
-                    return USAGE;
-                }
+        let params = match with_overrides(ex, base, overrides) {
+            Ok(p) => p,
+            Err(e) => {
+                let _ = writeln!(err, "lagrange: {e}");
+                return USAGE;
             }
         };
         entries.push((key_entry(ex, params), ex.spec.title.as_str()));
     }
     if json {
         let list: Vec<&KeyEntry> = entries.iter().map(|(e, _)| e).collect();
-        let text =
-            if id.is_some() { serde_json::to_string_pretty(list[0]) } else { serde_json::to_string_pretty(&list) };
-        let _ = writeln!(out, "{}", text.unwrap_or_default());
+        let text = if id.is_some() { crate::json::to_string(list[0]) } else { crate::json::to_string(&list) };
+        let _ = writeln!(out, "{text}");
     } else {
         let blocks: Vec<String> = entries.iter().map(|(e, t)| key_text(e, t)).collect();
         let _ = write!(out, "{}", blocks.join("\n"));

@@ -5,6 +5,7 @@
 
 mod args;
 mod commands;
+mod coursework;
 
 pub use args::{Cli, Command};
 pub use commands::{run, show_text, validated, verdict_text};

@@ -6,25 +6,55 @@
 
 use super::Exercise;
 use super::sampling;
-use crate::answer::{Judging, Named, Outcome, SamplePoint, Verdict};
+use crate::answer::{Disclosure, Judging, Message, Named, Outcome, SamplePoint, Verdict};
 use crate::numbers::Num;
+use std::sync::Arc;
 
-/// Checks `input` against exercise `ex` with parameter values `params`.
+/// Checks `input` against exercise `ex` with parameter values `params`, with feedback that
+/// discloses everything (for instructors, `validate` and tests; front ends that face
+/// students use [`check_with`]).
 pub fn check(ex: &Exercise, params: &[f64], input: &str) -> Verdict {
-    judge(ex, params, input, true)
+    judge(ex, params, input, true, Disclosure::Values, None)
 }
 
-/// [`check`] without the per-point values (`Verdict::samples` left empty): what grading a
-/// class needs, at a dozen fewer allocations per answer.
-pub fn check_summary(ex: &Exercise, params: &[f64], input: &str) -> Verdict {
-    judge(ex, params, input, false)
+/// [`check`] with feedback rendered at `disclosure`; sample values of the reference are
+/// reported only at [`Disclosure::Values`].
+pub fn check_with(ex: &Exercise, params: &[f64], input: &str, disclosure: Disclosure) -> Verdict {
+    judge(ex, params, input, true, disclosure, None)
 }
 
-fn judge(ex: &Exercise, params: &[f64], input: &str, with_samples: bool) -> Verdict {
+/// [`check_with`] without the per-point values (`Verdict::samples` left empty): what grading
+/// a class needs, at a dozen fewer allocations per answer.
+pub fn check_summary(ex: &Exercise, params: &[f64], input: &str, disclosure: Disclosure) -> Verdict {
+    judge(ex, params, input, false, disclosure, None)
+}
+
+/// [`check_with`] on samples computed before (grading computes a class's value answers'
+/// references once, for copy detection, and judges with them).
+pub fn check_prepared(
+    ex: &Exercise,
+    params: &[f64],
+    samples: Arc<sampling::Samples>,
+    input: &str,
+    disclosure: Disclosure,
+) -> Verdict {
+    judge(ex, params, input, true, disclosure, Some(samples))
+}
+
+fn judge(
+    ex: &Exercise,
+    params: &[f64],
+    input: &str,
+    with_samples: bool,
+    disclosure: Disclosure,
+    prepared: Option<Arc<sampling::Samples>>,
+) -> Verdict {
     let mut v = Verdict {
         id: ex.id().to_string(),
         verdict: Outcome::Invalid,
         feedback: String::new(),
+        disclosure,
+        message: Message::new(),
         parsed: None,
         error: None,
         score: 0.0,
@@ -32,18 +62,20 @@ fn judge(ex: &Exercise, params: &[f64], input: &str, with_samples: bool) -> Verd
         params: Named { names: ex.param_names(), values: params.to_vec() },
         samples: Vec::new(),
     };
-    let samples = match sampling::samples_cached(ex, params) {
+    let samples = match prepared.map_or_else(|| sampling::samples_cached(ex, params), Ok) {
         Ok(s) => s,
         Err(e) => {
-            v.feedback = format!("this exercise cannot be checked: {e}");
+            v.message = Message::format(format!("this exercise cannot be checked: {e}"));
+            v.disclose(disclosure);
             return v;
         }
     };
     if let Some(used) = forbidden_use(ex, input) {
         v.verdict = Outcome::Incorrect;
-        v.feedback = format!(
+        v.message = Message::format(format!(
             "This exercise asks for an answer without {used}, and yours uses it: write it in the other symbols."
-        );
+        ));
+        v.disclose(disclosure);
         return v;
     }
     let reference_at = |p: &[f64]| ex.reference(params, p).ok();
@@ -68,16 +100,22 @@ fn judge(ex: &Exercise, params: &[f64], input: &str, with_samples: bool) -> Verd
             .zip(&j.got)
             .map(|((p, r), g)| SamplePoint {
                 at: Named { names: names.clone(), values: p.clone() },
-                expected: r.numbers().iter().map(|x| Num(*x)).collect(),
+                // The reference's values are shown only where everything may be.
+                expected: if disclosure >= Disclosure::Values {
+                    r.numbers().iter().map(|x| Num(*x)).collect()
+                } else {
+                    Vec::new()
+                },
                 got: g.iter().map(|x| Num(*x)).collect(),
             })
             .collect();
     }
     v.verdict = j.outcome;
-    v.feedback = match too_few_digits(ex, input) {
-        Some(note) if j.outcome == Outcome::Incorrect => format!("{note} {}", j.feedback),
+    v.message = match too_few_digits(ex, input) {
+        Some(note) if j.outcome == Outcome::Incorrect => j.feedback.prefixed(format!("{note} ")),
         _ => j.feedback,
     };
+    v.disclose(disclosure);
     v.parsed = j.parsed;
     v.error = j.error;
     v.score = j.score;

@@ -86,6 +86,12 @@ impl Exercise {
     }
 
     /// The names of a sample point's coordinates (variables, or free indices).
+    /// Whether the answer is a value (see [`Kind::value_answer`]), or has no variables, so
+    /// that the reference's value is the answer: study mode keeps it back.
+    pub fn value_answer(&self) -> bool {
+        self.kind().value_answer() || self.point_names.is_empty()
+    }
+
     pub fn point_names(&self) -> Arc<[String]> {
         self.point_names.clone()
     }

@@ -491,6 +491,7 @@ fn is_systems_file(text: &str) -> bool {
 /// Compiles the systems of every systems file.
 fn load_systems(files: &[&(String, String)], problems: &mut Vec<Problem>) -> Systems {
     let mut systems = Systems::default();
+    let mut defined_in: HashMap<String, String> = HashMap::new();
     for (file, text) in files.iter().map(|f| (&f.0, &f.1)) {
         let parsed: SystemsFile = match serde_json::from_str(text) {
             Ok(f) => f,
@@ -506,11 +507,15 @@ fn load_systems(files: &[&(String, String)], problems: &mut Vec<Problem>) -> Sys
         for spec in parsed.systems {
             let name = spec.name.clone();
             if !systems.insert(spec) {
-                problems.push(Problem {
-                    file: file.clone(),
-                    exercise: None,
-                    message: format!("system {name} is defined twice"),
-                });
+                let other = defined_in.get(&name).cloned().unwrap_or_else(|| file.clone());
+                let message = if other == *file {
+                    format!("system {name} is defined twice")
+                } else {
+                    format!("system {name} is defined both here and in {other}; rename one of them")
+                };
+                problems.push(Problem { file: file.clone(), exercise: None, message });
+            } else {
+                defined_in.insert(name, file.clone());
             }
         }
     }
@@ -567,12 +572,38 @@ fn read_manifest(files: &[&(String, String)], problems: &mut Vec<Problem>) -> Ma
 /// Loads chapter and systems files given as (file name, contents), with the folder's
 /// manifest `course.json` if there is one.
 pub fn load_sources(sources: &[(String, String)]) -> Loaded {
+    load_layers(&[sources])
+}
+
+/// Loads layers of course files, each a folder's (file name, contents): the bundled course
+/// first, then an instructor's folder that adds to it. Systems and exercises of all layers
+/// are one course (an exercise of a later layer may use an earlier layer's system); a
+/// system name or exercise id defined twice is a problem naming both files; a chapter of a
+/// later layer with a number an earlier one has adds its exercises to that chapter. The
+/// manifest of the last layer that has one gives the course version.
+pub fn load_layers(layers: &[&[(String, String)]]) -> Loaded {
     let mut problems = Vec::new();
-    let (manifests, sources): (Vec<_>, Vec<_>) = sources.iter().partition(|(f, _)| is_manifest(f));
-    let manifest = read_manifest(&manifests, &mut problems);
+    let mut manifest = Manifest::default();
+    let mut manifest_file = MANIFEST.to_string();
+    let mut sources: Vec<&(String, String)> = Vec::new();
+    let mut layer_of: HashMap<&str, usize> = HashMap::new();
+    for (n, layer) in layers.iter().enumerate() {
+        let (manifests, files): (Vec<_>, Vec<_>) = layer.iter().partition(|(f, _)| is_manifest(f));
+        if let Some((file, _)) = manifests.first() {
+            manifest = read_manifest(&manifests, &mut problems);
+            manifest_file.clone_from(file);
+            if manifest.format_version != FORMAT_VERSION {
+                break;
+            }
+        }
+        for f in files {
+            layer_of.insert(f.0.as_str(), n);
+            sources.push(f);
+        }
+    }
     if manifest.format_version != FORMAT_VERSION {
         // Chapter files of another format would be misread: load nothing, say why.
-        let file = manifests.first().map_or_else(|| MANIFEST.to_string(), |(f, _)| f.clone());
+        let file = manifest_file;
         let why = if manifest.format_version > FORMAT_VERSION { "newer than" } else { "not" };
         problems.push(Problem {
             file,
@@ -587,6 +618,8 @@ pub fn load_sources(sources: &[(String, String)]) -> Loaded {
     let (system_files, chapter_files): (Vec<_>, Vec<_>) = sources.into_iter().partition(|(_, t)| is_systems_file(t));
     let systems = load_systems(&system_files, &mut problems);
     let mut chapters: Vec<Chapter> = Vec::new();
+    // The layer each chapter number was first defined in.
+    let mut chapter_layer: HashMap<String, usize> = HashMap::new();
     let mut ids: HashMap<String, String> = HashMap::new();
     for (file, text) in chapter_files {
         let problem = |exercise: Option<String>, message: String| Problem { file: file.clone(), exercise, message };
@@ -598,10 +631,18 @@ pub fn load_sources(sources: &[(String, String)]) -> Loaded {
             ));
             continue;
         }
-        if chapters.iter().any(|c| c.number == number) {
-            problems.push(problem(None, format!("chapter {number} is defined in another file too")));
-            continue;
-        }
+        let layer = layer_of.get(file.as_str()).copied().unwrap_or(0);
+        let merge_into = match chapter_layer.get(&number) {
+            Some(&l) if l == layer => {
+                problems.push(problem(None, format!("chapter {number} is defined in another file too")));
+                continue;
+            }
+            Some(_) => chapters.iter().position(|c| c.number == number),
+            None => {
+                chapter_layer.insert(number.clone(), layer);
+                None
+            }
+        };
         let mut exercises = Vec::new();
         for spec in specs {
             if let Some(other) = ids.insert(spec.id.clone(), file.clone()) {
@@ -615,7 +656,10 @@ pub fn load_sources(sources: &[(String, String)]) -> Loaded {
                 }
             }
         }
-        chapters.push(Chapter { number, title, exercises });
+        match merge_into {
+            Some(i) => chapters[i].exercises.extend(exercises),
+            None => chapters.push(Chapter { number, title, exercises }),
+        }
     }
     chapters.sort_by_key(|c| chapter_order(&c.number));
     Loaded { course: Course { version: manifest.course_version, chapters, systems }, problems }
@@ -673,6 +717,16 @@ pub fn json_files(dir: &Path) -> std::io::Result<Vec<std::path::PathBuf>> {
 
 /// Loads every `*.json` file of a directory, in name order.
 pub fn load_dir(dir: &Path) -> Result<Loaded, String> {
+    load_dir_over(dir, &[])
+}
+
+/// The bundled course's files, named as `validate` and messages show them.
+pub fn bundled_sources() -> Vec<(String, String)> {
+    super::BUNDLED.iter().map(|(name, text)| (format!("exercises/{name}"), text.to_string())).collect()
+}
+
+/// Loads a directory's files on top of `base` (the bundled course's sources, or nothing).
+pub fn load_dir_over(dir: &Path, base: &[(String, String)]) -> Result<Loaded, String> {
     let files = json_files(dir).map_err(|e| format!("cannot read the exercise folder {}: {e}", dir.display()))?;
     let mut sources = Vec::new();
     let mut problems = Vec::new();
@@ -686,14 +740,19 @@ pub fn load_dir(dir: &Path) -> Result<Loaded, String> {
             Err(e) => problems.push(Problem { file: name, exercise: None, message: format!("cannot read: {e}") }),
         }
     }
-    let mut loaded = load_sources(&sources);
+    let mut loaded = load_layers(&[base, &sources]);
     problems.append(&mut loaded.problems);
     loaded.problems = problems;
-    if loaded.course.chapters.is_empty() && loaded.problems.is_empty() {
+    let nothing = if base.is_empty() { loaded.course.chapters.is_empty() } else { sources.is_empty() };
+    if nothing && loaded.problems.is_empty() {
         loaded.problems.push(Problem {
             file: dir.display().to_string(),
             exercise: None,
-            message: "no chapter files (*.json) here".into(),
+            message: if base.is_empty() {
+                "no chapter files (*.json) here".into()
+            } else {
+                "no chapter or systems files (*.json) here".into()
+            },
         });
     }
     Ok(loaded)

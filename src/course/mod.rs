@@ -4,6 +4,7 @@
 //! (`crate::models`), `sampling` draws the points an answer is compared at, `variant`
 //! gives each student their own parameters, and `check` judges an answer.
 
+pub mod assignment;
 mod check;
 pub mod exercise;
 pub mod load;
@@ -11,7 +12,8 @@ pub mod sampling;
 pub mod schema;
 pub mod variant;
 
-pub use check::{check, check_summary};
+pub use assignment::{Assignment, Identity};
+pub use check::{check, check_prepared, check_summary, check_with};
 pub use exercise::Exercise;
 pub use load::{Loaded, Problem};
 

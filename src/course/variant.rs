@@ -4,7 +4,10 @@
 //! reproduced years later on any machine:
 //!
 //! 1. seed = FNV-1a 64 of the UTF-8 bytes `"lagrange-variant-1\0" + course_version + "\0" +
-//!    student + "\0" + exercise_id` (the student name trimmed of surrounding spaces);
+//!    student + "\0" + exercise_id`, the student's identity normalized by
+//!    [`normalize_identity`] (trimmed, inner runs of white space made one space, lower-cased),
+//!    so that ` Ada@Uni.edu` and `ada@uni.edu` are one student. Course version "1" predates
+//!    the normalization: its identities are only trimmed, so its variants stay as they were;
 //! 2. a SplitMix64 stream from that seed; for each parameter in file order, one draw
 //!    `u = next_f64()`: from `values` the element `floor(u · len)`, otherwise
 //!    `low + u · (high − low)` rounded to the nearest multiple of the step (kept in range);
@@ -23,8 +26,24 @@ const TRIES: usize = 100;
 
 /// The seed of a student's variant of an exercise (reported with grades).
 pub fn seed(course_version: &str, student: &str, exercise_id: &str) -> u64 {
-    let text = format!("lagrange-variant-1\0{course_version}\0{}\0{exercise_id}", student.trim());
+    let identity = if course_version == "1" { student.trim().to_string() } else { normalize_identity(student) };
+    let text = format!("lagrange-variant-1\0{course_version}\0{identity}\0{exercise_id}");
     fnv1a64(text.as_bytes())
+}
+
+/// A student's identity as variants, duplicates and gradebooks compare it: surrounding
+/// white space dropped, inner runs of white space made one space, lower-cased (Unicode's
+/// lower-case mapping, so `Ada@Uni.edu`, `ADA@uni.edu ` and `ada@uni.edu` are one student,
+/// and so are `S1234` and `s1234`). Emails, student ids and names are compared alike.
+pub fn normalize_identity(identity: &str) -> String {
+    let mut out = String::with_capacity(identity.len());
+    for word in identity.split_whitespace() {
+        if !out.is_empty() {
+            out.push(' ');
+        }
+        out.extend(word.chars().flat_map(char::to_lowercase));
+    }
+    out
 }
 
 /// The rounding step of a parameter: its own, or a round number near 1/100 of the range.

@@ -64,6 +64,8 @@ pub enum Action {
     Last,
     /// Open the search over every exercise's id and title.
     OpenSearch,
+    /// Write the assignment's submission file (assignment mode).
+    WriteSubmission,
 }
 
 /// What the loop must do after an update.
@@ -71,6 +73,8 @@ pub enum Action {
 pub enum Effect {
     SaveProgress,
     Quit,
+    /// Write the submission of the assignment (its file is the app's `submission_path`).
+    WriteSubmission,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -129,6 +133,10 @@ pub struct App {
     pub theme: super::theme::Theme,
     /// The search box, while open.
     pub search: Option<Search>,
+    /// The assignment being worked on: the course shows only its exercises.
+    pub assignment: Option<crate::course::Assignment>,
+    /// Where the w key writes the assignment's submission.
+    pub submission_path: std::path::PathBuf,
 }
 
 /// The `/` search: a query and the selected row of its matches.
@@ -180,7 +188,86 @@ impl App {
             lab: None,
             theme: super::theme::Theme::default(),
             search: None,
+            assignment: None,
+            submission_path: std::path::PathBuf::new(),
         }
+    }
+
+    /// Narrows the course to an assignment's exercises (one chapter, in the assignment's
+    /// order). The student must be known: the assignment is graded on their variants.
+    pub fn start_assignment(
+        &mut self,
+        a: crate::course::Assignment,
+        submission: Option<std::path::PathBuf>,
+    ) -> Result<(), String> {
+        let Some(student) = self.progress.student.clone() else {
+            return Err(format!(
+                "the assignment {} is graded on your own numbers: give --student ID (your {})",
+                a.id,
+                a.identity.name()
+            ));
+        };
+        if let Some(why) = a.identity.refuses(&student) {
+            return Err(format!("--student: {why}"));
+        }
+        let exercises: Vec<Exercise> = a.items.iter().filter_map(|i| self.course.find(&i.id).cloned()).collect();
+        self.course.chapters = vec![crate::course::Chapter { number: a.id.clone(), title: a.title.clone(), exercises }];
+        self.submission_path = submission.unwrap_or_else(|| format!("{}-submission.json", a.id).into());
+        self.assignment = Some(a);
+        Ok(())
+    }
+
+    /// How a chapter is named in headings: "Chapter 5", "Appendix A", or the assignment.
+    pub fn chapter_label(&self, number: &str) -> String {
+        match &self.assignment {
+            Some(a) => format!("Assignment {}", a.id),
+            None => crate::course::chapter_label(number),
+        }
+    }
+
+    /// The points of an exercise in the assignment, if one is loaded.
+    pub fn points(&self, id: &str) -> Option<f64> {
+        let a = self.assignment.as_ref()?;
+        a.items.iter().find(|i| i.id == id).map(|i| i.points)
+    }
+
+    /// What the verdict of the open exercise may disclose: the assignment's reveal, or in
+    /// study mode everything for a formula answer and, for a value answer, no value and no
+    /// slip it follows from until the worked solution is unlocked.
+    pub fn disclosure(&self) -> crate::answer::Disclosure {
+        if let Some(a) = &self.assignment {
+            return a.reveal.disclosure();
+        }
+        let (Some(ex), Some(s)) = (self.current_exercise(), self.study.as_ref()) else {
+            return crate::answer::Disclosure::Verdict;
+        };
+        crate::answer::message::study_disclosure(ex.value_answer(), s.solution_shown)
+    }
+
+    /// Whether worked solutions may be shown: always in study mode; in an assignment only
+    /// after its due date.
+    pub fn solutions_open(&self) -> bool {
+        match &self.assignment {
+            None => true,
+            Some(a) => a.due.is_some_and(|d| crate::clock::Timestamp::now() > d),
+        }
+    }
+
+    /// Writes the assignment's submission from the progress (the w key).
+    pub fn write_submission(&mut self) {
+        let (Some(a), Some(student)) = (&self.assignment, &self.progress.student) else { return };
+        let (doc, missing) = crate::grade::submission::from_progress(a, student, &self.progress);
+        let path = self.submission_path.display().to_string();
+        self.status = Some(match crate::grade::submission::write(&self.submission_path, &doc) {
+            Ok(()) if missing.is_empty() => format!("Wrote {path} with all {} answers: upload it.", a.items.len()),
+            Ok(()) => format!(
+                "Wrote {path}: {} of {} answered (not yet: {}).",
+                a.items.len() - missing.len(),
+                a.items.len(),
+                missing.join(", ")
+            ),
+            Err(e) => e,
+        });
     }
 
     /// The exercises (chapter, index) whose id or title contains the query, ignoring case, in
@@ -276,6 +363,7 @@ impl App {
     fn open_exercise(&mut self, chapter: usize, exercise: usize) {
         let Some(ex) = self.course.chapters.get(chapter).and_then(|c| c.exercises.get(exercise)) else { return };
         let saved = self.progress.get(ex.id()).cloned().unwrap_or_default();
+        let open = self.solutions_open();
         self.study = Some(Study {
             chapter,
             exercise,
@@ -290,7 +378,7 @@ impl App {
             page: Cell::new(10),
             verdict: None,
             hints_shown: saved.hints_used.min(ex.spec.hints.len()),
-            solution_shown: saved.solution_seen,
+            solution_shown: saved.solution_seen && open,
             plot_open: false,
             plot: None,
         });
@@ -308,6 +396,10 @@ impl App {
         }
         match action {
             Action::Quit => return vec![Effect::SaveProgress, Effect::Quit],
+            Action::WriteSubmission if self.assignment.is_some() => return vec![Effect::WriteSubmission],
+            Action::WriteSubmission => {
+                self.status = Some("w writes an assignment's submission: open one with --assignment FILE.".into());
+            }
             Action::ToggleHelp => self.help_open = !self.help_open,
             _ if self.help_open => {}
             _ if self.search.is_some() => self.update_search(action),
@@ -360,13 +452,14 @@ impl App {
     }
 
     fn update_chapters(&mut self, action: Action) {
-        // The rows are the chapters, then the lab.
+        // The rows are the chapters, then the lab (not in an assignment).
         let n = self.course.chapters.len();
+        let last = if self.assignment.is_some() { n.saturating_sub(1) } else { n };
         match action {
             Action::Up => self.chapter_cursor = self.chapter_cursor.saturating_sub(1),
-            Action::Down => self.chapter_cursor = (self.chapter_cursor + 1).min(n),
+            Action::Down => self.chapter_cursor = (self.chapter_cursor + 1).min(last),
             Action::First => self.chapter_cursor = 0,
-            Action::Last => self.chapter_cursor = n,
+            Action::Last => self.chapter_cursor = last,
             Action::Open if self.chapter_cursor == n => self.open_lab(),
             Action::Open => {
                 self.exercise_cursor = 0;
@@ -623,6 +716,11 @@ impl App {
 
     fn reveal_solution(&mut self) -> Vec<Effect> {
         let Some(id) = self.current_exercise().map(|e| e.id().to_string()) else { return Vec::new() };
+        if !self.solutions_open() {
+            let due = self.assignment.as_ref().and_then(|a| a.due).map(|d| format!(" ({d})")).unwrap_or_default();
+            self.status = Some(format!("Worked solutions of an assignment open after its due date{due}."));
+            return Vec::new();
+        }
         let attempted = self.progress.get(&id).is_some_and(|p| !p.attempts.is_empty());
         let Some(s) = self.study.as_mut() else { return Vec::new() };
         if !attempted && !s.solution_shown {
@@ -644,6 +742,7 @@ impl App {
             return Vec::new();
         }
         let verdict = check(ex, &s.params, &text);
+        let open = self.solutions_open();
         let id = ex.id().to_string();
         let outcome = verdict.verdict;
         let Some(s) = self.study.as_mut() else { return Vec::new() };
@@ -653,12 +752,12 @@ impl App {
         }
         let correct = outcome == Outcome::Correct;
         if correct {
-            s.solution_shown = true;
+            s.solution_shown = open;
             s.scroll = u16::MAX;
             s.input.clear();
         }
         self.progress.record(&id, &text, correct);
-        if correct {
+        if correct && open {
             self.progress.entry(&id).solution_seen = true;
         }
         vec![Effect::SaveProgress]

@@ -203,6 +203,20 @@ pub static BINDINGS: &[Binding] = &[
         help: "show or hide the plot",
     },
     Binding {
+        contexts: &[Lists, Text],
+        keys: &[Char('w')],
+        action: Action::WriteSubmission,
+        label: "w",
+        help: "write your submission",
+    },
+    Binding {
+        contexts: &[Answer],
+        keys: &[Code(KeyCode::F(5))],
+        action: Action::WriteSubmission,
+        label: "F5",
+        help: "write your submission",
+    },
+    Binding {
         contexts: &[Text],
         keys: &[Char('n')],
         action: Action::NextExercise,

@@ -14,6 +14,16 @@ use app::{Action, App, Effect};
 use ratatui::crossterm::event::{self, Event};
 use std::path::{Path, PathBuf};
 
+/// What a TUI session is for: whose variants, which assignment (if any), where the w key
+/// writes the submission, and whether there is colour.
+#[derive(Debug, Clone, Default)]
+pub struct Session {
+    pub student: Option<String>,
+    pub assignment: Option<crate::course::Assignment>,
+    pub submission: Option<PathBuf>,
+    pub colored: bool,
+}
+
 /// Builds the app from a loaded course and the progress at `progress_path`.
 pub fn build_app(loaded: Loaded, progress_path: Option<&std::path::Path>) -> App {
     build_app_for(loaded, progress_path, None).0
@@ -51,18 +61,18 @@ pub fn build_app_for(
 /// The terminal is restored on every exit path: normal return, error, and panic (ratatui's
 /// hook restores it before the panic message; ours, installed first, turns bracketed paste
 /// and mouse capture off again).
-pub fn run(
-    loaded: Loaded,
-    progress_path: Option<PathBuf>,
-    student: Option<String>,
-    theme: theme::Theme,
-) -> std::io::Result<()> {
+pub fn run(loaded: Loaded, progress_path: Option<PathBuf>, session: Session) -> std::io::Result<()> {
     use ratatui::crossterm::event::{
         DisableBracketedPaste, DisableMouseCapture, EnableBracketedPaste, EnableMouseCapture,
     };
     use ratatui::crossterm::execute;
-    let (mut app, save_to) = build_app_for(loaded, progress_path.as_deref(), student);
-    app.theme = theme;
+    let (mut app, save_to) = build_app_for(loaded, progress_path.as_deref(), session.student);
+    app.theme = theme::Theme::new(session.colored);
+    if let Some(a) = session.assignment
+        && let Err(e) = app.start_assignment(a, session.submission)
+    {
+        return Err(std::io::Error::other(e));
+    }
     app.resume();
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
@@ -122,6 +132,7 @@ pub fn carry_out(app: &mut App, action: Action, save_to: Option<&Path>) -> bool 
                 }
             }
             Effect::Quit => return true,
+            Effect::WriteSubmission => app.write_submission(),
         }
     }
     false

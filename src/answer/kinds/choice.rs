@@ -1,6 +1,6 @@
 //! One of a few options, by key, label or alias (case does not matter).
 
-use crate::answer::{Judged, Judging, Kind, SpecContext};
+use crate::answer::{Judged, Judging, Kind, Message, SpecContext};
 use crate::models::Value;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
@@ -24,6 +24,9 @@ pub struct Spec {
 impl Kind for Spec {
     fn name(&self) -> &'static str {
         "choice"
+    }
+    fn value_answer(&self) -> bool {
+        true
     }
     fn reference_len(&self) -> Option<usize> {
         None
@@ -63,9 +66,10 @@ impl Kind for Spec {
             return Judged::invalid("this exercise cannot be checked: its model does not answer with an option");
         };
         let j = if &chosen.key == reference {
-            Judged::scored(1.0, "Correct.")
+            Judged::scored(1.0, Message::words("Correct."))
         } else {
-            Judged::scored(0.0, format!("Not {}. Look at the hints, then try again.", chosen.label))
+            // Naming the chosen option only: "not X" would answer a two-way choice.
+            Judged::scored(0.0, Message::words("That is not the right option. Look at the hints, then try again."))
         };
         j.with_parsed(parsed)
     }

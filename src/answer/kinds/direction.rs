@@ -2,7 +2,7 @@
 //! Every comparison is written so that NaN fails it.
 
 use crate::answer::values::{at_point, components, evaluate, printed_list};
-use crate::answer::{Judged, Judging, Kind, SpecContext};
+use crate::answer::{Judged, Judging, Kind, Message, SpecContext};
 use crate::numbers::short;
 use serde::{Deserialize, Serialize};
 
@@ -35,6 +35,9 @@ impl Kind for Spec {
     fn name(&self) -> &'static str {
         "direction"
     }
+    fn value_answer(&self) -> bool {
+        true
+    }
     fn reference_len(&self) -> Option<usize> {
         Some(self.length)
     }
@@ -61,11 +64,14 @@ impl Kind for Spec {
             if g.iter().any(|x| !x.is_finite()) {
                 return done(Judged::scored(
                     0.0,
-                    format!("A component of your vector is undefined{}.", at_point(cx, &cx.points[i])),
+                    Message::words(format!("A component of your vector is undefined{}.", at_point(cx, &cx.points[i]))),
                 ));
             }
             let Some(g) = scaled(g) else {
-                return done(Judged::scored(0.0, "The zero vector has no direction: give a non-zero vector."));
+                return done(Judged::scored(
+                    0.0,
+                    Message::words("The zero vector has no direction: give a non-zero vector."),
+                ));
             };
             let Some(w) = scaled(&w).filter(|w| w.iter().all(|x| x.is_finite())) else {
                 return Judged::invalid(
@@ -77,7 +83,7 @@ impl Kind for Spec {
                 continue;
             }
             let angle = sin.atan2(cos.abs()).to_degrees();
-            let mut msg = if sin < 1e-2 {
+            let angle_msg = if sin < 1e-2 {
                 format!(
                     "Very nearly parallel (the angle is {}°) but outside the tolerance: use exact values such as sqrt(2) instead of decimals",
                     short(angle)
@@ -87,21 +93,23 @@ impl Kind for Spec {
             } else {
                 "Not parallel to the correct direction".to_string()
             };
+            let mut msg = Message::words(angle_msg.clone());
             // A single flipped sign is a common slip: say which component.
             for c in 0..n {
                 let mut flipped = g.clone();
                 flipped[c] = -flipped[c];
                 if g[c] != 0.0 && sin_cos(&flipped, &w).0 <= tol {
-                    msg = if n == 2 {
+                    let named = if n == 2 {
                         "The two components have the wrong relative sign: the sizes are right".to_string()
                     } else {
                         format!("Component {} has the wrong sign relative to the others", c + 1)
                     };
+                    msg = Message::slip(Message::words(named), Message::words(angle_msg));
                     break;
                 }
             }
-            return done(Judged::scored(0.0, format!("{msg}{}.", at_point(cx, &cx.points[i]))));
+            return done(Judged::scored(0.0, msg.and_words(format!("{}.", at_point(cx, &cx.points[i])))));
         }
-        done(Judged::scored(1.0, "Correct (any non-zero multiple is accepted)."))
+        done(Judged::scored(1.0, Message::words("Correct (any non-zero multiple is accepted).")))
     }
 }

@@ -2,8 +2,8 @@
 //! sides in coordinate order), compared with the system's accelerations at sample states.
 
 use crate::answer::feedback::{Diagnosis, diagnose};
-use crate::answer::values::{capitalize, components, evaluate, explain_component};
-use crate::answer::{Judged, Judging, Kind, SpecContext};
+use crate::answer::values::{components, evaluate, explain_component};
+use crate::answer::{Judged, Judging, Kind, Message, SpecContext};
 use crate::expr::{Expr, names, parse_formula};
 use serde::{Deserialize, Serialize};
 
@@ -76,7 +76,7 @@ impl Kind for Spec {
                 Ok(e) => rhs[slot] = Some(e),
                 Err(e) => {
                     let mut j = Judged::parse_failed(text, &e);
-                    j.feedback = format!("equation {}: {}", k + 1, j.feedback);
+                    j.feedback = j.feedback.prefixed(format!("equation {}: ", k + 1));
                     return j;
                 }
             }
@@ -90,12 +90,14 @@ impl Kind for Spec {
         let wrong: Vec<usize> =
             (0..n).filter(|&c| diagnose(&got[c], &want[c], cx.tolerance) != Diagnosis::Correct).collect();
         let j = match wrong.first() {
-            None => Judged::scored(1.0, "Correct."),
+            None => Judged::scored(1.0, Message::words("Correct.")),
             Some(&c) => {
                 let why = explain_component(cx, &exprs[c], c, &got[c], &want[c]);
                 Judged::scored(
                     (n - wrong.len()) as f64 / n as f64,
-                    capitalize(&format!("the equation for {} is wrong: {why}.", self.coordinates[c])),
+                    Message::words(format!("The equation for {} is wrong: ", self.coordinates[c]))
+                        .and(why)
+                        .and_words("."),
                 )
             }
         };

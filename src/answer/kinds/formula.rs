@@ -1,8 +1,8 @@
 //! One formula in the exercise's variables, compared at the sample points.
 
 use crate::answer::feedback::{Diagnosis, diagnose};
-use crate::answer::values::{capitalize, components, evaluate, explain_component};
-use crate::answer::{Judged, Judging, Kind};
+use crate::answer::values::{components, evaluate, explain_component};
+use crate::answer::{Judged, Judging, Kind, Message};
 use crate::expr::parse_formula;
 use serde::{Deserialize, Serialize};
 
@@ -35,9 +35,9 @@ pub(crate) fn judge_single(input: &str, cx: &Judging) -> Judged {
     let want = components(cx.references, 1);
     let per_point: Vec<Vec<f64>> = got[0].iter().map(|g| vec![*g]).collect();
     let judged = if diagnose(&got[0], &want[0], cx.tolerance) == Diagnosis::Correct {
-        Judged::scored(1.0, "Correct.")
+        Judged::scored(1.0, Message::words("Correct."))
     } else {
-        Judged::scored(0.0, capitalize(&explain_component(cx, &e, 0, &got[0], &want[0])))
+        Judged::scored(0.0, explain_component(cx, &e, 0, &got[0], &want[0]).capitalized())
     };
     judged.with_parsed(e.to_string()).with_got(per_point)
 }

@@ -8,7 +8,7 @@
 use super::lagrangian::require_variables;
 use crate::answer::feedback::{Diagnosis, diagnose};
 use crate::answer::values::{at_point, components};
-use crate::answer::{Judged, Judging, Kind, SpecContext};
+use crate::answer::{Judged, Judging, Kind, Message, SpecContext};
 use crate::expr::parse_formula;
 use crate::numbers::{close, short};
 use num_dual::Dual64;
@@ -78,7 +78,7 @@ impl Kind for Spec {
         let Some(&c) = wrong.first() else {
             return done(Judged::scored(
                 1.0,
-                "Correct: ∂S/∂q is the final momentum, −∂S/∂q0 the initial one and −∂S/∂t the energy.",
+                Message::words("Correct: ∂S/∂q is the final momentum, −∂S/∂q0 the initial one and −∂S/∂t the energy."),
             ));
         };
         let (q, t, q0) = (&self.coordinate, &self.time, &self.initial);
@@ -91,13 +91,9 @@ impl Kind for Spec {
         let also = if wrong.len() > 1 { " (and more of the three conditions fail)" } else { "" };
         done(Judged::scored(
             0.0,
-            format!(
-                "{}{}: yours gives {}, the true motion {}{also}.",
-                what[c],
-                at_point(cx, &cx.points[i]),
-                short(got[c][i]),
-                short(want[c][i])
-            ),
+            Message::words(format!("{}{}", what[c], at_point(cx, &cx.points[i])))
+                .and_value(format!(": yours gives {}, the true motion {}", short(got[c][i]), short(want[c][i])))
+                .and_words(format!("{also}.")),
         ))
     }
 }

@@ -4,7 +4,7 @@
 use super::lagrangian::{StudentFunction, require_variables, slots};
 use crate::answer::feedback::{Diagnosis, diagnose, factor_message};
 use crate::answer::values::{at_point, capitalize, components};
-use crate::answer::{Judged, Judging, Kind, SpecContext};
+use crate::answer::{Judged, Judging, Kind, Message, SpecContext};
 use crate::expr::parse_formula;
 use crate::numbers::{close, short};
 use crate::physics::hamiltonian::{PhaseFunction, flow};
@@ -73,13 +73,11 @@ impl Kind for Spec {
             (0..2 * n).filter(|&c| diagnose(&got[c], &want[c], cx.tolerance) != Diagnosis::Correct).collect();
         let done = |j: Judged| j.with_parsed(parsed.clone()).with_got(per_point.clone());
         if wrong.is_empty() {
-            return done(Judged::scored(1.0, "Correct: Hamilton's equations are the system's."));
+            return done(Judged::scored(1.0, Message::words("Correct: Hamilton's equations are the system's.")));
         }
         let all: Vec<f64> = got.iter().flatten().copied().collect();
         let all_want: Vec<f64> = want.iter().flatten().copied().collect();
-        if let Diagnosis::Factor(f) = diagnose(&all, &all_want, cx.tolerance) {
-            return done(Judged::scored(0.0, capitalize(&format!("the flow of your H: {}", factor_message(f)))));
-        }
+        let factor = diagnose(&all, &all_want, cx.tolerance);
         let c = wrong[0];
         let what = if c < n {
             format!("d{}/dt = ∂H/∂{}", self.coordinates[c], self.momenta[c])
@@ -87,14 +85,13 @@ impl Kind for Spec {
             format!("d{}/dt = −∂H/∂{}", self.momenta[c - n], self.coordinates[c - n])
         };
         let i = (0..cx.points.len()).find(|&i| !close(got[c][i], want[c][i], cx.tolerance)).unwrap_or(0);
-        done(Judged::scored(
-            0.0,
-            format!(
-                "Hamilton's equation {what} differs{}: yours gives {}, the correct value is {}.",
-                at_point(cx, &cx.points[i]),
-                short(got[c][i]),
-                short(want[c][i])
-            ),
-        ))
+        let differs = Message::words(format!("Hamilton's equation {what} differs{}", at_point(cx, &cx.points[i])))
+            .and_value(format!(": yours gives {}, the correct value is {}", short(got[c][i]), short(want[c][i])))
+            .and_words(".");
+        if let Diagnosis::Factor(f) = factor {
+            let named = Message::words(capitalize(&format!("the flow of your H: {}", factor_message(f))));
+            return done(Judged::scored(0.0, Message::slip(named, differs)));
+        }
+        done(Judged::scored(0.0, differs))
     }
 }

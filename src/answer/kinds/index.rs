@@ -4,7 +4,7 @@
 use crate::answer::feedback::{Diagnosis, diagnose, factor_message};
 use crate::answer::index::IndexForm;
 use crate::answer::values::capitalize;
-use crate::answer::{Judged, Judging, Kind, Plan, SpecContext};
+use crate::answer::{Judged, Judging, Kind, Message, Plan, SpecContext};
 use crate::expr::parse_index;
 use crate::numbers::{Tolerance, close, short};
 use serde::{Deserialize, Serialize};
@@ -78,11 +78,11 @@ impl Kind for Spec {
         if form.free != sorted {
             return Judged::scored(
                 0.0,
-                format!(
+                Message::words(format!(
                     "Your answer has free indices {}, but it must have {}: an index that appears once on the left must appear once in every term on the right",
                     list(&form.free),
                     list(&declared)
-                ),
+                )),
             )
             .with_parsed(parsed);
         }
@@ -103,34 +103,44 @@ impl Kind for Spec {
         let got = values_of(&form);
         let want: Vec<f64> = cx.references.iter().map(|r| r.numbers().first().copied().unwrap_or(f64::NAN)).collect();
         let per_point = got.iter().map(|g| vec![*g]).collect();
+        // Where the values differ, in words and values: also what a withheld slip says.
+        let wrong_on = || {
+            let bad: Vec<usize> = (0..got.len()).filter(|&i| !close(got[i], want[i], cx.tolerance)).collect();
+            let i = bad.first().copied().unwrap_or(0);
+            let values = format!(": yours is {}, the correct value {}", short(got[i]), short(want[i]));
+            if declared.is_empty() {
+                // No free indices: the one value is the answer.
+                return Message::words("Not the value of this contraction").and_value(values);
+            }
+            let at: Vec<String> =
+                declared.iter().zip(&cx.points[i]).map(|(c, x)| format!("{c}={}", *x as usize)).collect();
+            Message::words(format!(
+                "Wrong on {} of {} index assignments; e.g. at {}",
+                bad.len(),
+                got.len(),
+                at.join(", ")
+            ))
+            .and_value(values)
+        };
         let msg = match diagnose(&got, &want, cx.tolerance) {
             Diagnosis::Correct => {
-                return Judged::scored(1.0, format!("Correct on all {} index assignments.", got.len()))
-                    .with_parsed(parsed)
-                    .with_got(per_point);
+                let msg = if declared.is_empty() {
+                    "Correct.".to_string()
+                } else {
+                    format!("Correct on all {} index assignments.", got.len())
+                };
+                return Judged::scored(1.0, Message::words(msg)).with_parsed(parsed).with_got(per_point);
             }
             Diagnosis::Sign if expr.top_level_terms().len() > 1 => {
-                "The overall sign is wrong: every term has the opposite sign".to_string()
+                Message::slip(Message::words("The overall sign is wrong: every term has the opposite sign"), wrong_on())
             }
-            Diagnosis::Sign => "The sign is wrong".to_string(),
-            Diagnosis::Factor(c) => capitalize(&factor_message(c)),
-            _ if let Some(term) = wrong_sign_term(&expr, &got, &want, cx, &values_of) => {
-                format!("The term {term} has the wrong sign; the other terms are right")
-            }
-            _ => {
-                let bad: Vec<usize> = (0..got.len()).filter(|&i| !close(got[i], want[i], cx.tolerance)).collect();
-                let i = bad.first().copied().unwrap_or(0);
-                let at: Vec<String> =
-                    declared.iter().zip(&cx.points[i]).map(|(c, x)| format!("{c}={}", *x as usize)).collect();
-                format!(
-                    "Wrong on {} of {} index assignments; e.g. at {}: yours is {}, the correct value {}",
-                    bad.len(),
-                    got.len(),
-                    at.join(", "),
-                    short(got[i]),
-                    short(want[i])
-                )
-            }
+            Diagnosis::Sign => Message::slip(Message::words("The sign is wrong"), wrong_on()),
+            Diagnosis::Factor(c) => Message::slip(Message::words(capitalize(&factor_message(c))), wrong_on()),
+            _ if let Some(term) = wrong_sign_term(&expr, &got, &want, cx, &values_of) => Message::slip(
+                Message::words(format!("The term {term} has the wrong sign; the other terms are right")),
+                wrong_on(),
+            ),
+            _ => wrong_on(),
         };
         Judged::scored(0.0, msg).with_parsed(parsed).with_got(per_point)
     }

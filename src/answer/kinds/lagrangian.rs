@@ -3,8 +3,8 @@
 //! the sample states, so `c·L` (c ≠ 0), `L + const` and `L + dF(q, t)/dt` are all right.
 
 use crate::answer::feedback::{Diagnosis, diagnose, factor_message};
-use crate::answer::values::{at_point, capitalize, components};
-use crate::answer::{Judged, Judging, Kind, SpecContext};
+use crate::answer::values::{at_point, components};
+use crate::answer::{Judged, Judging, Kind, Message, SpecContext};
 use crate::expr::{Expr, Scope, parse_formula};
 use crate::models::Value;
 use crate::numbers::{close, short};
@@ -133,17 +133,17 @@ impl Kind for Spec {
                     };
                     return Judged::scored(
                         0.0,
-                        format!(
+                        Message::words(format!(
                             "The mass matrix ∂²L/∂q̇² of your Lagrangian is singular{}{cond}: does L contain every velocity, squared?",
                             at_point(cx, p)
-                        ),
+                        )),
                     )
                     .with_parsed(parsed);
                 }
                 Err(e) => {
                     return Judged::scored(
                         0.0,
-                        format!("Your Lagrangian has no equations of motion{}: {e}", at_point(cx, p)),
+                        Message::words(format!("Your Lagrangian has no equations of motion{}: {e}", at_point(cx, p))),
                     )
                     .with_parsed(parsed);
                 }
@@ -155,7 +155,10 @@ impl Kind for Spec {
             (0..n).filter(|&c| diagnose(&got[c], &want[c], cx.tolerance) != Diagnosis::Correct).collect();
         let done = |j: Judged| j.with_parsed(parsed.clone()).with_got(per_point.clone());
         if wrong.is_empty() {
-            return done(Judged::scored(1.0, "Correct: its Euler-Lagrange equations are the system's."));
+            return done(Judged::scored(
+                1.0,
+                Message::words("Correct: its Euler-Lagrange equations are the system's."),
+            ));
         }
         // At rest the velocity terms vanish and q̈ = −M⁻¹∂U/∂q: a flipped sign there means
         // T and U were combined with the wrong relative sign.
@@ -178,23 +181,27 @@ impl Kind for Spec {
         if flipped {
             return done(Judged::scored(
                 0.0,
-                "T and U have the wrong relative sign: the Lagrangian is L = T − U (kinetic minus potential energy).",
+                Message::simple_slip(
+                    "T and U have the wrong relative sign: the Lagrangian is L = T − U (kinetic minus potential energy).",
+                )
+                .capitalized(),
             ));
         }
         let c = wrong[0];
         let coordinate = &self.coordinates[c];
+        let i = (0..cx.points.len()).find(|&i| !close(got[c][i], want[c][i], cx.tolerance)).unwrap_or(0);
+        let differs = Message::words(at_point(cx, &cx.points[i])).and_value(format!(
+            ": your L gives d²{coordinate}/dt² = {}, the correct one is {}",
+            short(got[c][i]),
+            short(want[c][i])
+        ));
         let detail = match diagnose(&got[c], &want[c], cx.tolerance) {
-            Diagnosis::Factor(f) => format!("its acceleration is off by a factor: {}", factor_message(f)),
-            Diagnosis::Sign => "its acceleration has the wrong sign".to_string(),
-            _ => {
-                let i = (0..cx.points.len()).find(|&i| !close(got[c][i], want[c][i], cx.tolerance)).unwrap_or(0);
-                format!(
-                    "{}, your L gives d²{coordinate}/dt² = {}, the correct one is {}",
-                    at_point(cx, &cx.points[i]).trim_start(),
-                    short(got[c][i]),
-                    short(want[c][i])
-                )
-            }
+            Diagnosis::Factor(f) => Message::slip(
+                Message::words(format!(": its acceleration is off by a factor: {}", factor_message(f))),
+                differs,
+            ),
+            Diagnosis::Sign => Message::slip(Message::words(": its acceleration has the wrong sign"), differs),
+            _ => differs,
         };
         let others = if wrong.len() > 1 {
             let rest: Vec<&str> = wrong[1..].iter().map(|&k| self.coordinates[k].as_str()).collect();
@@ -204,7 +211,9 @@ impl Kind for Spec {
         };
         done(Judged::scored(
             0.0,
-            capitalize(&format!("the equation of motion for {coordinate} differs: {detail}{others}.")),
+            Message::words(format!("The equation of motion for {coordinate} differs"))
+                .and(detail)
+                .and_words(format!("{others}.")),
         ))
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::answer::feedback::{Diagnosis, diagnose};
 use crate::answer::values::{components, evaluate, explain_component, printed_list};
-use crate::answer::{Judged, Judging, Kind, SpecContext};
+use crate::answer::{Judged, Judging, Kind, Message, SpecContext};
 use crate::expr::{Expr, parse_list};
 use serde::{Deserialize, Serialize};
 
@@ -16,6 +16,9 @@ pub struct Spec {
 impl Kind for Spec {
     fn name(&self) -> &'static str {
         "list"
+    }
+    fn value_answer(&self) -> bool {
+        true
     }
     fn reference_len(&self) -> Option<usize> {
         Some(self.length)
@@ -63,7 +66,7 @@ pub(crate) fn judge_components(exprs: &[Expr], cx: &Judging) -> Judged {
         if diagnose(&got[c], &want[c], cx.tolerance) != Diagnosis::Correct {
             if first_message.is_none() {
                 let msg = explain_component(cx, &exprs[c], c, &got[c], &want[c]);
-                first_message = Some(format!("Component {}: {msg}.", c + 1));
+                first_message = Some(Message::words(format!("Component {}: ", c + 1)).and(msg).and_words("."));
             }
             wrong.push(c + 1);
         }
@@ -78,18 +81,23 @@ pub(crate) fn judge_components(exprs: &[Expr], cx: &Judging) -> Judged {
     // The components explained in the first message; the rest are listed after it.
     let mut explained = wrong.first().map(|&c| vec![c]).unwrap_or_default();
     if let Some((c, d)) = swapped {
-        first_message = Some(format!("Components {} and {} are swapped: each is the other's value.", c + 1, d + 1));
+        first_message = Some(Message::slip(
+            Message::words(format!("Components {} and {} are swapped: each is the other's value.", c + 1, d + 1)),
+            Message::words(format!("Components {} and {} are wrong.", c + 1, d + 1)),
+        ));
         explained = vec![c + 1, d + 1];
     }
     let per_point = (0..cx.points.len()).map(|i| (0..n).map(|c| got[c][i]).collect()).collect();
     let judged = match first_message {
-        None => Judged::scored(1.0, "Correct."),
+        None => Judged::scored(1.0, Message::words("Correct.")),
         Some(first) => {
-            let mut msg = format!("{right} of {n} components are right. {first}");
+            let of = if right == 1 { "is" } else { "are" };
+            let mut msg = Message::words(format!("{right} of {n} components {of} right. ")).and(first);
             let rest: Vec<String> =
                 wrong.iter().filter(|c| !explained.contains(c)).map(std::string::ToString::to_string).collect();
             if !rest.is_empty() {
-                msg.push_str(&format!(" Also wrong: component {}.", rest.join(", ")));
+                let s = if rest.len() == 1 { "" } else { "s" };
+                msg = msg.and_words(format!(" Also wrong: component{s} {}.", rest.join(", ")));
             }
             Judged::scored(right as f64 / n as f64, msg)
         }

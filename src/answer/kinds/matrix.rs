@@ -3,7 +3,7 @@
 
 use crate::answer::feedback::{Diagnosis, diagnose, factor_message};
 use crate::answer::values::{at_point, capitalize, components, evaluate};
-use crate::answer::{Judged, Judging, Kind, SpecContext};
+use crate::answer::{Judged, Judging, Kind, Message, SpecContext};
 use crate::expr::{Expr, parse_list};
 use crate::numbers::{close, short};
 use serde::{Deserialize, Serialize};
@@ -65,6 +65,9 @@ impl Kind for Spec {
     fn name(&self) -> &'static str {
         "matrix"
     }
+    fn value_answer(&self) -> bool {
+        true
+    }
     fn reference_len(&self) -> Option<usize> {
         Some(self.rows * self.cols)
     }
@@ -96,7 +99,7 @@ impl Kind for Spec {
                 }
                 Err(e) => {
                     let mut j = Judged::parse_failed(row, &e);
-                    j.feedback = format!("row {}: {}", k + 1, j.feedback);
+                    j.feedback = j.feedback.prefixed(format!("row {}: ", k + 1));
                     return j;
                 }
             }
@@ -129,40 +132,42 @@ impl Kind for Spec {
         let wrong: Vec<usize> = (0..n).filter(|&c| !entry_ok(c)).collect();
         let done = |j: Judged| j.with_parsed(parsed.clone()).with_got(per_point.clone());
         if wrong.is_empty() {
-            return done(Judged::scored(1.0, "Correct."));
+            return done(Judged::scored(1.0, Message::words("Correct.")));
         }
         let name = |c: usize| format!("({}, {})", c / self.cols + 1, c % self.cols + 1);
+        // Entry by entry: what is said where the patterns below are withheld, too.
+        let first = wrong[0];
+        let i = (0..cx.points.len()).find(|&i| !close(got[first][i], want[first][i], cx.tolerance)).unwrap_or(0);
+        let right = n - wrong.len();
+        let mut msg = Message::words(format!(
+            "{right} of {n} entries {} right. Entry {} is wrong{}",
+            if right == 1 { "is" } else { "are" },
+            name(first),
+            at_point(cx, &cx.points[i])
+        ))
+        .and_value(format!(": yours is {}, the correct one {}", short(got[first][i]), short(want[first][i])))
+        .and_words(".");
+        if wrong.len() > 1 {
+            msg = msg.and_words(format!(
+                " Also wrong: {}.",
+                wrong[1..].iter().map(|&c| name(c)).collect::<Vec<_>>().join(", ")
+            ));
+        }
         // Patterns over the whole matrix first: a factor, a transpose.
         let flat = |v: &[Vec<f64>]| v.iter().flat_map(|x| x.iter().copied()).collect::<Vec<f64>>();
         if let Diagnosis::Factor(f) = diagnose(&flat(&got), &flat(&want), cx.tolerance) {
-            return done(Judged::scored(0.0, capitalize(&format!("{} (every entry)", factor_message(f)))));
+            let named = Message::words(capitalize(&format!("{} (every entry).", factor_message(f))));
+            return done(Judged::scored(0.0, Message::slip(named, msg)));
         }
         if self.rows == self.cols {
             let t = |c: usize| (c % self.cols) * self.cols + c / self.cols;
             let transposed =
                 (0..n).all(|c| (0..cx.points.len()).all(|i| close(got[c][i], want[t(c)][i], cx.tolerance)));
             if transposed {
-                return done(Judged::scored(
-                    0.0,
-                    "You gave the transpose of the correct matrix: rows and columns are swapped.",
-                ));
+                let named =
+                    Message::words("You gave the transpose of the correct matrix: rows and columns are swapped.");
+                return done(Judged::scored(0.0, Message::slip(named, msg)));
             }
-        }
-        let first = wrong[0];
-        let i = (0..cx.points.len()).find(|&i| !close(got[first][i], want[first][i], cx.tolerance)).unwrap_or(0);
-        let mut msg = format!(
-            "{} of {n} entries are right. Entry {}: yours is {}, the correct one {}{}.",
-            n - wrong.len(),
-            name(first),
-            short(got[first][i]),
-            short(want[first][i]),
-            at_point(cx, &cx.points[i])
-        );
-        if wrong.len() > 1 {
-            msg.push_str(&format!(
-                " Also wrong: {}.",
-                wrong[1..].iter().map(|&c| name(c)).collect::<Vec<_>>().join(", ")
-            ));
         }
         let symmetric_reference = self.rows == self.cols
             && (0..n).all(|c| {
@@ -174,7 +179,7 @@ impl Kind for Spec {
             (0..cx.points.len()).all(|i| close(got[c][i], got[t][i], cx.tolerance))
         });
         if symmetric_reference && !symmetric_answer {
-            msg.push_str(" The correct matrix is symmetric; yours is not.");
+            msg = msg.and_words(" The correct matrix is symmetric; yours is not.");
         }
         done(Judged::scored((n - wrong.len()) as f64 / n as f64, msg))
     }

@@ -11,6 +11,9 @@ impl Kind for Spec {
     fn name(&self) -> &'static str {
         "number"
     }
+    fn value_answer(&self) -> bool {
+        true
+    }
     fn reference_len(&self) -> Option<usize> {
         Some(1)
     }

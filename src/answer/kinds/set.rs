@@ -4,8 +4,8 @@
 
 use crate::answer::feedback::Diagnosis;
 use crate::answer::feedback::diagnose;
-use crate::answer::values::{capitalize, components, dependency_note, evaluate, explain, printed_list};
-use crate::answer::{Judged, Judging, Kind, SpecContext};
+use crate::answer::values::{components, evaluate, explain, printed_list, with_dependency};
+use crate::answer::{Judged, Judging, Kind, Message, SpecContext};
 use crate::numbers::close;
 use serde::{Deserialize, Serialize};
 
@@ -18,6 +18,9 @@ pub struct Spec {
 impl Kind for Spec {
     fn name(&self) -> &'static str {
         "set"
+    }
+    fn value_answer(&self) -> bool {
+        true
     }
     fn reference_len(&self) -> Option<usize> {
         Some(self.length)
@@ -65,19 +68,20 @@ impl Kind for Spec {
         let per_point = (0..points).map(|i| (0..n).map(|c| got[c][i]).collect()).collect();
         let done = |j: Judged| j.with_parsed(printed_list(&exprs)).with_got(per_point);
         if right == n {
-            return done(Judged::scored(1.0, "Correct."));
+            return done(Judged::scored(1.0, Message::words("Correct.")));
         }
-        let mut parts = vec![format!("{right} of {n} elements are right")];
+        let of = if right == 1 { "is" } else { "are" };
+        let mut msg = Message::words(format!("{right} of {n} elements {of} right"));
         if right > 0 {
             let good: Vec<String> = (0..n).filter(|&c| matched_answer[c]).map(|c| exprs[c].to_string()).collect();
-            parts.push(format!("right: {}", good.join(", ")));
+            msg = msg.and_words(format!("; right: {}", good.join(", ")));
         }
         // The same value twice: a double root listed twice, or one root found twice.
         let same = |c: usize, d: usize| (0..points).all(|i| close(got[c][i], got[d][i], cx.tolerance));
         let twice = (0..n).flat_map(|c| (c + 1..n).map(move |d| (c, d))).find(|&(c, d)| same(c, d));
         if let Some((c, _)) = twice {
-            parts.push(format!(
-                "{} is listed twice, but the {n} values of the set are different: one of them is missing",
+            msg = msg.and_words(format!(
+                "; {} is listed twice, but the {n} values of the set are different: one of them is missing",
                 exprs[c]
             ));
         }
@@ -94,17 +98,11 @@ impl Kind for Spec {
             if let Some(r) = slip.or(nearest) {
                 let d = diagnose(&got[c], &want[r], cx.tolerance);
                 let base = explain(&d, cx, &exprs[c], &got[c], &want[r]);
-                let why = match d {
-                    Diagnosis::Differs(_) | Diagnosis::Factor(_) => match dependency_note(cx, &exprs[c], r) {
-                        Some(note) => format!("{note}; {base}"),
-                        None => base,
-                    },
-                    _ => base,
-                };
+                let why = with_dependency(cx, &exprs[c], r, &d, base);
                 let against = if slip.is_some() { "a missing value" } else { "the nearest missing value" };
-                parts.push(format!("for {}, compared with {against}: {why}", exprs[c]));
+                msg = msg.and_words(format!("; for {}, compared with {against}: ", exprs[c])).and(why);
             }
         }
-        done(Judged::scored(right as f64 / n as f64, capitalize(&parts.join("; "))))
+        done(Judged::scored(right as f64 / n as f64, msg.capitalized()))
     }
 }

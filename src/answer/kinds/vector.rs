@@ -13,6 +13,9 @@ impl Kind for Spec {
     fn name(&self) -> &'static str {
         "vector"
     }
+    fn value_answer(&self) -> bool {
+        true
+    }
     fn reference_len(&self) -> Option<usize> {
         Some(self.length)
     }

@@ -34,7 +34,17 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     let solved: usize = (0..app.course.chapters.len()).map(|i| app.chapter_progress(i).0).sum();
     let total: usize = app.course.exercises().count();
     let who = app.progress.student.as_deref().map(|s| format!(" · {s}")).unwrap_or_default();
-    let block = Block::bordered().title(format!(" lagrange{who} · chapters · {solved}/{total} solved "));
+    let block = match &app.assignment {
+        Some(a) => {
+            let due = a.due.map(|d| format!(" · due {d}")).unwrap_or_default();
+            Block::bordered().title(format!(
+                " lagrange{who} · {} · {} points{due} · {solved}/{total} solved ",
+                a.title,
+                crate::grade::report::num(a.total())
+            ))
+        }
+        None => Block::bordered().title(format!(" lagrange{who} · chapters · {solved}/{total} solved ")),
+    };
     if items.is_empty() {
         let msg = Paragraph::new("No exercises could be loaded. Run `lagrange validate` to see why.")
             .block(block)
@@ -43,11 +53,13 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
         return;
     }
     let mut items = items;
-    items.push(ListItem::new(format!("lab  {}", fit("Lagrangian lab: analyse any system", title_width + 19))));
+    if app.assignment.is_none() {
+        items.push(ListItem::new(format!("lab  {}", fit("Lagrangian lab: analyse any system", title_width + 19))));
+    }
     let list = List::new(items).block(block).highlight_style(app.theme.selected).highlight_symbol("> ");
     let mut state = ListState::default().with_selected(Some(app.chapter_cursor));
     frame.render_stateful_widget(list, list_area, &mut state);
-    if wide && app.chapter_cursor == app.course.chapters.len() {
+    if wide && app.chapter_cursor == app.course.chapters.len() && app.assignment.is_none() {
         let lines = vec![
             Line::from("Pick a system from the notes, or type a Lagrangian of your own:"),
             Line::from("the lab derives its equations of motion, momenta, energy, cyclic"),
@@ -63,7 +75,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
             .map(|e| Line::from(format!("{} {}", super::mark(app.progress.status(e.id())), e.spec.title)))
             .collect();
         let preview = Paragraph::new(lines)
-            .block(Block::bordered().title(format!(" {} · {} ", crate::course::chapter_label(&ch.number), ch.title)))
+            .block(Block::bordered().title(format!(" {} · {} ", app.chapter_label(&ch.number), ch.title)))
             .wrap(Wrap { trim: true });
         frame.render_widget(preview, side);
     }

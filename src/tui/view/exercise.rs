@@ -2,7 +2,7 @@
 //! text pane; the verdict of the last answer; the answer field.
 
 use super::{App, WIDE};
-use crate::answer::{Outcome, Verdict};
+use crate::answer::{Disclosure, Outcome, Verdict};
 use crate::course::Exercise;
 use crate::text::{fit, window, wrap};
 use crate::tui::app::{Focus, Study};
@@ -15,7 +15,14 @@ use ratatui::widgets::{Block, List, ListState, Padding, Paragraph};
 use unicode_width::UnicodeWidthStr;
 
 /// The text pane's content, wrapped to `width`.
-fn text_lines(ex: &Exercise, s: &Study, attempts: usize, width: usize, theme: &Theme) -> Vec<Line<'static>> {
+fn text_lines(
+    ex: &Exercise,
+    s: &Study,
+    attempts: usize,
+    points: Option<f64>,
+    width: usize,
+    theme: &Theme,
+) -> Vec<Line<'static>> {
     let mut out: Vec<Line> = Vec::new();
     let push_wrapped = |out: &mut Vec<Line>, text: &str, style: Style| {
         for l in wrap(text, width) {
@@ -36,6 +43,9 @@ fn text_lines(ex: &Exercise, s: &Study, attempts: usize, width: usize, theme: &T
         push_wrapped(&mut out, &format!("Options: {}", opts.join(" · ")), plain);
     }
     push_wrapped(&mut out, &format!("Answer ({}): {}", ex.kind().name(), ex.format_text()), plain);
+    if let Some(p) = points {
+        push_wrapped(&mut out, &format!("Points: {}", crate::grade::report::num(p)), plain);
+    }
     let total = ex.spec.hints.len();
     for i in 0..s.hints_shown.min(total) {
         out.push(Line::default());
@@ -66,7 +76,7 @@ fn text_lines(ex: &Exercise, s: &Study, attempts: usize, width: usize, theme: &T
     out
 }
 
-fn verdict_lines(v: &Verdict, width: usize, theme: &Theme) -> Vec<Line<'static>> {
+fn verdict_lines(v: &Verdict, disclosure: Disclosure, width: usize, theme: &Theme) -> Vec<Line<'static>> {
     let (head, style) = match v.verdict {
         Outcome::Correct => ("✓ Correct".to_string(), theme.correct),
         Outcome::Incorrect if v.score > 0.0 => (format!("✗ Not yet: {:.0}% right", v.score * 100.0), theme.incorrect),
@@ -99,8 +109,9 @@ fn verdict_lines(v: &Verdict, width: usize, theme: &Theme) -> Vec<Line<'static>>
             lines.push(Line::from(Span::styled(l, theme.dim)));
         }
     }
-    if v.verdict != Outcome::Correct || v.feedback != "Correct." {
-        for l in wrap(&v.feedback, width) {
+    let feedback = v.feedback_at(disclosure);
+    if v.verdict != Outcome::Correct || feedback != "Correct." {
+        for l in wrap(&feedback, width) {
             lines.push(Line::from(l));
         }
     }
@@ -113,7 +124,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
         let [side, main] = Layout::horizontal([Constraint::Length(38), Constraint::Min(40)]).areas(area);
         let ch = &app.course.chapters[s.chapter];
         let list = List::new(super::exercises::items(app, s.chapter, 32, false))
-            .block(Block::bordered().title(format!(" {} ", crate::course::chapter_label(&ch.number))))
+            .block(Block::bordered().title(format!(" {} ", app.chapter_label(&ch.number))))
             .highlight_style(app.theme.selected)
             .highlight_symbol("> ");
         let mut state = ListState::default().with_selected(Some(s.exercise));
@@ -124,7 +135,8 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     };
     // Borders and one column of padding on each side.
     let inner_width = main.width.saturating_sub(4) as usize;
-    let verdict = s.verdict.as_ref().map(|v| verdict_lines(v, inner_width, &app.theme)).unwrap_or_default();
+    let verdict =
+        s.verdict.as_ref().map(|v| verdict_lines(v, app.disclosure(), inner_width, &app.theme)).unwrap_or_default();
     // The verdict pane gets what it needs up to a third of the screen.
     let verdict_height = if verdict.is_empty() { 0 } else { (verdict.len() as u16 + 2).min(main.height / 3).max(3) };
     let [text_area, verdict_area, answer_area] =
@@ -132,7 +144,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
 
     // Text pane.
     let attempts = app.progress.get(ex.id()).map_or(0, |p| p.attempts.len());
-    let lines = text_lines(ex, s, attempts, inner_width, &app.theme);
+    let lines = text_lines(ex, s, attempts, app.points(ex.id()), inner_width, &app.theme);
     let visible = text_area.height.saturating_sub(2);
     let max_scroll = (lines.len() as u16).saturating_sub(visible);
     s.max_scroll.set(max_scroll);

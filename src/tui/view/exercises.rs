@@ -14,10 +14,11 @@ pub fn items(app: &App, chapter: usize, width: usize, with_ids: bool) -> Vec<Lis
         .iter()
         .map(|e| {
             let m = mark(app.progress.status(e.id()));
+            let pts = app.points(e.id()).map(|p| format!(" ({} pt)", crate::grade::report::num(p))).unwrap_or_default();
             let text = if with_ids && width > id_width + 20 {
-                format!("{m} {} {}", fit(e.id(), id_width), e.spec.title)
+                format!("{m} {} {}{pts}", fit(e.id(), id_width), e.spec.title)
             } else {
-                format!("{m} {}", e.spec.title)
+                format!("{m} {}{pts}", e.spec.title)
             };
             ListItem::new(fit(&text, width))
         })
@@ -27,11 +28,8 @@ pub fn items(app: &App, chapter: usize, width: usize, with_ids: bool) -> Vec<Lis
 pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     let Some(ch) = app.course.chapters.get(app.chapter_cursor) else { return };
     let (done, total) = app.chapter_progress(app.chapter_cursor);
-    let block = Block::bordered().title(format!(
-        " {} · {} · {done}/{total} solved ",
-        crate::course::chapter_label(&ch.number),
-        ch.title
-    ));
+    let block =
+        Block::bordered().title(format!(" {} · {} · {done}/{total} solved ", app.chapter_label(&ch.number), ch.title));
     let width = area.width.saturating_sub(4) as usize;
     let list = List::new(items(app, app.chapter_cursor, width, true))
         .block(block)

@@ -71,6 +71,9 @@ fn key_hints(app: &App) -> &'static str {
 fn draw_footer(frame: &mut Frame, area: Rect, app: &App) {
     let line = match &app.status {
         Some(msg) => Line::from(Span::styled(format!(" {msg}"), app.theme.invalid)),
+        None if app.assignment.is_some() && matches!(app.context(), super::app::Context::Lists) => {
+            Line::from(Span::styled(" ↑↓ move · Enter open · w write submission · ? help · q quit", app.theme.dim))
+        }
         None => Line::from(Span::styled(format!(" {}", key_hints(app)), app.theme.dim)),
     };
     frame.render_widget(Paragraph::new(line), area);

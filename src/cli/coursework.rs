@@ -35,17 +35,19 @@ fn jobs(n: Option<usize>) -> usize {
 /// The student Gradescope names in `submission_metadata.json`, as the assignment identifies
 /// students: `users[0].email`, `.sid` or `.name`. Empty when Gradescope left it out (the
 /// submission is then reported, not graded under the file's own `student`).
-fn metadata_identity(path: &Path, identity: Identity) -> Result<String, String> {
+fn metadata_identity(path: &Path, identity: Identity) -> Result<(String, Option<crate::clock::Timestamp>), String> {
     let bytes = crate::files::read_regular(path, 1 << 20)
         .map_err(|e| format!("cannot read the submission metadata {}: {e}", path.display()))?;
     let v: serde_json::Value = serde_json::from_slice(&bytes)
         .map_err(|e| format!("the submission metadata {} is not JSON: {e}", path.display()))?;
     let user = &v["users"][0];
-    Ok(match &user[identity.name()] {
+    let id = match &user[identity.name()] {
         serde_json::Value::String(s) => s.trim().to_string(),
         serde_json::Value::Number(n) => n.to_string(),
         _ => String::new(),
-    })
+    };
+    let at = v["created_at"].as_str().and_then(|t| crate::clock::Timestamp::parse(t).ok());
+    Ok((id, at))
 }
 
 /// Why writing the report to `output` would clobber what is being graded, if it would: a
@@ -113,12 +115,12 @@ pub fn grade(course: &Course, g: &GradeArgs, out: Out, err: Out) -> i32 {
         Err(code) => return code,
     };
     let format = if g.json { Format::Json } else { g.format };
-    let identity = match &g.metadata {
+    let (identity, submitted_at) = match &g.metadata {
         Some(m) => match metadata_identity(m, assignment.as_ref().map_or(Identity::Email, |a| a.identity)) {
-            Ok(id) => Some(id),
+            Ok((id, at)) => (Some(id), at),
             Err(e) => return fail(err, &e),
         },
-        None => None,
+        None => (None, None),
     };
     // With Gradescope's metadata the folder is one student's upload: an empty one is graded
     // (the results say nothing was uploaded); without it, an empty folder is a mistake.
@@ -170,6 +172,7 @@ pub fn grade(course: &Course, g: &GradeArgs, out: Out, err: Out) -> i32 {
         duplicates: g.duplicates,
         identity,
         identity_source: "Gradescope's submission metadata",
+        submitted_at,
         jobs: jobs(g.jobs),
     };
     let summary = match run_grader(course, &files, &opts, writer.as_mut(), g.output.as_deref(), out) {

@@ -148,6 +148,9 @@ pub struct Options<'a> {
     pub identity: Option<String>,
     /// Where `identity` came from, for the note in the report ("Gradescope").
     pub identity_source: &'static str,
+    /// When the LMS received the submission (Gradescope's `created_at`): a time after the
+    /// assignment's due date is noted (the grade is not changed).
+    pub submitted_at: Option<Timestamp>,
     pub jobs: usize,
 }
 
@@ -159,6 +162,7 @@ impl Default for Options<'_> {
             duplicates: Duplicates::Report,
             identity: None,
             identity_source: "the LMS",
+            submitted_at: None,
             jobs: 1,
         }
     }
@@ -471,6 +475,12 @@ fn grade_read(cx: &Context, k: usize, name: String, bytes: Result<Vec<u8>, Strin
         && let Some(why) = a.identity.refuses(id)
     {
         r.problems.push(why);
+    }
+    if let (Some(due), Some(at)) =
+        (cx.opts.assignment.and_then(|a| a.due), cx.opts.submitted_at.or(sub.submitted_at))
+        && at > due
+    {
+        r.notes.push(format!("submitted {at}, after the due date {due} (the grade is not changed for it)"));
     }
     match &cx.decisions[k] {
         Decision::Grade => {}

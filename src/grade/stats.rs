@@ -97,9 +97,10 @@ pub fn text(stats: &Stats, title: &str) -> String {
         format!("{}: {} graded submission(s), mean {}%\n", clean(title), stats.students, num(stats.mean_percent));
     for e in &stats.exercises {
         s.push_str(&format!(
-            "\n{}  ({} points)\n  submitted {}, correct {}, incorrect {}, unreadable {}, unanswered {}; mean score {} / {}\n",
+            "\n{}  ({} point{})\n  submitted {}, correct {}, incorrect {}, unreadable {}, unanswered {}; mean score {} / {}\n",
             clean(e.id),
             num(e.max_score),
+            if (e.max_score - 1.0).abs() < 1e-12 { "" } else { "s" },
             e.submitted,
             e.correct,
             e.incorrect,
@@ -114,8 +115,8 @@ pub fn text(stats: &Stats, title: &str) -> String {
                 s.push_str(&format!(
                     "    {:>4} × {}\n         {}\n",
                     w.count,
-                    fit(&clean(&w.answer), 60),
-                    fit(&clean(&w.feedback), 100)
+                    fit(&clean(&w.answer), 60).trim_end(),
+                    fit(&clean(&w.feedback), 100).trim_end()
                 ));
             }
         }

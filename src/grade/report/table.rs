@@ -18,6 +18,13 @@ impl Writer for Table {
     }
 
     fn student(&mut self, out: &mut dyn Write, st: &StudentReport) -> io::Result<()> {
+        if st.superseded {
+            writeln!(out, "{} · {}: not graded", name(st), clean(&st.file))?;
+            for n in &st.notes {
+                writeln!(out, "  note: {}", clean(n))?;
+            }
+            return Ok(());
+        }
         writeln!(
             out,
             "{} · {}: {} / {} ({}%)",

@@ -104,6 +104,18 @@ pub fn size_text(bytes: u64) -> String {
     }
 }
 
+/// Moves a finished temporary file to `path` (an atomic rename: a reader never sees half
+/// a file), readable by others as a file written directly would be (a temporary file is
+/// created private, 0600).
+pub fn publish(tmp: tempfile::NamedTempFile, path: &Path) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        tmp.as_file().set_permissions(std::fs::Permissions::from_mode(0o644))?;
+    }
+    tmp.persist(path).map(drop).map_err(|e| e.error)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -4,14 +4,37 @@
 //! the decoded string stays exactly what was submitted.
 
 use serde::Serialize;
-use serde_json::ser::{Formatter, PrettyFormatter};
+use serde_json::ser::Formatter;
 use std::io::{self, Write};
 
-/// serde_json's pretty formatter, escaping what [`crate::text::is_unsafe`] names.
-struct Safe<'a>(PrettyFormatter<'a>);
+/// serde_json's pretty layout (two spaces a level, `"key": value`), every line after the
+/// first shifted right by `base` spaces, escaping what [`crate::text::is_unsafe`] names.
+struct Safe {
+    depth: usize,
+    base: usize,
+    has_value: bool,
+}
 
-impl Formatter for Safe<'_> {
+impl Safe {
+    fn newline<W: ?Sized + Write>(&self, w: &mut W) -> io::Result<()> {
+        const SPACES: &[u8; 64] = b"                                                                ";
+        w.write_all(b"\n")?;
+        let mut left = self.base + 2 * self.depth;
+        while left > 0 {
+            let n = left.min(SPACES.len());
+            w.write_all(&SPACES[..n])?;
+            left -= n;
+        }
+        Ok(())
+    }
+}
+
+impl Formatter for Safe {
     fn write_string_fragment<W: ?Sized + Write>(&mut self, w: &mut W, fragment: &str) -> io::Result<()> {
+        // Every unsafe character is DEL or outside ASCII: printable ASCII goes out as it is.
+        if fragment.bytes().all(|b| b < 0x7f) {
+            return w.write_all(fragment.as_bytes());
+        }
         let mut start = 0;
         for (i, c) in fragment.char_indices() {
             if crate::text::is_unsafe(c) {
@@ -25,43 +48,65 @@ impl Formatter for Safe<'_> {
         }
         w.write_all(&fragment.as_bytes()[start..])
     }
-    // The structure: PrettyFormatter's.
     fn begin_array<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
-        self.0.begin_array(w)
+        self.depth += 1;
+        self.has_value = false;
+        w.write_all(b"[")
     }
     fn end_array<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
-        self.0.end_array(w)
+        self.depth -= 1;
+        if self.has_value {
+            self.newline(w)?;
+        }
+        w.write_all(b"]")
     }
     fn begin_array_value<W: ?Sized + Write>(&mut self, w: &mut W, first: bool) -> io::Result<()> {
-        self.0.begin_array_value(w, first)
+        if !first {
+            w.write_all(b",")?;
+        }
+        self.newline(w)
     }
-    fn end_array_value<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
-        self.0.end_array_value(w)
+    fn end_array_value<W: ?Sized + Write>(&mut self, _: &mut W) -> io::Result<()> {
+        self.has_value = true;
+        Ok(())
     }
     fn begin_object<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
-        self.0.begin_object(w)
+        self.depth += 1;
+        self.has_value = false;
+        w.write_all(b"{")
     }
     fn end_object<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
-        self.0.end_object(w)
+        self.depth -= 1;
+        if self.has_value {
+            self.newline(w)?;
+        }
+        w.write_all(b"}")
     }
     fn begin_object_key<W: ?Sized + Write>(&mut self, w: &mut W, first: bool) -> io::Result<()> {
-        self.0.begin_object_key(w, first)
+        self.begin_array_value(w, first)
     }
     fn begin_object_value<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
-        self.0.begin_object_value(w)
+        w.write_all(b": ")
     }
-    fn end_object_value<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
-        self.0.end_object_value(w)
+    fn end_object_value<W: ?Sized + Write>(&mut self, _: &mut W) -> io::Result<()> {
+        self.has_value = true;
+        Ok(())
     }
 }
 
 /// `value` as pretty JSON with unsafe characters escaped (no trailing newline).
 pub fn to_string<T: Serialize + ?Sized>(value: &T) -> String {
     let mut out = Vec::new();
-    let mut ser = serde_json::Serializer::with_formatter(&mut out, Safe(PrettyFormatter::new()));
     // Serializing our own types to memory cannot fail.
-    let _ = value.serialize(&mut ser);
+    let _ = write(&mut out, value, 0);
     String::from_utf8(out).unwrap_or_default()
+}
+
+/// Writes `value` as pretty JSON into `out`, every line after the first indented by
+/// `indent` more spaces (for a value nested in a document written piece by piece).
+pub fn write<T: Serialize + ?Sized>(out: &mut dyn Write, value: &T, indent: usize) -> io::Result<()> {
+    let mut ser = serde_json::Serializer::with_formatter(out, Safe { depth: 0, base: indent, has_value: false });
+    value.serialize(&mut ser).map_err(io::Error::other)
 }
 
 #[cfg(test)]
@@ -77,5 +122,16 @@ mod tests {
         assert!(text.contains("\\u009b") && text.contains("\\u202e") && text.contains("é"), "{text}");
         let back: serde_json::Value = serde_json::from_str(&text).unwrap();
         assert_eq!(back["student"], name);
+    }
+
+    #[test]
+    fn the_layout_is_serde_jsons_pretty_one() {
+        let v = serde_json::json!({"a": [1, {"b": []}, {}], "c": {"d": "e"}, "f": []});
+        assert_eq!(super::to_string(&v), serde_json::to_string_pretty(&v).unwrap());
+        let mut out = Vec::new();
+        super::write(&mut out, &v, 4).unwrap();
+        let shifted: Vec<String> =
+            serde_json::to_string_pretty(&v).unwrap().lines().map(|l| format!("    {l}")).collect();
+        assert_eq!(format!("    {}", String::from_utf8(out).unwrap()), shifted.join("\n"));
     }
 }

@@ -86,14 +86,24 @@ fn an_assignment_scores_its_own_exercises_out_of_its_points() {
     assert_eq!(v["assignment"], "hw1");
     let ada = &v["students"][0];
     assert_eq!((ada["score"].as_f64(), ada["max_score"].as_f64()), (Some(9.0), Some(9.0)), "{ada:#}");
-    let statuses: Vec<&str> = ada["entries"].as_array().unwrap().iter().map(|e| e["status"].as_str().unwrap()).collect();
+    let statuses: Vec<&str> =
+        ada["entries"].as_array().unwrap().iter().map(|e| e["status"].as_str().unwrap()).collect();
     assert_eq!(statuses, ["correct", "correct", "correct", "correct", "correct", "not_assigned"]);
     let extra = &ada["entries"][5];
     assert_eq!((extra["id"].as_str(), extra["max_score"].as_f64()), (Some("2.10-eps-contract-all"), Some(0.0)));
     let bob = &v["students"][1];
     assert_eq!(bob["max_score"], 9.0);
     let ids: Vec<&str> = bob["entries"].as_array().unwrap().iter().map(|e| e["id"].as_str().unwrap()).collect();
-    assert_eq!(ids, ["1.3-pendulum-period-ratio", "2.10-eps-delta", "8.2-bead-on-hoop", "8.4-double-pendulum-unequal", "9.2-legendre-power"]);
+    assert_eq!(
+        ids,
+        [
+            "1.3-pendulum-period-ratio",
+            "2.10-eps-delta",
+            "8.2-bead-on-hoop",
+            "8.4-double-pendulum-unequal",
+            "9.2-legendre-power"
+        ]
+    );
     assert_eq!(bob["entries"][0]["status"], "unanswered");
     assert_eq!(bob["entries"][0]["max_score"], 3.0, "the assignment's points");
     assert_eq!(bob["entries"][1]["max_score"], 1.0, "the exercise's own points by default");
@@ -127,13 +137,18 @@ fn identities_are_normalized_everywhere() {
 #[test]
 fn two_files_of_one_student_are_a_problem_or_one_is_chosen() {
     let dir = tempfile::tempdir().unwrap();
-    let one = json!({"student": "ada@uni.edu", "submitted_at": "2027-01-30T10:00:00Z", "answers": {"2.10-eps-delta": "0"}});
+    let one =
+        json!({"student": "ada@uni.edu", "submitted_at": "2027-01-30T10:00:00Z", "answers": {"2.10-eps-delta": "0"}});
     let two = json!({"student": " Ada@Uni.edu", "submitted_at": "2027-01-31T10:00:00Z", "answers": {"2.10-eps-delta": "delta(j,l) delta(k,m) - delta(j,m) delta(k,l)"}});
     write(dir.path(), "a-early.json", &one);
     write(dir.path(), "b-late.json", &two);
     let r = lagrange(dir.path(), &["grade", ".", "--assignment", HW1]);
     assert_eq!(r.code, 1, "{}", r.out);
-    assert!(r.out.contains("also submitted ./b-late.json") && r.out.contains("also submitted ./a-early.json"), "{}", r.out);
+    assert!(
+        r.out.contains("also submitted ./b-late.json") && r.out.contains("also submitted ./a-early.json"),
+        "{}",
+        r.out
+    );
     let score = |how: &str| {
         let r = lagrange(dir.path(), &["grade", ".", "--assignment", HW1, "--format", "csv", "--duplicates", how]);
         assert_eq!(r.code, 0, "{}", r.err);
@@ -148,7 +163,11 @@ fn two_files_of_one_student_are_a_problem_or_one_is_chosen() {
 #[test]
 fn a_submission_for_another_course_version_is_not_graded() {
     let dir = tempfile::tempdir().unwrap();
-    write(dir.path(), "old.json", &json!({"student": "ada@uni.edu", "course_version": "1", "answers": {"2.10-eps-delta": "0"}}));
+    write(
+        dir.path(),
+        "old.json",
+        &json!({"student": "ada@uni.edu", "course_version": "1", "answers": {"2.10-eps-delta": "0"}}),
+    );
     let r = lagrange(dir.path(), &["grade", "old.json", "--format", "json"]);
     assert_eq!(r.code, 1);
     let v: Value = serde_json::from_str(&r.out).unwrap();
@@ -237,7 +256,9 @@ fn check_keeps_values_back_unless_revealed_and_follows_an_assignments_reveal() {
     assert!(revealed.out.contains(&format!("the correct one {want}")), "{}", revealed.out);
     // The assignment's reveal decides, for this student's variant.
     let a: Value = serde_json::from_str(&std::fs::read_to_string(HW1).unwrap()).unwrap();
-    for (reveal, shows_slip, shows_value) in [("verdict", false, false), ("feedback", true, false), ("values", true, true)] {
+    for (reveal, shows_slip, shows_value) in
+        [("verdict", false, false), ("feedback", true, false), ("values", true, true)]
+    {
         let mut doc = a.clone();
         doc["reveal"] = json!(reveal);
         let path = write(dir.path(), &format!("hw-{reveal}.json"), &doc);
@@ -266,7 +287,10 @@ fn grade_reports_and_gradescope_follow_the_reveal() {
     let course = common::bundled();
     let adas = short(reference(course.find("1.3-pendulum-period-ratio").unwrap(), &course.version, "ada@uni.edu")[0]);
     for (reveal, slip, value) in [("verdict", false, false), ("feedback", true, false), ("values", true, true)] {
-        let r = lagrange(dir.path(), &["grade", "ada.json", "--assignment", HW1, "--format", "gradescope", "--reveal", reveal]);
+        let r = lagrange(
+            dir.path(),
+            &["grade", "ada.json", "--assignment", HW1, "--format", "gradescope", "--reveal", reveal],
+        );
         assert_eq!(r.code, 0, "{}", r.err);
         assert_eq!(r.out.contains("2 times"), slip, "{reveal}: {}", r.out);
         assert_eq!(r.out.contains(&adas), value, "{reveal}: {}", r.out);
@@ -285,7 +309,11 @@ fn copies_of_another_students_numbers_are_flagged() {
         "8.4-double-pendulum-unequal": ada["8.4-double-pendulum-unequal"],
     });
     write(dir.path(), "bob.json", &json!({"student": "bob@uni.edu", "answers": copied}));
-    write(dir.path(), "carol.json", &json!({"student": "carol@uni.edu", "answers": {"1.3-pendulum-period-ratio": "1.1"}}));
+    write(
+        dir.path(),
+        "carol.json",
+        &json!({"student": "carol@uni.edu", "answers": {"1.3-pendulum-period-ratio": "1.1"}}),
+    );
     let r = lagrange(dir.path(), &["grade", ".", "--assignment", HW1, "--format", "json"]);
     let v: Value = serde_json::from_str(&r.out).unwrap();
     let bob = &v["students"][1];
@@ -293,7 +321,10 @@ fn copies_of_another_students_numbers_are_flagged() {
         assert_eq!(e["matches_variant_of"], json!(["ada@uni.edu"]), "{e:#}");
     }
     assert_eq!(bob["entries"].as_array().unwrap().iter().filter(|e| e.get("matches_variant_of").is_some()).count(), 2);
-    assert!(v["students"][2]["entries"][0].get("matches_variant_of").is_none(), "an honest wrong answer is not flagged");
+    assert!(
+        v["students"][2]["entries"][0].get("matches_variant_of").is_none(),
+        "an honest wrong answer is not flagged"
+    );
     let md = lagrange(dir.path(), &["grade", ".", "--assignment", HW1, "--format", "markdown"]);
     assert!(md.out.contains("## Answers that match another student's variant"), "{}", md.out);
     let gs = lagrange(dir.path(), &["grade", "bob.json", "--assignment", HW1, "--format", "gradescope"]);
@@ -304,7 +335,11 @@ fn copies_of_another_students_numbers_are_flagged() {
 fn class_statistics_group_wrong_answers_by_their_reading() {
     let dir = tempfile::tempdir().unwrap();
     for (name, answer) in [("a", "abs(p)^2"), ("b", "abs(p) ^ 2"), ("c", "abs(p)*abs(p)"), ("d", "p^2 +")] {
-        write(dir.path(), &format!("{name}.json"), &json!({"student": format!("{name}@uni.edu"), "answers": {"9.2-legendre-power": answer}}));
+        write(
+            dir.path(),
+            &format!("{name}.json"),
+            &json!({"student": format!("{name}@uni.edu"), "answers": {"9.2-legendre-power": answer}}),
+        );
     }
     let r = lagrange(dir.path(), &["stats", ".", "--assignment", HW1, "--json"]);
     assert_eq!(r.code, 0, "{}", r.err);
@@ -327,12 +362,17 @@ fn a_canvas_export_comes_back_with_the_assignment_filled_in() {
     let dir = tempfile::tempdir().unwrap();
     let course = common::bundled();
     write(dir.path(), "ada.json", &json!({"student": "ada@uni.edu", "answers": right_answers(&course, "ada@uni.edu")}));
-    write(dir.path(), "bob.json", &json!({"student": "bob@uni.edu", "answers": {"2.10-eps-delta": "delta(j,l) delta(k,m) - delta(j,m) delta(k,l)"}}));
+    write(
+        dir.path(),
+        "bob.json",
+        &json!({"student": "bob@uni.edu", "answers": {"2.10-eps-delta": "delta(j,l) delta(k,m) - delta(j,m) delta(k,l)"}}),
+    );
     write(dir.path(), "zed.json", &json!({"student": "zed@uni.edu", "answers": {}}));
     let export = "\u{feff}Student,ID,SIS User ID,SIS Login ID,Section,Homework 0 (101),Current Score\n    Points Possible,,,,,10,(read only)\n\"Lovelace, Ada\",1,S1,ADA@uni.edu,A,9,90\n\"Builder, Bob\",2,S2,bob@uni.edu,A,,\n\"Noether, Emmy\",3,S3,emmy@uni.edu,B,7,70\n";
     std::fs::create_dir(dir.path().join("lms")).unwrap();
     std::fs::write(dir.path().join("lms/export.csv"), export).unwrap();
-    let r = lagrange(dir.path(), &["grade", ".", "--assignment", HW1, "--format", "canvas", "--roster", "lms/export.csv"]);
+    let r =
+        lagrange(dir.path(), &["grade", ".", "--assignment", HW1, "--format", "canvas", "--roster", "lms/export.csv"]);
     assert_eq!(r.code, 0, "{}", r.err);
     let mut rd = csv::Reader::from_reader(r.out.as_bytes());
     assert_eq!(
@@ -354,7 +394,10 @@ fn a_canvas_export_comes_back_with_the_assignment_filled_in() {
     let sid = write(dir.path(), "lms/hw-sid.json", &a);
     std::fs::create_dir(dir.path().join("sids")).unwrap();
     write(&dir.path().join("sids"), "s2.json", &json!({"student": "s2", "answers": {"2.10-eps-delta": "0"}}));
-    let r = lagrange(dir.path(), &["grade", "sids", "--assignment", sid.to_str().unwrap(), "--format", "canvas", "--roster", "lms/export.csv"]);
+    let r = lagrange(
+        dir.path(),
+        &["grade", "sids", "--assignment", sid.to_str().unwrap(), "--format", "canvas", "--roster", "lms/export.csv"],
+    );
     assert!(r.out.contains("\"Builder, Bob\",2,S2,bob@uni.edu,A,0"), "{}", r.out);
 }
 
@@ -375,11 +418,14 @@ fn handouts_give_each_student_their_own_numbers_and_nothing_more() {
     }
     let md = lagrange(dir.path(), &["handout", HW1, "--student", "ada@uni.edu", "--format", "markdown"]);
     assert!(md.out.starts_with("# Homework 1\n") && md.out.contains("## 3. "), "{}", md.out);
-    std::fs::write(dir.path().join("roster.csv"), "email,name\nada@uni.edu,Ada\nbob@uni.edu,Bob\n../evil@x,Eve\n").unwrap();
+    std::fs::write(dir.path().join("roster.csv"), "email,name\nada@uni.edu,Ada\nbob@uni.edu,Bob\n../evil@x,Eve\n")
+        .unwrap();
     let r = lagrange(dir.path(), &["handout", HW1, "--roster", "roster.csv", "--out", "handouts"]);
     assert_eq!(r.code, 0, "{}", r.err);
-    let mut names: Vec<String> =
-        std::fs::read_dir(dir.path().join("handouts")).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let mut names: Vec<String> = std::fs::read_dir(dir.path().join("handouts"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     names.sort();
     assert_eq!(names, ["_evil@x.txt", "ada@uni.edu.txt", "bob@uni.edu.txt"], "no name leaves the folder");
     let bob = std::fs::read_to_string(dir.path().join("handouts/bob@uni.edu.txt")).unwrap();
@@ -403,14 +449,18 @@ fn a_submission_from_progress_is_schema_valid_and_grades_as_studied() {
     assert_eq!(r.code, 0, "{}", r.err);
     assert!(r.out.contains("2 of 5 exercises answered"), "{}", r.out);
     let doc: Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("ada.json")).unwrap()).unwrap();
-    let schema: Value =
-        serde_json::from_str(&std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/schemas/submission.schema.json")).unwrap()).unwrap();
+    let schema: Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/schemas/submission.schema.json")).unwrap(),
+    )
+    .unwrap();
     assert!(jsonschema::is_valid(&schema, &doc), "{doc:#}");
     assert_eq!((doc["assignment"].as_str(), doc["student"].as_str()), (Some("hw1"), Some("Ada@Uni.edu")));
     assert!(doc["answers"].get("2.10-eps-contract-all").is_none(), "only the assignment's exercises");
     let g = lagrange(dir.path(), &["grade", "ada.json", "--assignment", HW1, "--format", "json"]);
     let v: Value = serde_json::from_str(&g.out).unwrap();
-    let status = |id: &str| v["students"][0]["entries"].as_array().unwrap().iter().find(|e| e["id"] == id).unwrap()["status"].clone();
+    let status = |id: &str| {
+        v["students"][0]["entries"].as_array().unwrap().iter().find(|e| e["id"] == id).unwrap()["status"].clone()
+    };
     assert_eq!(status("1.3-pendulum-period-ratio"), "correct", "the last answer, graded on the studied variant");
     assert_eq!(status("8.2-bead-on-hoop"), "incorrect");
     assert_eq!(status("9.2-legendre-power"), "unanswered");
@@ -448,7 +498,8 @@ fn metadata(email: &str, sid: Option<&str>) -> Value {
 }
 
 fn run_autograder(root: &Path) -> Value {
-    let o = Command::new("bash").arg(root.join("run_autograder")).env("LAGRANGE_AUTOGRADER_ROOT", root).output().unwrap();
+    let o =
+        Command::new("bash").arg(root.join("run_autograder")).env("LAGRANGE_AUTOGRADER_ROOT", root).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     serde_json::from_str(&std::fs::read_to_string(root.join("results/results.json")).unwrap()).unwrap()
 }
@@ -539,7 +590,10 @@ fn private_exercises_add_to_the_bundled_course() {
     assert_eq!(r.code, 1);
     assert!(r.out.contains("pendulum"), "{}", r.out);
     // A collision names both places.
-    let clash = PRIVATE_CHAPTER.replace("90.1-private-pendulum", "90.1-x").replace("\"chapter\": \"90\"", "\"chapter\": \"2\"").replace("90.1-x", "2.10-eps-contract-all");
+    let clash = PRIVATE_CHAPTER
+        .replace("90.1-private-pendulum", "90.1-x")
+        .replace("\"chapter\": \"90\"", "\"chapter\": \"2\"")
+        .replace("90.1-x", "2.10-eps-contract-all");
     std::fs::write(private.join("02-clash.json"), clash).unwrap();
     std::fs::write(private.join("systems.json"), r#"{"systems": [{"name": "pendulum", "title": "mine", "coordinates": [{"name": "x"}], "lagrangian": "dx^2/2 - x^2/2"}]}"#).unwrap();
     let r = lagrange(dir.path(), &["validate", "private"]);
@@ -593,14 +647,22 @@ fn the_reports_of_one_small_class() {
     std::fs::create_dir(&class).unwrap();
     write(&class, "ada.json", &json!({"student": "ada@uni.edu", "answers": right_answers(&course, "ada@uni.edu")}));
     let ada = right_answers(&course, "ada@uni.edu");
-    write(&class, "bob.json", &json!({"student": "Bob@Uni.edu", "answers": {
-        "1.3-pendulum-period-ratio": ada["1.3-pendulum-period-ratio"],
-        "2.10-eps-delta": "delta(j,l) delta(k,m) + delta(j,m) delta(k,l)",
-        "8.2-bead-on-hoop": "Omega^2",
-        "9.2-legendre-power": "abs(p)^2 / 2",
-        "2.10-eps-contract-all": "6",
-    }}));
-    write(&class, "carol.json", &json!({"student": "carol@uni.edu", "answers": {"1.3-pendulum-period-ratio": "1.5 +", "8.4-double-pendulum-unequal": "1, 2"}}));
+    write(
+        &class,
+        "bob.json",
+        &json!({"student": "Bob@Uni.edu", "answers": {
+            "1.3-pendulum-period-ratio": ada["1.3-pendulum-period-ratio"],
+            "2.10-eps-delta": "delta(j,l) delta(k,m) + delta(j,m) delta(k,l)",
+            "8.2-bead-on-hoop": "Omega^2",
+            "9.2-legendre-power": "abs(p)^2 / 2",
+            "2.10-eps-contract-all": "6",
+        }}),
+    );
+    write(
+        &class,
+        "carol.json",
+        &json!({"student": "carol@uni.edu", "answers": {"1.3-pendulum-period-ratio": "1.5 +", "8.4-double-pendulum-unequal": "1, 2"}}),
+    );
     write(&class, "dan.json", &json!({"student": "dan", "answers": {}}));
     snapshot_settings().bind(|| {
         for (format, name) in [("table", "coursework_table"), ("markdown", "coursework_markdown")] {

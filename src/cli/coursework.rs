@@ -87,7 +87,7 @@ fn run_grader(
             let summary = grade::grade(course, files, opts, writer, &mut w)
                 .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
             let tmp = w.into_inner().map_err(|e| format!("cannot write {}: {}", path.display(), e.error()))?;
-            tmp.persist(path).map_err(|e| format!("cannot write {}: {}", path.display(), e.error))?;
+            crate::files::publish(tmp, path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
             Ok(summary)
         }
         None => {

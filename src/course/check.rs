@@ -78,7 +78,7 @@ fn judge(
         v.disclose(disclosure);
         return v;
     }
-    let reference_at = |p: &[f64]| ex.reference(params, p).ok();
+    let reference_at = |p: &[f64]| ex.reference_probe(params, p);
     let admissible = |p: &[f64]| ex.constraints_hold(params, p);
     let names = ex.point_names();
     let cx = Judging {

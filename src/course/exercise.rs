@@ -38,6 +38,8 @@ pub struct Exercise {
     pub scope: Scope,
     /// The names of a point's coordinates: the variables, or the free indices.
     pub(super) point_names: Arc<[String]>,
+    /// The parameters' names (shared by every verdict's parameter list).
+    pub(super) param_names: Arc<[String]>,
     /// `require_positive` formulas on the parameters alone, in the scope params ++ variables.
     pub(super) param_rules: Vec<Expr>,
     /// `require_positive` formulas that involve a variable: they hold at every sample point.
@@ -50,6 +52,8 @@ pub struct Exercise {
     /// exercise with the same parameters always gets the same points, so repeated checks
     /// (a student retrying, a class on one variant) skip the core.
     pub(super) cache: CacheSlot,
+    /// References at the points feedback probes ([`Exercise::reference_probe`]).
+    pub(super) probes: ProbeCache,
 }
 
 /// Recently used parameter values (as bits) with their samples, most recent first; a few
@@ -58,6 +62,12 @@ pub(super) type CacheSlot = Arc<Mutex<Vec<(Vec<u64>, Arc<Samples>)>>>;
 
 /// Entries kept per exercise.
 pub(super) const CACHE_ENTRIES: usize = 8;
+
+/// References at probe points, by the bits of the parameters and the point.
+pub(super) type ProbeCache = Arc<Mutex<std::collections::HashMap<Vec<u64>, Option<Value>>>>;
+
+/// Probe points remembered per exercise (then the cache starts afresh).
+const PROBE_ENTRIES: usize = 4096;
 
 impl Exercise {
     pub fn id(&self) -> &str {
@@ -78,20 +88,20 @@ impl Exercise {
     }
 
     pub fn param_names(&self) -> Arc<[String]> {
-        self.spec.params.iter().map(|p| p.name.clone()).collect()
+        self.param_names.clone()
     }
 
     pub fn variable_names(&self) -> Arc<[String]> {
         self.spec.variables.iter().map(|v| v.name.clone()).collect()
     }
 
-    /// The names of a sample point's coordinates (variables, or free indices).
     /// Whether the answer is a value (see [`Kind::value_answer`]), or has no variables, so
     /// that the reference's value is the answer: study mode keeps it back.
     pub fn value_answer(&self) -> bool {
         self.kind().value_answer() || self.point_names.is_empty()
     }
 
+    /// The names of a sample point's coordinates (variables, or free indices).
     pub fn point_names(&self) -> Arc<[String]> {
         self.point_names.clone()
     }
@@ -99,6 +109,9 @@ impl Exercise {
     /// Forgets the cached sample points (benchmarks measure the cold path with it).
     pub fn clear_cache(&self) {
         if let Ok(mut c) = self.cache.lock() {
+            c.clear();
+        }
+        if let Ok(mut c) = self.probes.lock() {
             c.clear();
         }
     }
@@ -121,6 +134,26 @@ impl Exercise {
                 Binding::Default(v) => *v,
             })
             .collect()
+    }
+
+    /// The reference at a point feedback probes (a variable swapped between two samples, a
+    /// state at rest), remembered: every wrong answer of a class on one variant probes the
+    /// same points, so only the first pays for the model.
+    pub fn reference_probe(&self, params: &[f64], point: &[f64]) -> Option<Value> {
+        let key: Vec<u64> = params.iter().chain(point).map(|x| x.to_bits()).collect();
+        if let Ok(c) = self.probes.lock()
+            && let Some(v) = c.get(&key)
+        {
+            return v.clone();
+        }
+        let v = self.reference(params, point).ok();
+        if let Ok(mut c) = self.probes.lock() {
+            if c.len() >= PROBE_ENTRIES {
+                c.clear();
+            }
+            c.insert(key, v.clone());
+        }
+        v
     }
 
     /// The reference at one point (variable values, or free-index values).

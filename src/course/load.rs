@@ -360,6 +360,7 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str, systems: &Systems) -> R
         scope: Scope::new(spec.variables.iter().map(|v| (v.name.as_str(), v.aliases.as_slice())))
             .with_fixed(spec.params.iter().map(|p| (p.name.as_str(), p.label.as_deref()))),
         point_names: point_names(spec).into(),
+        param_names: spec.params.iter().map(|p| p.name.clone()).collect(),
         param_rules: constraints
             .iter()
             .filter(|c| c.used_vars().iter().all(|&v| v < spec.params.len()))
@@ -376,6 +377,7 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str, systems: &Systems) -> R
         },
         samples: spec.samples.unwrap_or(MIN_SAMPLES),
         cache: Default::default(),
+        probes: Default::default(),
     })
 }
 

@@ -80,12 +80,5 @@ pub fn write(bundle: &Bundle, out: &Path) -> Result<(), String> {
         add(&format!("exercises/{name}"), 0o644, data)?;
     }
     zip.finish().map_err(zipped)?;
-    file.persist(out).map_err(|e| format!("cannot write {}: {}", out.display(), e.error))?;
-    // A temporary file is private (0600); the bundle is meant to be shared.
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let _ = std::fs::set_permissions(out, std::fs::Permissions::from_mode(0o644));
-    }
-    Ok(())
+    crate::files::publish(file, out).map_err(|e| format!("cannot write {}: {e}", out.display()))
 }

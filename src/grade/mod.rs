@@ -305,7 +305,11 @@ pub fn submission_files(path: &Path) -> Result<Vec<PathBuf>, String> {
 #[derive(Debug, Default)]
 struct Header {
     identity: Option<String>,
+    /// The file's `submitted_at` (the modification time is looked up only for duplicates).
     when: Option<Timestamp>,
+    /// The file as read, kept for the grading pass while the class's budget lasts
+    /// ([`KEEP_BYTES`]); beyond it the file is read and parsed again.
+    parsed: Option<submission::Submission>,
     /// Course exercises answered (indices into [`Context::exercises`]), for the report's
     /// columns without an assignment.
     answered: Vec<u32>,
@@ -328,7 +332,13 @@ struct Context<'a> {
     copies: copies::Index,
     /// Per file: None to grade, or the problem (duplicates) / note (superseded).
     decisions: Vec<Decision>,
+    /// Bytes kept from the first pass so far.
+    kept: std::sync::atomic::AtomicUsize,
 }
+
+/// File bytes kept between the two passes, over the whole class: a class of small files is
+/// read once, a larger one streams (memory stays bounded whatever the class size).
+const KEEP_BYTES: usize = 64 << 20;
 
 #[derive(Debug, Clone, PartialEq)]
 enum Decision {
@@ -352,6 +362,7 @@ impl<'a> Context<'a> {
             version: opts.assignment.map_or_else(|| course.version.clone(), |a| a.course_version.clone()),
             copies: copies::Index::default(),
             decisions: Vec::new(),
+            kept: std::sync::atomic::AtomicUsize::new(0),
         }
     }
 
@@ -375,17 +386,20 @@ fn read(path: &Path) -> Result<Vec<u8>, String> {
 /// Pass 1 on one file.
 fn identify(cx: &Context, path: &Path) -> Header {
     let Ok(bytes) = read(path) else { return Header::default() };
-    let mut h = identify_bytes(cx, &bytes);
-    if h.when.is_none() {
-        h.when = std::fs::metadata(path).ok().as_ref().and_then(Timestamp::of_modified);
+    let sub = submission::parse(&bytes, cx.opts.identity.is_none());
+    let mut h = identify_parsed(cx, &sub);
+    // Parsed, a submission takes a few times its size in memory.
+    let cost = 4 * bytes.len();
+    let kept = cx.kept.fetch_add(cost, std::sync::atomic::Ordering::Relaxed) + cost;
+    if kept <= KEEP_BYTES {
+        h.parsed = Some(sub);
     }
     h
 }
 
-/// Pass 1 on a file's bytes.
-fn identify_bytes(cx: &Context, bytes: &[u8]) -> Header {
-    let sub = submission::parse(bytes, cx.opts.identity.is_none());
-    let (_, identity) = cx.identity_of(&sub);
+/// Pass 1 on a parsed file.
+fn identify_parsed(cx: &Context, sub: &submission::Submission) -> Header {
+    let (_, identity) = cx.identity_of(sub);
     let mut h = Header { when: sub.submitted_at, ..Header::default() };
     let version_ok = sub.course_version.as_deref().is_none_or(|v| v == cx.version);
     let identity_ok =
@@ -410,11 +424,21 @@ fn identify_bytes(cx: &Context, bytes: &[u8]) -> Header {
 
 /// Pass 2 on one file: its report.
 fn grade_file(cx: &Context, k: usize, path: &Path, header: &Header) -> StudentReport {
-    grade_read(cx, k, path.display().to_string(), read(path), header)
+    let sub = match &header.parsed {
+        Some(s) => Ok(std::borrow::Cow::Borrowed(s)),
+        None => read(path).map(|b| std::borrow::Cow::Owned(submission::parse(&b, cx.opts.identity.is_none()))),
+    };
+    grade_read(cx, k, path.display().to_string(), sub, header)
 }
 
 /// Pass 2 on a file's bytes (or why it could not be read).
-fn grade_read(cx: &Context, k: usize, name: String, bytes: Result<Vec<u8>, String>, header: &Header) -> StudentReport {
+fn grade_read(
+    cx: &Context,
+    k: usize,
+    name: String,
+    sub: Result<std::borrow::Cow<submission::Submission>, String>,
+    header: &Header,
+) -> StudentReport {
     let max_total = cx.opts.assignment.map_or(cx.course_total, Assignment::total);
     let mut r = StudentReport {
         file: name,
@@ -429,14 +453,13 @@ fn grade_read(cx: &Context, k: usize, name: String, bytes: Result<Vec<u8>, Strin
         percent: 0.0,
         superseded: false,
     };
-    let bytes = match bytes {
-        Ok(b) => b,
+    let sub = match sub {
+        Ok(s) => s,
         Err(e) => {
             r.problems.push(e);
             return r;
         }
     };
-    let sub = submission::parse(&bytes, cx.opts.identity.is_none());
     r.problems.extend(sub.problems.iter().cloned());
     let (shown, identity) = cx.identity_of(&sub);
     r.student = shown;
@@ -476,8 +499,7 @@ fn grade_read(cx: &Context, k: usize, name: String, bytes: Result<Vec<u8>, Strin
     {
         r.problems.push(why);
     }
-    if let (Some(due), Some(at)) =
-        (cx.opts.assignment.and_then(|a| a.due), cx.opts.submitted_at.or(sub.submitted_at))
+    if let (Some(due), Some(at)) = (cx.opts.assignment.and_then(|a| a.due), cx.opts.submitted_at.or(sub.submitted_at))
         && at > due
     {
         r.notes.push(format!("submitted {at}, after the due date {due} (the grade is not changed for it)"));
@@ -491,7 +513,7 @@ fn grade_read(cx: &Context, k: usize, name: String, bytes: Result<Vec<u8>, Strin
             return r;
         }
     }
-    let answers = if r.problems.is_empty() { sub.answers } else { None };
+    let answers = if r.problems.is_empty() { sub.answers.as_deref() } else { None };
     if let (Some(answers), Some(identity)) = (answers, identity) {
         grade_answers(cx, &mut r, answers, &identity, header);
     }
@@ -518,7 +540,7 @@ fn ungraded(id: &str, message: String) -> Entry {
 fn grade_answers(
     cx: &Context,
     r: &mut StudentReport,
-    answers: Vec<(String, serde_json::Value)>,
+    answers: &[(String, serde_json::Value)],
     identity: &str,
     header: &Header,
 ) {
@@ -526,7 +548,7 @@ fn grade_answers(
     let mut first: HashMap<&str, &serde_json::Value> = HashMap::with_capacity(answers.len());
     let mut extra = Vec::new();
     let mut suggested = 0;
-    for (id, value) in &answers {
+    for (id, value) in answers {
         if first.contains_key(id.as_str()) {
             extra.push(ungraded(
                 &cut(id),
@@ -691,7 +713,13 @@ fn decide_duplicates(files: &[PathBuf], headers: &[Header], how: Duplicates) -> 
             }
             Duplicates::First | Duplicates::Latest => {
                 // By time (submitted_at, else the file's modification time), ties by name.
-                group.sort_by(|&a, &b| headers[a].when.cmp(&headers[b].when).then(files[a].cmp(&files[b])));
+                let when = |i: usize| {
+                    headers[i]
+                        .when
+                        .or_else(|| std::fs::metadata(&files[i]).ok().as_ref().and_then(Timestamp::of_modified))
+                };
+                let times: HashMap<usize, Option<Timestamp>> = group.iter().map(|&i| (i, when(i))).collect();
+                group.sort_by(|&a, &b| times[&a].cmp(&times[&b]).then(files[a].cmp(&files[b])));
                 let keep = if how == Duplicates::First { group[0] } else { group[group.len() - 1] };
                 let word = if how == Duplicates::First { "first" } else { "latest" };
                 for &i in group.iter().filter(|&&i| i != keep) {
@@ -806,10 +834,11 @@ pub fn grade_files(course: &Course, files: &[PathBuf], jobs: usize) -> ClassRepo
 pub fn grade_bytes(course: &Course, file: &str, bytes: &[u8]) -> StudentReport {
     let opts = Options::default();
     let mut cx = Context::new(course, &opts);
-    let header = identify_bytes(&cx, bytes);
+    let sub = submission::parse(bytes, true);
+    let header = identify_parsed(&cx, &sub);
     cx.decisions = vec![Decision::Grade];
     cx.copies = copies::Index::default();
-    grade_read(&cx, 0, file.to_string(), Ok(bytes.to_vec()), &header)
+    grade_read(&cx, 0, file.to_string(), Ok(std::borrow::Cow::Owned(sub)), &header)
 }
 
 /// Grades files into a report kept in memory (one small class, or a test).

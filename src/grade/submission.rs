@@ -11,7 +11,7 @@ use crate::clock::Timestamp;
 pub const ECHO_CHARS: usize = 200;
 
 /// What a submission file holds, as far as it could be read.
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct Submission {
     /// The `student` field, trimmed (None when missing or unusable).
     pub student: Option<String>,
@@ -259,6 +259,5 @@ pub fn write(path: &std::path::Path, doc: &serde_json::Value) -> Result<(), Stri
     let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
     let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| fail(&e))?;
     std::io::Write::write_all(&mut tmp, (crate::json::to_string(doc) + "\n").as_bytes()).map_err(|e| fail(&e))?;
-    tmp.persist(path).map_err(|e| fail(&e.error))?;
-    Ok(())
+    crate::files::publish(tmp, path).map_err(|e| fail(&e))
 }

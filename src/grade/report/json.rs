@@ -23,16 +23,9 @@ impl Writer for Json {
     }
 
     fn student(&mut self, out: &mut dyn Write, report: &StudentReport) -> io::Result<()> {
-        out.write_all(if self.students == 0 { b"\n" } else { b",\n" })?;
+        out.write_all(if self.students == 0 { b"\n    " } else { b",\n    " })?;
         self.students += 1;
-        let text = to_string(report);
-        for (i, line) in text.lines().enumerate() {
-            if i > 0 {
-                out.write_all(b"\n")?;
-            }
-            write!(out, "    {line}")?;
-        }
-        Ok(())
+        crate::json::write(out, report, 4)
     }
 
     fn finish(&mut self, out: &mut dyn Write, _: &ClassSummary) -> io::Result<()> {

@@ -615,11 +615,13 @@ fn the_tui_on_an_assignment_shows_its_exercises_points_and_writes_the_submission
     app.progress.student = Some("ada@uni.edu".into());
     let out = dir.path().join("hw1-ada.json");
     app.start_assignment(a, Some(out.clone())).unwrap();
+    // The exercise list opens first; Esc shows the assignment as the one chapter.
+    let list = common::screen_text(&app);
+    common::press(&mut app, &[K::Code(KeyCode::Esc)]);
     let screen = common::screen_text(&app);
     assert!(screen.contains("Homework 1 · 9 points · due 2027-02-01T23:59:00Z"), "{screen}");
     assert!(!screen.contains("lab"), "no lab row in an assignment: {screen}");
-    common::press(&mut app, &[K::Code(KeyCode::Enter)]);
-    let list = common::screen_text(&app);
+    common::press(&mut app, &[K::Code(KeyCode::Down), K::Code(KeyCode::Enter)]);
     assert!(list.contains("(3 pt)") && list.contains("Large swings take longer"), "{list}");
     assert_eq!(app.course.exercises().count(), 5);
     common::press(&mut app, &[K::Code(KeyCode::Enter)]);
@@ -628,6 +630,7 @@ fn the_tui_on_an_assignment_shows_its_exercises_points_and_writes_the_submission
     let screen = common::screen_text(&app);
     let adas = short(reference(course.find("1.3-pendulum-period-ratio").unwrap(), &course.version, "ada@uni.edu")[0]);
     assert!(screen.contains("Not yet") && !screen.contains(&adas), "{screen}");
+    assert!(screen.contains("worked solutions open after the due date"), "{screen}");
     // The worked solution opens after the due date only.
     common::press(&mut app, &[K::Code(KeyCode::F(3))]);
     assert!(app.status.as_deref().is_some_and(|s| s.contains("after its due date")), "{:?}", app.status);

@@ -177,7 +177,8 @@ impl Message {
     }
 }
 
-fn capitalize(s: &str) -> String {
+/// `s` with its first letter upper-case.
+pub fn capitalize(s: &str) -> String {
     let mut c = s.chars();
     match c.next() {
         Some(f) => f.to_uppercase().collect::<String>() + c.as_str(),

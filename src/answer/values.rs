@@ -200,13 +200,7 @@ pub fn with_dependency(cx: &Judging, e: &Expr, c: usize, d: &Diagnosis, base: Me
     }
 }
 
-pub fn capitalize(s: &str) -> String {
-    let mut c = s.chars();
-    match c.next() {
-        Some(f) => f.to_uppercase().collect::<String>() + c.as_str(),
-        None => String::new(),
-    }
-}
+pub use super::message::capitalize;
 
 #[cfg(test)]
 mod tests {

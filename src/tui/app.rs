@@ -214,6 +214,10 @@ impl App {
         self.course.chapters = vec![crate::course::Chapter { number: a.id.clone(), title: a.title.clone(), exercises }];
         self.submission_path = submission.unwrap_or_else(|| format!("{}-submission.json", a.id).into());
         self.assignment = Some(a);
+        // The assignment is the one chapter: open straight on its exercises.
+        self.chapter_cursor = 0;
+        self.exercise_cursor = 0;
+        self.screen = Screen::Exercises;
         Ok(())
     }
 
@@ -261,10 +265,9 @@ impl App {
         self.status = Some(match crate::grade::submission::write(&self.submission_path, &doc) {
             Ok(()) if missing.is_empty() => format!("Wrote {path} with all {} answers: upload it.", a.items.len()),
             Ok(()) => format!(
-                "Wrote {path}: {} of {} answered (not yet: {}).",
+                "Wrote {path}: {} of {} answered; w again writes it anew.",
                 a.items.len() - missing.len(),
-                a.items.len(),
-                missing.join(", ")
+                a.items.len()
             ),
             Err(e) => e,
         });

@@ -20,6 +20,7 @@ fn text_lines(
     s: &Study,
     attempts: usize,
     points: Option<f64>,
+    solutions_open: bool,
     width: usize,
     theme: &Theme,
 ) -> Vec<Line<'static>> {
@@ -61,7 +62,9 @@ fn text_lines(
         let left = total - s.hints_shown.min(total);
         let (h, k) = if s.focus == Focus::Answer { ("F2", "F3") } else { ("h", "s") };
         let hint = if left > 0 { format!("{h}: a hint ({left} left)") } else { "no hints left".to_string() };
-        let sol = if attempts > 0 {
+        let sol = if !solutions_open {
+            "worked solutions open after the due date".to_string()
+        } else if attempts > 0 {
             format!("{k}: the worked solution")
         } else {
             format!("{k}: the worked solution, after a first attempt")
@@ -144,7 +147,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
 
     // Text pane.
     let attempts = app.progress.get(ex.id()).map_or(0, |p| p.attempts.len());
-    let lines = text_lines(ex, s, attempts, app.points(ex.id()), inner_width, &app.theme);
+    let lines = text_lines(ex, s, attempts, app.points(ex.id()), app.solutions_open(), inner_width, &app.theme);
     let visible = text_area.height.saturating_sub(2);
     let max_scroll = (lines.len() as u16).saturating_sub(visible);
     s.max_scroll.set(max_scroll);

@@ -679,3 +679,25 @@ fn the_reports_of_one_small_class() {
         insta::assert_snapshot!("coursework_stats", r.out);
     });
 }
+
+#[test]
+fn json_reports_escape_controls_and_keep_the_text_exact() {
+    let dir = tempfile::tempdir().unwrap();
+    let name = "eve\u{9b}31m\u{202e}@uni.edu\u{1b}[2J";
+    write(dir.path(), "eve.json", &json!({"student": name, "answers": {"2.10-eps-delta": "0 \u{9b}"}}));
+    for args in [
+        vec!["grade", "eve.json", "--format", "json"],
+        vec!["grade", "eve.json", "--assignment", HW1, "--format", "gradescope"],
+        vec!["check", "2.10-eps-delta", "\u{9b}0", "--json"],
+    ] {
+        let r = lagrange(dir.path(), &args);
+        for raw in ['\u{9b}', '\u{202e}', '\u{1b}'] {
+            assert!(!r.out.contains(raw), "{args:?} wrote {raw:?} raw: {}", r.out);
+        }
+        serde_json::from_str::<Value>(&r.out).unwrap_or_else(|e| panic!("{args:?}: {e}: {}", r.out));
+    }
+    let r = lagrange(dir.path(), &["grade", "eve.json", "--format", "json"]);
+    let v: Value = serde_json::from_str(&r.out).unwrap();
+    assert_eq!(v["students"][0]["student"], name, "the decoded name is exactly the submitted one");
+    assert!(r.out.contains("\\u009b") && r.out.contains("\\u202e"), "{}", r.out);
+}

@@ -149,6 +149,40 @@ proptest! {
         let path = dir.path().join("progress.json");
         std::fs::write(&path, &bytes).unwrap();
         let _ = lagrange::progress::load(&path);
+        // Assignments, rosters and times are read from files instructors and LMSs write.
+        let _ = lagrange::course::Assignment::parse(&text, &course);
+        let _ = lagrange::grade::roster::Roster::parse(&bytes);
+        let _ = lagrange::grade::roster::Roster::parse(text.as_bytes());
+        let _ = lagrange::clock::Timestamp::parse(&text);
+    }
+
+    /// Assignments with random field values are read or refused with problems, never a panic;
+    /// a refused one names the fields.
+    #[test]
+    fn random_assignment_fields_are_reported_not_fatal(
+        id in "[a-z0-9 ./-]{0,8}",
+        version in prop_oneof![Just("2".to_string()), "[0-9]{1,2}"],
+        points in prop_oneof![(-1e4f64..1e4).prop_map(|p| p.to_string()), Just("\"3\"".to_string()), Just("null".to_string())],
+        exercise in prop_oneof![Just("2.10-eps-delta".to_string()), "[0-9.a-z-]{0,16}"],
+        reveal in prop_oneof![Just("feedback"), Just("values"), Just("verdict"), Just("all")],
+        due in prop_oneof![Just("2027-02-01T23:59:00Z".to_string()), "[0-9T:Z-]{0,22}"],
+    ) {
+        let course = lagrange::course::bundled().course;
+        let text = format!(
+            r#"{{"assignment": {}, "course_version": {}, "reveal": "{reveal}", "due": {},
+                "exercises": [{{"id": {}, "points": {points}}}]}}"#,
+            serde_json::to_string(&id).unwrap(),
+            serde_json::to_string(&version).unwrap(),
+            serde_json::to_string(&due).unwrap(),
+            serde_json::to_string(&exercise).unwrap()
+        );
+        match lagrange::course::Assignment::parse(&text, &course) {
+            Ok(a) => {
+                prop_assert_eq!(&a.course_version, &course.version);
+                prop_assert!(a.total().is_finite() && a.total() >= 0.0);
+            }
+            Err(problems) => prop_assert!(!problems.is_empty() && problems.iter().all(|p| !p.is_empty())),
+        }
     }
 
     /// Structurally valid chapter files with random field values load or report problems.

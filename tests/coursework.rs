@@ -543,7 +543,8 @@ fn the_gradescope_autograder_round_trip() {
     write(&root, "submission_metadata.json", &metadata("ada@uni.edu", None));
     let v = run_autograder(&root);
     assert_eq!(v["score"], 0.0);
-    assert!(v["output"].as_str().unwrap().contains("gave no student identity"), "{v:#}");
+    assert!(v["output"].as_str().unwrap().contains("gives no sid for this submission"), "{v:#}");
+    assert!(v["extra_data"]["student"].is_null(), "{v:#}");
     // Nothing uploaded.
     std::fs::remove_file(root.join("submission/whatever.json")).unwrap();
     let v = run_autograder(&root);
@@ -700,4 +701,133 @@ fn json_reports_escape_controls_and_keep_the_text_exact() {
     let v: Value = serde_json::from_str(&r.out).unwrap();
     assert_eq!(v["students"][0]["student"], name, "the decoded name is exactly the submitted one");
     assert!(r.out.contains("\\u009b") && r.out.contains("\\u202e"), "{}", r.out);
+}
+
+#[test]
+fn what_the_review_found_stays_fixed() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let course = common::bundled();
+    // A direction: the angle would pin the answer down; only with --reveal is it shown.
+    let r = lagrange(d, &["check", "8.4-double-pendulum-modes", "1,0"]);
+    assert!(r.out.contains("Not parallel") && !r.out.contains('°'), "{}", r.out);
+    assert!(lagrange(d, &["check", "8.4-double-pendulum-modes", "1,0", "--reveal"]).out.contains('°'));
+    // reveal=feedback on a value answer: the slip is not named (it would give the value).
+    let r = lagrange(
+        d,
+        &["check", "1.3-pendulum-period-ratio", "-1.5097", "--assignment", HW1, "--student", "ada@uni.edu"],
+    );
+    assert!(!r.out.contains("sign") && r.out.contains("differs"), "{}", r.out);
+    // --reveal shows the values with a slip, and the right option of a choice.
+    assert!(lagrange(d, &["check", "2.10-eps-contract-all", "12", "--reveal"]).out.contains("the correct one 6"));
+    let choice = lagrange(d, &["check", "13.2-unstable-axis", "1", "--reveal"]).out.replace("\n  ", " ");
+    assert!(choice.contains("The right option is"), "{choice}");
+    // Names: a Canvas roster's "Last, First" seeds as "First Last", Gradescope's form.
+    let mut a: Value = serde_json::from_str(&std::fs::read_to_string(HW1).unwrap()).unwrap();
+    a["identity"] = json!("name");
+    let by_name = write(d, "hw-name.json", &a);
+    std::fs::write(
+        d.join("canvas.csv"),
+        "Student,ID,SIS User ID,SIS Login ID,Section\n    Points Possible,,,,\n\"Lovelace, Ada\",1,S1,ada@uni.edu,A\n",
+    )
+    .unwrap();
+    let r = lagrange(d, &["handout", by_name.to_str().unwrap(), "--roster", "canvas.csv", "--out", "hn"]);
+    assert_eq!(r.code, 0, "{}", r.err);
+    let handout = std::fs::read_to_string(d.join("hn/ada_lovelace.txt")).unwrap();
+    let theta = params_for(course.find("1.3-pendulum-period-ratio").unwrap(), &course.version, "Ada Lovelace")[0];
+    assert!(
+        handout.contains("Student: Ada Lovelace")
+            && handout.contains(&format!("θ0 = {}", lagrange::numbers::format_number(theta))),
+        "{handout}"
+    );
+    // Two roster rows for one student: both left empty, and said.
+    write(d, "ada.json", &json!({"student": "ada@uni.edu", "answers": {"2.10-eps-delta": "0"}}));
+    std::fs::write(d.join("two.csv"), "Student,ID,SIS User ID,SIS Login ID,Section\n\"Lovelace, Ada\",1,S1,ada@uni.edu,A\n\"Dup, Ada\",2,S2, ADA@uni.edu ,A\n").unwrap();
+    let r = lagrange(d, &["grade", "ada.json", "--assignment", HW1, "--format", "canvas", "--roster", "two.csv"]);
+    assert!(r.out.contains("\"Lovelace, Ada\",1,S1,ada@uni.edu,A,\r\n"), "{}", r.out);
+    assert!(r.err.contains("matches 2 rows"), "{}", r.err);
+    // A Canvas column for the assignment is filled, not added beside.
+    std::fs::write(
+        d.join("col.csv"),
+        "Student,ID,SIS User ID,SIS Login ID,Section,Homework 1 (777)\n\"Lovelace, Ada\",1,S1,ada@uni.edu,A,\n",
+    )
+    .unwrap();
+    let r = lagrange(d, &["grade", "ada.json", "--assignment", HW1, "--format", "canvas", "--roster", "col.csv"]);
+    assert!(r.out.starts_with("Student,ID,SIS User ID,SIS Login ID,Section,Homework 1 (777)\r\n"), "{}", r.out);
+    // submit: no progress, progress without the student's numbers, the assignment itself.
+    let r = lagrange(d, &["submit", HW1, "--student", "ada@uni.edu", "--progress", "none.json"]);
+    assert!(r.code == 2 && r.err.contains("no progress file"), "{}", r.err);
+    let mut p = lagrange::progress::Progress::default();
+    p.record("1.3-pendulum-period-ratio", "1.5", false);
+    lagrange::progress::save(&d.join("anon.json"), &p).unwrap();
+    let r = lagrange(d, &["submit", HW1, "--student", "ada@uni.edu", "--progress", "anon.json"]);
+    assert!(r.code == 2 && r.err.contains("default numbers"), "{}", r.err);
+    p.student = Some("ada@uni.edu".into());
+    lagrange::progress::save(&d.join("mine.json"), &p).unwrap();
+    let hw = write(d, "hw1.json", &serde_json::from_str::<Value>(&std::fs::read_to_string(HW1).unwrap()).unwrap());
+    let r = lagrange(d, &["submit", "hw1.json", "--progress", "mine.json", "--out", "hw1.json"]);
+    assert!(r.code == 2 && r.err.contains("it is the assignment file"), "{}", r.err);
+    assert!(std::fs::read_to_string(&hw).unwrap().contains("\"exercises\""), "the assignment is untouched");
+    // A private exercise that collides with a bundled one: no bundle, no grading.
+    std::fs::create_dir(d.join("clash")).unwrap();
+    let clash = PRIVATE_CHAPTER
+        .replace("90.1-private-pendulum", "9.2-legendre-power")
+        .replace("\"chapter\": \"90\"", "\"chapter\": \"9\"");
+    std::fs::write(d.join("clash/09-clash.json"), clash).unwrap();
+    let r = lagrange(d, &["autograder", HW1, "--exercises", "clash", "--out", "ag.zip"]);
+    assert_eq!(r.code, 2, "{}", r.out);
+    assert!(r.err.contains("loads whole") && r.err.contains("9.2-legendre-power"), "{}", r.err);
+    assert!(!d.join("ag.zip").exists());
+    // CSV: a file that could not be graded has no row (a gradebook would import a 0).
+    write(d, "old.json", &json!({"student": "old@uni.edu", "course_version": "1", "answers": {}}));
+    let r = lagrange(d, &["grade", "old.json", "--format", "csv"]);
+    assert_eq!(r.out.lines().count(), 1, "the header only: {}", r.out);
+}
+
+#[test]
+fn gradescope_uploads_that_go_wrong_are_explained_to_the_student() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = dir.path().join("ag");
+    let r = lagrange(dir.path(), &["autograder", HW1, "--out", "ag.zip"]);
+    assert_eq!(r.code, 0, "{}", r.err);
+    unpack(&dir.path().join("ag.zip"), &root);
+    write(&root, "submission_metadata.json", &metadata("ada@uni.edu", Some("S1")));
+    let sub = json!({"student": "ada@uni.edu", "answers": {"2.10-eps-delta": "0"}});
+    write(&root.join("submission"), "a.json", &sub);
+    write(&root.join("submission"), "b.json", &sub);
+    let v = run_autograder(&root);
+    let out = v["output"].as_str().unwrap();
+    assert!(
+        out.contains("2 submission files were uploaded (a.json, b.json)") && !out.contains("--duplicates"),
+        "{out}"
+    );
+    for f in ["a.json", "b.json"] {
+        std::fs::remove_file(root.join("submission").join(f)).unwrap();
+    }
+    std::fs::write(root.join("submission/answers.txt"), "6").unwrap();
+    let v = run_autograder(&root);
+    assert!(v["output"].as_str().unwrap().contains("Uploaded: answers.txt"), "{v:#}");
+    // A group: graded on the first member's numbers, said so.
+    std::fs::remove_file(root.join("submission/answers.txt")).unwrap();
+    write(&root.join("submission"), "a.json", &sub);
+    let mut meta = metadata("ada@uni.edu", Some("S1"));
+    meta["users"].as_array_mut().unwrap().push(json!({"email": "bob@uni.edu", "id": 2, "name": "Bob", "sid": "S2"}));
+    write(&root, "submission_metadata.json", &meta);
+    let v = run_autograder(&root);
+    assert!(
+        v["output"].as_str().unwrap().contains("a group submission: graded on the numbers of ada@uni.edu"),
+        "{v:#}"
+    );
+}
+
+/// The examples in the number kind's format line are no exercise's answer.
+#[test]
+fn the_number_format_examples_answer_nothing() {
+    let course = common::bundled();
+    for ex in course.exercises().filter(|e| e.kind().name() == "number") {
+        for example in ["2.5", "3*pi/2", "sqrt(3)/2"] {
+            let v = lagrange::course::check(ex, &ex.default_params(), example);
+            assert_ne!(v.verdict, Outcome::Correct, "{}: the format's example {example} is its answer", ex.id());
+        }
+    }
 }

@@ -41,9 +41,13 @@ pub enum Reveal {
 }
 
 impl Reveal {
-    pub fn disclosure(self) -> Disclosure {
+    /// The disclosure for an answer: `feedback` names slips for formula answers, but for a
+    /// value answer (a number, list, set, matrix, choice …) a named slip gives the value
+    /// away ("the sign is wrong" on a number), so there it is withheld as in study mode.
+    pub fn disclosure(self, value_answer: bool) -> Disclosure {
         match self {
             Reveal::Verdict => Disclosure::Verdict,
+            Reveal::Feedback if value_answer => Disclosure::Diagnosis,
             Reveal::Feedback => Disclosure::Slips,
             Reveal::Values => Disclosure::Values,
         }
@@ -84,8 +88,10 @@ pub enum Piece {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Message(pub Vec<Piece>);
 
-/// What a withheld slip is replaced by when the kind has nothing more specific to say.
-pub const SIMPLE_SLIP: &str = "your answer is related to the correct one by a simple slip (a sign, a factor such as 2 or π, a reciprocal or a power): the method looks right, so recheck the last steps";
+/// What a withheld slip is replaced by when the kind has nothing more specific to say: the
+/// words of an answer that simply differs, so that a slip cannot be told from any other
+/// wrong value (a student probing "slip or not?" with a few numbers learns nothing).
+pub const WITHHELD_SLIP: &str = "it differs from the correct value";
 
 impl Message {
     pub fn new() -> Self {
@@ -103,9 +109,10 @@ impl Message {
     pub fn slip(named: Message, withheld: Message) -> Self {
         Message(vec![Piece::Slip { named, withheld }])
     }
-    /// A named slip in words, with the generic sentence where slips are withheld.
+    /// A named slip in words, with the words of a plain wrong value where slips are
+    /// withheld.
     pub fn simple_slip(named: impl Into<String>) -> Self {
-        Message::slip(Message::words(named), Message::words(SIMPLE_SLIP))
+        Message::slip(Message::words(named), Message::words(WITHHELD_SLIP))
     }
     /// Appends format words.
     pub fn and_format(mut self, text: impl Into<String>) -> Self {
@@ -203,7 +210,7 @@ mod tests {
         let m = sample();
         assert_eq!(m.render(Disclosure::Verdict), "(Give 3 significant figures.)");
         let diagnosis = m.render(Disclosure::Diagnosis);
-        assert!(diagnosis.contains(SIMPLE_SLIP) && !diagnosis.contains("sign is wrong") && !diagnosis.contains("-3"));
+        assert!(diagnosis.contains(WITHHELD_SLIP) && !diagnosis.contains("sign is wrong") && !diagnosis.contains("-3"));
         let slips = m.render(Disclosure::Slips);
         assert!(slips.contains("the sign is wrong") && !slips.contains("the correct one"));
         assert!(m.render(Disclosure::Values).contains("yours is -3, the correct one 3"));
@@ -212,8 +219,12 @@ mod tests {
 
     #[test]
     fn reveal_levels_map_onto_disclosures_in_order() {
-        assert!(Reveal::Verdict.disclosure() < Reveal::Feedback.disclosure());
-        assert!(Reveal::Feedback.disclosure() < Reveal::Values.disclosure());
+        for value in [false, true] {
+            assert!(Reveal::Verdict.disclosure(value) < Reveal::Feedback.disclosure(value));
+            assert!(Reveal::Feedback.disclosure(value) < Reveal::Values.disclosure(value));
+        }
+        assert_eq!(Reveal::Feedback.disclosure(true), Disclosure::Diagnosis);
+        assert_eq!(Reveal::Feedback.disclosure(false), Disclosure::Slips);
         assert_eq!(study_disclosure(true, false), Disclosure::Diagnosis);
         assert_eq!(study_disclosure(true, true), Disclosure::Values);
         assert_eq!(study_disclosure(false, false), Disclosure::Values);

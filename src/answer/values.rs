@@ -95,10 +95,7 @@ pub fn slip_message(d: &Diagnosis) -> Option<Message> {
         Diagnosis::Square => {
             Message::simple_slip("your answer is the square of the correct one (ω² given where ω is asked?)")
         }
-        Diagnosis::Factor(c) => Message::slip(
-            Message::words(factor_message(c)),
-            Message::words("your answer is off by a constant factor (a slip in a numerical factor such as 2, ½ or π?)"),
-        ),
+        Diagnosis::Factor(c) => Message::simple_slip(factor_message(c)),
         _ => return None,
     })
 }
@@ -106,7 +103,15 @@ pub fn slip_message(d: &Diagnosis) -> Option<Message> {
 /// Explains a wrong component (formula `e`) given its diagnosis.
 pub fn explain(d: &Diagnosis, cx: &Judging, e: &Expr, got: &[f64], want: &[f64]) -> Message {
     if let Some(m) = slip_message(d) {
-        return m;
+        // Where everything may be shown, the values too.
+        let i = (0..got.len().min(want.len())).find(|&i| !close(got[i], want[i], cx.tolerance)).unwrap_or(0);
+        let (yours, correct) =
+            distinct_pair(got.get(i).copied().unwrap_or(f64::NAN), want.get(i).copied().unwrap_or(f64::NAN));
+        let at = at_point(cx, cx.points.get(i).map_or(&[][..], Vec::as_slice));
+        return m.and_value(format!(
+            " ({}yours is {yours}, the correct one {correct})",
+            if at.is_empty() { String::new() } else { format!("{}: ", at.trim_start()) }
+        ));
     }
     match *d {
         Diagnosis::Undefined(i) => undefined_why(cx, e, i, want[i]),

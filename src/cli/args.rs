@@ -78,9 +78,17 @@ pub struct GradeArgs {
     /// Exit 1 when any student scores below this percentage, 0 to 100 (for CI gates).
     #[arg(long, value_name = "PCT", value_parser = parse_percent, allow_negative_numbers = true)]
     pub fail_under: Option<f64>,
-    /// Threads to grade with [default: the number of cores]; the report is the same for any.
-    #[arg(long, value_name = "N")]
+    /// Threads to grade with, 1 to 64 [default: the number of cores]; the report is the same for any.
+    #[arg(long, value_name = "N", value_parser = parse_jobs)]
     pub jobs: Option<usize>,
+}
+
+/// A thread count for --jobs: 1 to 64.
+fn parse_jobs(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if (1..=64).contains(&n) => Ok(n),
+        _ => Err(format!("'{}' is not a thread count from 1 to 64", crate::text::clean(s))),
+    }
 }
 
 /// A percentage for --fail-under: a finite number from 0 to 100 (NaN would disable the gate).
@@ -249,8 +257,8 @@ pub enum Command {
         /// Two files of one student (see `grade --help`).
         #[arg(long, value_enum, default_value = "report", value_name = "HOW")]
         duplicates: crate::grade::Duplicates,
-        /// Threads to grade with [default: the number of cores].
-        #[arg(long, value_name = "N")]
+        /// Threads to grade with, 1 to 64 [default: the number of cores].
+        #[arg(long, value_name = "N", value_parser = parse_jobs)]
         jobs: Option<usize>,
     },
     /// An assignment as one student gets it: each exercise with their numbers, how to answer,

@@ -44,6 +44,9 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
             return USAGE;
         }
     };
+    if let Some(code) = refuse_broken_course(cli.command.as_ref(), &loaded, err) {
+        return code;
+    }
     if !loaded.problems.is_empty() && !matches!(cli.command, None | Some(Command::Study { .. })) {
         let _ = writeln!(
             err,
@@ -120,6 +123,35 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
             unreachable!("handled above")
         }
     }
+}
+
+/// Graded coursework runs only on a course that loaded whole: a left-out exercise (say a
+/// private one whose id collides with a bundled one) must not be graded as another. The
+/// exit code when the command must not run.
+fn refuse_broken_course(command: Option<&Command>, loaded: &Loaded, err: Out) -> Option<i32> {
+    let coursework = match command {
+        Some(Command::Grade(g)) => g.assignment.is_some(),
+        Some(Command::Stats { .. } | Command::Handout { .. } | Command::Submit { .. } | Command::Autograder { .. }) => {
+            true
+        }
+        Some(Command::Study { assignment, .. }) => assignment.is_some(),
+        _ => false,
+    };
+    if !coursework || loaded.problems.is_empty() {
+        return None;
+    }
+    let _ = writeln!(
+        err,
+        "lagrange: the course has {} problem(s), and graded coursework runs only on a course that loads whole:",
+        loaded.problems.len()
+    );
+    for p in loaded.problems.iter().take(10) {
+        let _ = writeln!(err, "  {}", clean(&p.to_string()));
+    }
+    if loaded.problems.len() > 10 {
+        let _ = writeln!(err, "  … and {} more (`lagrange validate` lists them)", loaded.problems.len() - 10);
+    }
+    Some(USAGE)
 }
 
 /// The course: the bundled one, with `--exercises DIR` added to it. A folder that is a
@@ -413,7 +445,7 @@ fn check_one(course: &Course, id: &str, answer: &str, overrides: &[String], how:
     let disclosure = if how.reveal {
         crate::answer::Disclosure::Values
     } else if let Some(a) = &assignment {
-        a.reveal.disclosure()
+        a.reveal.disclosure(ex.value_answer())
     } else {
         crate::answer::message::study_disclosure(ex.value_answer(), false)
     };
@@ -535,7 +567,13 @@ fn validate(dir: Option<&Path>, no_bundled: bool, json: bool, models: bool, out:
         }
         let where_ = dir.map_or_else(|| "bundled exercises".into(), |d| d.display().to_string());
         if loaded.problems.is_empty() {
-            let _ = writeln!(out, "ok: {where_}: {count} exercises in {chapters} chapters, no problems");
+            let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+            let _ = writeln!(
+                out,
+                "ok: {where_}: {} in {}, no problems",
+                plural(count, "exercise", "exercises"),
+                plural(chapters, "chapter", "chapters")
+            );
         } else {
             let _ = writeln!(out, "{where_}: {} problem(s); {count} exercises load", loaded.problems.len());
         }

@@ -32,22 +32,67 @@ fn jobs(n: Option<usize>) -> usize {
     n.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get))
 }
 
-/// The student Gradescope names in `submission_metadata.json`, as the assignment identifies
-/// students: `users[0].email`, `.sid` or `.name`. Empty when Gradescope left it out (the
-/// submission is then reported, not graded under the file's own `student`).
-fn metadata_identity(path: &Path, identity: Identity) -> Result<(String, Option<crate::clock::Timestamp>), String> {
+/// What Gradescope's `submission_metadata.json` says of a submission.
+struct Metadata {
+    /// `users[0].email`, `.sid` or `.name`, as the assignment identifies students; empty
+    /// when Gradescope left it out (the submission is then reported, not graded under the
+    /// file's own `student`).
+    identity: String,
+    /// `created_at`.
+    at: Option<crate::clock::Timestamp>,
+    /// `assignment.due_date` (the student's own, with extensions).
+    due: Option<crate::clock::Timestamp>,
+    notes: Vec<String>,
+}
+
+fn metadata(path: &Path, identity: Identity) -> Result<Metadata, String> {
     let bytes = crate::files::read_regular(path, 1 << 20)
         .map_err(|e| format!("cannot read the submission metadata {}: {e}", path.display()))?;
     let v: serde_json::Value = serde_json::from_slice(&bytes)
         .map_err(|e| format!("the submission metadata {} is not JSON: {e}", path.display()))?;
-    let user = &v["users"][0];
-    let id = match &user[identity.name()] {
+    let of = |user: &serde_json::Value| match &user[identity.name()] {
         serde_json::Value::String(s) => s.trim().to_string(),
         serde_json::Value::Number(n) => n.to_string(),
         _ => String::new(),
     };
-    let at = v["created_at"].as_str().and_then(|t| crate::clock::Timestamp::parse(t).ok());
-    Ok((id, at))
+    let users = v["users"].as_array().cloned().unwrap_or_default();
+    let mut notes = Vec::new();
+    if users.len() > 1 {
+        let others: Vec<String> = users[1..].iter().map(of).filter(|s| !s.is_empty()).collect();
+        notes.push(format!(
+            "a group submission: graded on the numbers of {}, the first of the group{}",
+            users.first().map(of).unwrap_or_default(),
+            if others.is_empty() { String::new() } else { format!(" (also {})", others.join(", ")) }
+        ));
+    }
+    let time = |t: &serde_json::Value| t.as_str().and_then(|t| crate::clock::Timestamp::parse(t).ok());
+    Ok(Metadata {
+        identity: users.first().map(of).unwrap_or_default(),
+        at: time(&v["created_at"]),
+        due: time(&v["assignment"]["due_date"]),
+        notes,
+    })
+}
+
+/// What was uploaded in place of a submission file, for the student's results.
+fn uploaded(dir: &Path) -> String {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.filter_map(Result::ok)
+                .map(|e| {
+                    let name = e.file_name().to_string_lossy().into_owned();
+                    if e.path().is_dir() { format!("{name}/ (a folder)") } else { name }
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    names.sort();
+    if names.is_empty() {
+        " Nothing was uploaded.".into()
+    } else {
+        let shown: Vec<String> = names.iter().take(10).map(|n| clean(n).into_owned()).collect();
+        format!(" Uploaded: {} (the submission is a .json file at the top level of the upload).", shown.join(", "))
+    }
 }
 
 /// Why writing the report to `output` would clobber what is being graded, if it would: a
@@ -81,8 +126,11 @@ fn run_grader(
     match output {
         Some(path) => {
             let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-            let tmp =
-                tempfile::NamedTempFile::new_in(dir).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            if !dir.is_dir() {
+                return Err(format!("cannot write {}: there is no folder {}", path.display(), dir.display()));
+            }
+            let tmp = tempfile::NamedTempFile::new_in(dir)
+                .map_err(|e| format!("cannot write {}: {}", path.display(), std::io::Error::from(e.kind())))?;
             let mut w = std::io::BufWriter::new(tmp);
             let summary = grade::grade(course, files, opts, writer, &mut w)
                 .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
@@ -115,13 +163,14 @@ pub fn grade(course: &Course, g: &GradeArgs, out: Out, err: Out) -> i32 {
         Err(code) => return code,
     };
     let format = if g.json { Format::Json } else { g.format };
-    let (identity, submitted_at) = match &g.metadata {
-        Some(m) => match metadata_identity(m, assignment.as_ref().map_or(Identity::Email, |a| a.identity)) {
-            Ok((id, at)) => (Some(id), at),
+    let lms = match &g.metadata {
+        Some(m) => match metadata(m, assignment.as_ref().map_or(Identity::Email, |a| a.identity)) {
+            Ok(meta) => Some(meta),
             Err(e) => return fail(err, &e),
         },
-        None => (None, None),
+        None => None,
     };
+    let identity = lms.as_ref().map(|m| m.identity.clone());
     // With Gradescope's metadata the folder is one student's upload: an empty one is graded
     // (the results say nothing was uploaded); without it, an empty folder is a mistake.
     if files.is_empty() && identity.is_none() {
@@ -164,6 +213,13 @@ pub fn grade(course: &Course, g: &GradeArgs, out: Out, err: Out) -> i32 {
                 Err(e) => return fail(err, &e),
             }
         }
+        Format::Gradescope => {
+            let mut w = report::gradescope::Gradescope::default();
+            if files.is_empty() {
+                w.nothing_found = Some(uploaded(&g.path));
+            }
+            Box::new(w)
+        }
         other => report::writer(other),
     };
     let opts = Options {
@@ -172,7 +228,9 @@ pub fn grade(course: &Course, g: &GradeArgs, out: Out, err: Out) -> i32 {
         duplicates: g.duplicates,
         identity,
         identity_source: "Gradescope's submission metadata",
-        submitted_at,
+        submitted_at: lms.as_ref().and_then(|m| m.at),
+        due: lms.as_ref().and_then(|m| m.due),
+        notes: lms.map(|m| m.notes).unwrap_or_default(),
         jobs: jobs(g.jobs),
     };
     let summary = match run_grader(course, &files, &opts, writer.as_mut(), g.output.as_deref(), out) {
@@ -245,8 +303,24 @@ pub fn stats(
     if ungraded > 0 {
         let _ =
             writeln!(err, "lagrange: {ungraded} submission(s) could not be graded in full (`lagrange grade` says why)");
+        return FAILED;
     }
     OK
+}
+
+/// The assignment file as a student would name it: its file name.
+fn assignment_file(path: &Path) -> String {
+    path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned())
+}
+
+/// An option as a handout lists it: its key, and its label where that says more.
+fn option_text(o: &crate::answer::kinds::choice::ChoiceOption) -> String {
+    if o.label.trim().eq_ignore_ascii_case(o.key.trim()) { o.key.clone() } else { format!("{}  {}", o.key, o.label) }
+}
+
+/// Markdown text with HTML escaped (titles and prompts come from files; line breaks kept).
+fn md(s: &str) -> String {
+    s.replace('<', "&lt;")
 }
 
 /// One exercise of a handout, as text or Markdown.
@@ -271,14 +345,14 @@ fn handout_item(ex: &Exercise, n: usize, points: f64, params: &[f64], format: Ha
             if !options.is_empty() {
                 s.push_str("   Options:\n");
                 for o in options {
-                    s.push_str(&format!("     {}  {}\n", o.key, o.label));
+                    s.push_str(&format!("     {}\n", option_text(o)));
                 }
             }
             let fmt = wrap(&ex.format_text(), 64);
             s.push_str(&format!("   Answer ({}): {}\n", ex.kind().name(), fmt.join("\n     ")));
         }
         HandoutFormat::Markdown => {
-            s.push_str(&format!("## {n}. {} ({pts})\n\n`{}`\n\n{}\n\n", ex.spec.title, ex.id(), prompt));
+            s.push_str(&format!("## {n}. {} ({pts})\n\n`{}`\n\n{}\n\n", md(&ex.spec.title), ex.id(), md(&prompt)));
             if !vars.is_empty() {
                 s.push_str("Variables:\n\n");
                 for v in &vars {
@@ -289,7 +363,7 @@ fn handout_item(ex: &Exercise, n: usize, points: f64, params: &[f64], format: Ha
             if !options.is_empty() {
                 s.push_str("Options:\n\n");
                 for o in options {
-                    s.push_str(&format!("- `{}` {}\n", o.key, o.label));
+                    s.push_str(&format!("- {}\n", option_text(o)));
                 }
                 s.push('\n');
             }
@@ -299,8 +373,8 @@ fn handout_item(ex: &Exercise, n: usize, points: f64, params: &[f64], format: Ha
     s
 }
 
-/// The whole handout of one student.
-pub fn handout_text(course: &Course, a: &Assignment, student: &str, format: HandoutFormat) -> String {
+/// The whole handout of one student; `file` is the assignment file as students get it.
+pub fn handout_text(course: &Course, a: &Assignment, file: &str, student: &str, format: HandoutFormat) -> String {
     let due = a.due.map_or_else(String::new, |d| format!(" · due {d}"));
     let total = report::num(a.total());
     let mut s = match format {
@@ -313,9 +387,9 @@ pub fn handout_text(course: &Course, a: &Assignment, student: &str, format: Hand
         ),
         HandoutFormat::Markdown => format!(
             "# {}\n\n{} · {total} points{due}  \nStudent: {} · course version {}\n\n",
-            a.title,
+            md(&a.title),
             a.id,
-            clean(student.trim()),
+            md(&clean(student.trim())),
             a.course_version
         ),
     };
@@ -326,8 +400,9 @@ pub fn handout_text(course: &Course, a: &Assignment, student: &str, format: Hand
         s.push('\n');
     }
     let how = format!(
-        "To hand in: answer in `lagrange study --assignment {id}.json --student {st}` and press w, or run `lagrange submit {id}.json --student {st} --out {id}-submission.json`; upload the file.",
+        "To hand in: answer in `lagrange study --assignment {file} --student {st}` and press w, or run `lagrange submit {file} --student {st} --out {id}-submission.json`; upload the file.",
         id = a.id,
+        file = clean(file),
         st = clean(student.trim())
     );
     match format {
@@ -377,7 +452,7 @@ pub fn handout(
         if let Some(why) = a.identity.refuses(student) {
             return fail(err, &format!("--student: {why}"));
         }
-        let _ = write!(out, "{}", handout_text(course, &a, student, format));
+        let _ = write!(out, "{}", handout_text(course, &a, &assignment_file(path), student, format));
         return OK;
     }
     let (Some(roster), Some(dir)) = (roster, out_dir) else {
@@ -406,7 +481,7 @@ pub fn handout(
             continue;
         }
         let file = dir.join(&name);
-        if let Err(e) = std::fs::write(&file, handout_text(course, &a, &identity, format)) {
+        if let Err(e) = std::fs::write(&file, handout_text(course, &a, &assignment_file(path), &identity, format)) {
             return fail(err, &format!("cannot write {}: {e}", file.display()));
         }
         written += 1;
@@ -431,7 +506,10 @@ pub fn submit(
     let Some(progress_path) = progress_path else {
         return fail(err, "no progress file (set --progress PATH)");
     };
-    let progress = crate::progress::peek(progress_path);
+    let progress = match read_progress(progress_path) {
+        Ok(p) => p,
+        Err(e) => return fail(err, &e),
+    };
     let Some(student) = student.map(str::to_string).or_else(|| progress.student.clone()) else {
         return fail(err, "whose submission? give --student ID (your email, sid or name, as the assignment says)");
     };
@@ -452,17 +530,44 @@ pub fn submit(
                 ),
             );
         }
-        None if a.items.iter().any(|i| course.find(&i.id).is_some_and(|e| !e.spec.params.is_empty())) => {
-            let _ = writeln!(
-                err,
-                "warning: your progress has no student, so answers to exercises with parameters were checked against the default numbers, not yours (study with --student {})",
-                clean(&student)
-            );
+        None => {
+            // Answers given without a student were checked against the default numbers.
+            let with_numbers: Vec<&str> = a
+                .items
+                .iter()
+                .filter(|i| progress.get(&i.id).is_some_and(|p| !p.attempts.is_empty()))
+                .filter(|i| course.find(&i.id).is_some_and(|e| !e.spec.params.is_empty()))
+                .map(|i| i.id.as_str())
+                .collect();
+            if !with_numbers.is_empty() {
+                return fail(
+                    err,
+                    &format!(
+                        "the answers in {} were checked against the exercises' default numbers, not yours ({} has parameters): study with --student {} so that they are checked against your own",
+                        progress_path.display(),
+                        with_numbers.join(", "),
+                        clean(&student)
+                    ),
+                );
+            }
         }
         _ => {}
     }
     let (doc, missing) = grade::submission::from_progress(&a, &student, &progress);
+    if missing.len() == a.items.len() {
+        return fail(
+            err,
+            &format!(
+                "{} has no answer to any exercise of {} yet: answer in `lagrange study --assignment …` first",
+                progress_path.display(),
+                a.id
+            ),
+        );
+    }
     let target = out_path.map_or_else(|| PathBuf::from(format!("{}-submission.json", a.id)), Path::to_path_buf);
+    if let Some(why) = not_a_submission(&target, path) {
+        return fail(err, &format!("refusing to write {}: {why}", target.display()));
+    }
     if let Err(e) = grade::submission::write(&target, &doc) {
         return fail(err, &e);
     }
@@ -475,6 +580,50 @@ pub fn submit(
         if missing.is_empty() { String::new() } else { format!(" (no answer yet: {})", missing.join(", ")) }
     );
     OK
+}
+
+/// The progress file, read strictly: a missing, unreadable or corrupt file is an error here
+/// (a submission from it would silently be empty).
+fn read_progress(path: &Path) -> Result<crate::progress::Progress, String> {
+    let bytes = match crate::files::read_regular(path, crate::progress::MAX_BYTES) {
+        Ok(b) => b,
+        Err(crate::files::ReadError::NotFound) => {
+            return Err(format!(
+                "no progress file at {}: nothing to submit (answer in the TUI first, or point --progress at your file)",
+                path.display()
+            ));
+        }
+        Err(e) => return Err(format!("cannot read the progress file {}: {e}", path.display())),
+    };
+    let p: crate::progress::Progress = serde_json::from_slice(&bytes)
+        .map_err(|e| format!("the progress file {} is not readable progress: {e}", path.display()))?;
+    if p.version != crate::progress::VERSION {
+        return Err(format!(
+            "the progress file {} has version {}, and this lagrange reads version {}",
+            path.display(),
+            p.version,
+            crate::progress::VERSION
+        ));
+    }
+    Ok(p)
+}
+
+/// Why `target` must not be written over by a submission, if it must not: it is the
+/// assignment, or an existing file that is not a submission (a resubmission may replace an
+/// older one).
+fn not_a_submission(target: &Path, assignment: &Path) -> Option<String> {
+    let same = |a: &Path, b: &Path| matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y);
+    if same(target, assignment) {
+        return Some("it is the assignment file".into());
+    }
+    if std::fs::symlink_metadata(target).is_err() {
+        return None;
+    }
+    let is_submission = crate::files::read_regular(target, grade::MAX_SUBMISSION_BYTES)
+        .ok()
+        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+        .is_some_and(|doc| doc.get("answers").is_some());
+    (!is_submission).then(|| "it exists and is not a submission (choose another --out)".into())
 }
 
 pub fn autograder(

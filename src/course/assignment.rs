@@ -152,8 +152,10 @@ impl Assignment {
             ));
         }
         let title = file.title.as_deref().map(str::trim).filter(|t| !t.is_empty()).unwrap_or(&id).to_string();
-        if !printable(&title) || title.chars().count() > 200 {
-            errs.push("title: at most 200 printable characters".into());
+        if !printable(&title) {
+            errs.push("title: contains a control character".into());
+        } else if title.chars().count() > 200 {
+            errs.push("title: at most 200 characters".into());
         }
         if file.course_version != course.version {
             errs.push(format!(
@@ -200,6 +202,9 @@ impl Assignment {
                 continue;
             }
             items.push(Item { id: it.id.clone(), points });
+        }
+        if errs.is_empty() && items.iter().all(|i| i.points == 0.0) {
+            errs.push("exercises: the assignment is worth 0 points (give some exercise points)".into());
         }
         if !errs.is_empty() {
             return Err(errs);

@@ -621,7 +621,7 @@ pub fn load_layers(layers: &[&[(String, String)]]) -> Loaded {
     let systems = load_systems(&system_files, &mut problems);
     let mut chapters: Vec<Chapter> = Vec::new();
     // The layer each chapter number was first defined in.
-    let mut chapter_layer: HashMap<String, usize> = HashMap::new();
+    let mut chapter_layer: HashMap<String, (usize, String)> = HashMap::new();
     let mut ids: HashMap<String, String> = HashMap::new();
     for (file, text) in chapter_files {
         let problem = |exercise: Option<String>, message: String| Problem { file: file.clone(), exercise, message };
@@ -635,13 +635,13 @@ pub fn load_layers(layers: &[&[(String, String)]]) -> Loaded {
         }
         let layer = layer_of.get(file.as_str()).copied().unwrap_or(0);
         let merge_into = match chapter_layer.get(&number) {
-            Some(&l) if l == layer => {
-                problems.push(problem(None, format!("chapter {number} is defined in another file too")));
+            Some((l, other)) if *l == layer => {
+                problems.push(problem(None, format!("chapter {number} is defined in {other} too")));
                 continue;
             }
             Some(_) => chapters.iter().position(|c| c.number == number),
             None => {
-                chapter_layer.insert(number.clone(), layer);
+                chapter_layer.insert(number.clone(), (layer, file.clone()));
                 None
             }
         };

@@ -27,7 +27,9 @@ set -u
 ROOT="${LAGRANGE_AUTOGRADER_ROOT:-/autograder}"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # Gradescope unpacks the bundle into $ROOT/source and copies this script to $ROOT.
-if [ -x "$here/lagrange" ]; then src="$here"; else src="$here/source"; fi
+if [ -e "$here/lagrange" ]; then src="$here"; else src="$here/source"; fi
+# An unzip that drops the execute bit (setup.sh sets it too).
+[ -x "$src/lagrange" ] || chmod +x "$src/lagrange" 2>/dev/null
 mkdir -p "$ROOT/results"
 extra=()
 if [ -d "$src/exercises" ]; then extra=(--exercises "$src/exercises"); fi

@@ -151,6 +151,11 @@ pub struct Options<'a> {
     /// When the LMS received the submission (Gradescope's `created_at`): a time after the
     /// assignment's due date is noted (the grade is not changed).
     pub submitted_at: Option<Timestamp>,
+    /// The due date the LMS knows (Gradescope's, with extensions), in place of the
+    /// assignment file's for that note.
+    pub due: Option<Timestamp>,
+    /// Notes from the LMS for every report (a group submission, say).
+    pub notes: Vec<String>,
     pub jobs: usize,
 }
 
@@ -163,6 +168,8 @@ impl Default for Options<'_> {
             identity: None,
             identity_source: "the LMS",
             submitted_at: None,
+            due: None,
+            notes: Vec::new(),
             jobs: 1,
         }
     }
@@ -373,7 +380,10 @@ impl<'a> Context<'a> {
 
     /// The identity a file is graded as, and its display form.
     fn identity_of(&self, sub: &submission::Submission) -> (Option<String>, Option<String>) {
-        let shown = self.opts.identity.clone().or_else(|| sub.student.clone());
+        let shown = match &self.opts.identity {
+            Some(lms) => Some(lms.clone()).filter(|s| !s.trim().is_empty()),
+            None => sub.student.clone(),
+        };
         let identity = shown.as_deref().map(variant::normalize_identity).filter(|s| !s.is_empty());
         (shown, identity)
     }
@@ -482,7 +492,11 @@ fn grade_read(
     }
     if let Some(lms) = &cx.opts.identity {
         if identity.is_none() {
-            r.problems.push(format!("{} gave no student identity for this submission", cx.opts.identity_source));
+            let kind = cx.opts.assignment.map_or("email", |a| a.identity.name());
+            r.problems.push(format!(
+                "{} gives no {kind} for this submission, and the assignment identifies students by their {kind}: ask the course staff to add it, then submit again",
+                cx.opts.identity_source
+            ));
         } else if let Some(own) = &sub.student
             && variant::normalize_identity(own) != identity.clone().unwrap_or_default()
         {
@@ -499,7 +513,9 @@ fn grade_read(
     {
         r.problems.push(why);
     }
-    if let (Some(due), Some(at)) = (cx.opts.assignment.and_then(|a| a.due), cx.opts.submitted_at.or(sub.submitted_at))
+    r.notes.extend(cx.opts.notes.iter().cloned());
+    let due = cx.opts.due.or_else(|| cx.opts.assignment.and_then(|a| a.due));
+    if let (Some(due), Some(at)) = (due, cx.opts.submitted_at.or(sub.submitted_at))
         && at > due
     {
         r.notes.push(format!("submitted {at}, after the due date {due} (the grade is not changed for it)"));
@@ -621,7 +637,7 @@ fn judge(
             return e;
         }
     };
-    let disclosure = cx.opts.reveal.disclosure();
+    let disclosure = cx.opts.reveal.disclosure(ex.value_answer());
     let prepared = header.prepared.iter().find(|p| p.exercise == k && p.reference.is_some());
     let v = match prepared {
         Some(p) => {
@@ -667,6 +683,11 @@ fn judge(
     }
 }
 
+/// A file's own name, for messages to a student (the folder is the grader's).
+fn file_name(path: &Path) -> String {
+    path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned())
+}
+
 /// Runs `f` over `items` on `jobs` threads, results in order.
 fn parallel<T: Sync, R: Send>(items: &[T], jobs: usize, f: &(dyn Fn(usize, &T) -> R + Sync)) -> Vec<R> {
     let jobs = jobs.clamp(1, 64).min(items.len().max(1));
@@ -687,7 +708,7 @@ fn parallel<T: Sync, R: Send>(items: &[T], jobs: usize, f: &(dyn Fn(usize, &T) -
 }
 
 /// Which files two or more of which are one student's, and what becomes of them.
-fn decide_duplicates(files: &[PathBuf], headers: &[Header], how: Duplicates) -> Vec<Decision> {
+fn decide_duplicates(files: &[PathBuf], headers: &[Header], how: Duplicates, uploads: bool) -> Vec<Decision> {
     let mut decisions = vec![Decision::Grade; files.len()];
     let mut by_identity: HashMap<&str, Vec<usize>> = HashMap::new();
     for (i, h) in headers.iter().enumerate() {
@@ -704,11 +725,21 @@ fn decide_duplicates(files: &[PathBuf], headers: &[Header], how: Duplicates) -> 
             Duplicates::Report => {
                 for &i in &group {
                     let others: Vec<String> = group.iter().filter(|&&j| j != i).map(|&j| name(j)).collect();
-                    decisions[i] = Decision::Duplicate(format!(
-                        "the same student ({}) also submitted {}: nothing was graded; choose one with --duplicates first|latest",
-                        cut(identity),
-                        others.join(", ")
-                    ));
+                    // One student's upload (Gradescope): said to the student.
+                    decisions[i] = Decision::Duplicate(if uploads {
+                        let all: Vec<String> = group.iter().map(|&j| file_name(&files[j])).collect();
+                        format!(
+                            "{} submission files were uploaded ({}): upload only the one to be graded",
+                            group.len(),
+                            all.join(", ")
+                        )
+                    } else {
+                        format!(
+                            "the same student ({}) also submitted {}: nothing was graded; choose one with --duplicates first|latest",
+                            cut(identity),
+                            others.join(", ")
+                        )
+                    });
                 }
             }
             Duplicates::First | Duplicates::Latest => {
@@ -746,7 +777,7 @@ pub fn grade(
 ) -> std::io::Result<ClassSummary> {
     let mut cx = Context::new(course, opts);
     let headers = parallel(files, opts.jobs, &|_, p: &PathBuf| identify(&cx, p));
-    cx.decisions = decide_duplicates(files, &headers, opts.duplicates);
+    cx.decisions = decide_duplicates(files, &headers, opts.duplicates, opts.identity.is_some());
     cx.copies = copies::Index::build(
         &headers.iter().map(|h| (h.identity.as_deref(), &h.prepared[..])).collect::<Vec<_>>(),
         &cx.decisions.iter().map(|d| *d == Decision::Grade).collect::<Vec<_>>(),

@@ -26,7 +26,12 @@ impl Roster {
 
     pub fn parse(bytes: &[u8]) -> Result<Roster, String> {
         let bytes = bytes.strip_prefix("\u{FEFF}".as_bytes()).unwrap_or(bytes);
-        let mut reader = csv::ReaderBuilder::new().flexible(true).has_headers(false).from_reader(bytes);
+        // Spreadsheets in many locales write `;` (or a tab) between cells: the header says.
+        let first = bytes.split(|&b| b == b'\n').next().unwrap_or_default();
+        let count = |d: u8| first.iter().filter(|&&b| b == d).count();
+        let delimiter = [b',', b';', b'\t'].into_iter().max_by_key(|&d| (count(d), d == b',')).unwrap_or(b',');
+        let mut reader =
+            csv::ReaderBuilder::new().flexible(true).has_headers(false).delimiter(delimiter).from_reader(bytes);
         let mut records = reader.records();
         let header: Vec<String> = match records.next() {
             Some(Ok(h)) => h.iter().map(|c| c.trim().to_string()).collect(),
@@ -103,11 +108,20 @@ impl Roster {
             Identity::Email => ["email", "e-mail", "SIS Login ID", "identity", "student"]
                 .iter()
                 .filter_map(|c| cell(c))
-                .find(|v| v.contains('@')),
-            Identity::Sid => ["sid", "SIS User ID", "student id", "identity"].iter().find_map(|c| cell(c)),
-            Identity::Name => ["name", "Student", "identity", "student"].iter().find_map(|c| cell(c)),
+                .find(|v| v.contains('@'))
+                .map(str::to_string),
+            Identity::Sid => {
+                ["sid", "SIS User ID", "student id", "identity"].iter().find_map(|c| cell(c)).map(str::to_string)
+            }
+            // Canvas writes "Last, First"; the LMS metadata (Gradescope's users[0].name) has
+            // "First Last", and that is the form a name seeds a variant in.
+            Identity::Name if self.is_canvas() => cell("Student").map(|v| match v.split_once(',') {
+                Some((last, first)) => format!("{} {}", first.trim(), last.trim()),
+                None => v.to_string(),
+            }),
+            Identity::Name => ["name", "identity", "student"].iter().find_map(|c| cell(c)).map(str::to_string),
         };
-        found.map(str::to_string).or_else(|| (self.header.len() == 1).then(|| row[0].trim().to_string()))
+        found.or_else(|| (self.header.len() == 1).then(|| row[0].trim().to_string()))
     }
 }
 
@@ -129,6 +143,20 @@ mod tests {
         assert!(r.keys(&r.rows[1], Identity::Name).contains(&"ada lovelace".to_string()));
         assert_eq!(r.identity_of(&r.rows[1], Identity::Email).as_deref(), Some("Ada@Uni.edu"));
         assert_eq!(r.identity_of(&r.rows[2], Identity::Sid).as_deref(), Some("S002"));
+        assert_eq!(
+            r.identity_of(&r.rows[1], Identity::Name).as_deref(),
+            Some("Ada Lovelace"),
+            "as Gradescope writes it"
+        );
+    }
+
+    #[test]
+    fn semicolons_and_tabs_separate_cells_where_the_header_uses_them() {
+        for text in ["Name;Email\nAda;ada@uni.edu\n", "Name\tEmail\nAda\tada@uni.edu\n"] {
+            let r = Roster::parse(text.as_bytes()).unwrap();
+            assert_eq!(r.header, ["Name", "Email"], "{text:?}");
+            assert_eq!(r.identity_of(&r.rows[0], Identity::Email).as_deref(), Some("ada@uni.edu"));
+        }
     }
 
     #[test]

@@ -380,7 +380,7 @@ pub enum ModelSpec {
 /// Why a model spec could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BuildError {
-    #[error("no system named '{0}' (systems are declared in systems.json; known: {1})")]
+    #[error("no system named '{0}' (systems are declared in systems.json; {1})")]
     UnknownSystem(String, String),
     #[error("system {system}: {message}")]
     System { system: String, message: String },
@@ -430,7 +430,10 @@ impl Systems {
             return Ok(s.clone());
         }
         let spec = self.specs.get(name).ok_or_else(|| {
-            BuildError::UnknownSystem(name.to_string(), self.specs.keys().cloned().collect::<Vec<_>>().join(", "))
+            BuildError::UnknownSystem(name.to_string(), {
+                let known = self.specs.keys().cloned().collect::<Vec<_>>().join(", ");
+                if known.is_empty() { "none are".into() } else { format!("known: {known}") }
+            })
         })?;
         let sys = Arc::new(System::compile(spec)?);
         if let Ok(mut c) = self.compiled.lock() {

@@ -239,12 +239,12 @@ impl App {
     /// study mode everything for a formula answer and, for a value answer, no value and no
     /// slip it follows from until the worked solution is unlocked.
     pub fn disclosure(&self) -> crate::answer::Disclosure {
-        if let Some(a) = &self.assignment {
-            return a.reveal.disclosure();
-        }
         let (Some(ex), Some(s)) = (self.current_exercise(), self.study.as_ref()) else {
             return crate::answer::Disclosure::Verdict;
         };
+        if let Some(a) = &self.assignment {
+            return a.reveal.disclosure(ex.value_answer());
+        }
         crate::answer::message::study_disclosure(ex.value_answer(), s.solution_shown)
     }
 

@@ -68,8 +68,13 @@ impl Kind for Spec {
         let j = if &chosen.key == reference {
             Judged::scored(1.0, Message::words("Correct."))
         } else {
-            // Naming the chosen option only: "not X" would answer a two-way choice.
-            Judged::scored(0.0, Message::words("That is not the right option. Look at the hints, then try again."))
+            // "Not X" would answer a two-way choice: the right option is a value.
+            let right = self.options.iter().find(|o| &o.key == reference);
+            let named = right.map(|o| format!(" The right option is {} ({}).", o.key, o.label)).unwrap_or_default();
+            Judged::scored(
+                0.0,
+                Message::words("That is not the right option. Look at the hints, then try again.").and_value(named),
+            )
         };
         j.with_parsed(parsed)
     }

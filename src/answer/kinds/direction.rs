@@ -20,6 +20,11 @@ fn scaled(x: &[f64]) -> Option<Vec<f64>> {
     (m > 0.0 && m.is_finite()).then(|| x.iter().map(|a| a / m).collect())
 }
 
+/// A direction as it is written, scaled so that its largest component is ±1 (`(1, 1.414)`).
+fn direction_text(w: &[f64]) -> String {
+    format!("({})", w.iter().map(|x| short(*x)).collect::<Vec<_>>().join(", "))
+}
+
 /// Sine and cosine of the angle between two non-zero vectors given scaled (see [`scaled`]).
 /// The sine comes from the part of `g` orthogonal to `w`, accurate for nearly parallel
 /// vectors where `1 − cos²` would lose half the digits. NaN in, NaN out.
@@ -82,18 +87,20 @@ impl Kind for Spec {
             if sin <= tol {
                 continue;
             }
-            let angle = sin.atan2(cos.abs()).to_degrees();
-            let angle_msg = if sin < 1e-2 {
-                format!(
-                    "Very nearly parallel (the angle is {}°) but outside the tolerance: use exact values such as sqrt(2) instead of decimals",
-                    short(angle)
+            let degrees = short(sin.atan2(cos.abs()).to_degrees());
+            // The angle, with the answer, pins the direction down: it is a value.
+            let angle = if sin < 1e-2 {
+                Message::words(
+                    "Very nearly parallel but outside the tolerance: use exact values such as sqrt(2) instead of decimals",
                 )
-            } else if angle.is_finite() {
-                format!("Not parallel to the correct direction: the angle between them is {}°", short(angle))
+                .and_value(format!(" (the angle between them is {degrees}°)"))
             } else {
-                "Not parallel to the correct direction".to_string()
+                Message::words("Not parallel to the correct direction").and_value(format!(
+                    ": the angle between them is {degrees}°, and the correct direction is {}",
+                    direction_text(&w)
+                ))
             };
-            let mut msg = Message::words(angle_msg.clone());
+            let mut msg = angle.clone();
             // A single flipped sign is a common slip: say which component.
             for c in 0..n {
                 let mut flipped = g.clone();
@@ -104,7 +111,7 @@ impl Kind for Spec {
                     } else {
                         format!("Component {} has the wrong sign relative to the others", c + 1)
                     };
-                    msg = Message::slip(Message::words(named), Message::words(angle_msg));
+                    msg = Message::slip(Message::words(named), angle);
                     break;
                 }
             }

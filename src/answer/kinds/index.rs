@@ -103,6 +103,15 @@ impl Kind for Spec {
         let got = values_of(&form);
         let want: Vec<f64> = cx.references.iter().map(|r| r.numbers().first().copied().unwrap_or(f64::NAN)).collect();
         let per_point = got.iter().map(|g| vec![*g]).collect();
+        // The first wrong value, for where everything may be shown.
+        let first_values = || {
+            let i = (0..got.len()).find(|&i| !close(got[i], want[i], cx.tolerance)).unwrap_or(0);
+            let at: Vec<String> =
+                declared.iter().zip(&cx.points[i]).map(|(c, x)| format!("{c}={}", *x as usize)).collect();
+            let at = if at.is_empty() { String::new() } else { format!("at {}: ", at.join(", ")) };
+            format!(" ({at}yours is {}, the correct value {})", short(got[i]), short(want[i]))
+        };
+        let named = |text: String| Message::words(text).and_value(first_values());
         // Where the values differ, in words and values: also what a withheld slip says.
         let wrong_on = || {
             let bad: Vec<usize> = (0..got.len()).filter(|&i| !close(got[i], want[i], cx.tolerance)).collect();
@@ -132,12 +141,12 @@ impl Kind for Spec {
                 return Judged::scored(1.0, Message::words(msg)).with_parsed(parsed).with_got(per_point);
             }
             Diagnosis::Sign if expr.top_level_terms().len() > 1 => {
-                Message::slip(Message::words("The overall sign is wrong: every term has the opposite sign"), wrong_on())
+                Message::slip(named("The overall sign is wrong: every term has the opposite sign".into()), wrong_on())
             }
-            Diagnosis::Sign => Message::slip(Message::words("The sign is wrong"), wrong_on()),
-            Diagnosis::Factor(c) => Message::slip(Message::words(capitalize(&factor_message(c))), wrong_on()),
+            Diagnosis::Sign => Message::slip(named("The sign is wrong".into()), wrong_on()),
+            Diagnosis::Factor(c) => Message::slip(named(capitalize(&factor_message(c))), wrong_on()),
             _ if let Some(term) = wrong_sign_term(&expr, &got, &want, cx, &values_of) => Message::slip(
-                Message::words(format!("The term {term} has the wrong sign; the other terms are right")),
+                named(format!("The term {term} has the wrong sign; the other terms are right")),
                 wrong_on(),
             ),
             _ => wrong_on(),

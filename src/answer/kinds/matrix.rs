@@ -153,10 +153,20 @@ impl Kind for Spec {
                 wrong[1..].iter().map(|&c| name(c)).collect::<Vec<_>>().join(", ")
             ));
         }
+        let entry_values = || {
+            format!(
+                " (entry {}{}: yours is {}, the correct one {})",
+                name(first),
+                at_point(cx, &cx.points[i]),
+                short(got[first][i]),
+                short(want[first][i])
+            )
+        };
         // Patterns over the whole matrix first: a factor, a transpose.
         let flat = |v: &[Vec<f64>]| v.iter().flat_map(|x| x.iter().copied()).collect::<Vec<f64>>();
         if let Diagnosis::Factor(f) = diagnose(&flat(&got), &flat(&want), cx.tolerance) {
-            let named = Message::words(capitalize(&format!("{} (every entry).", factor_message(f))));
+            let named =
+                Message::words(capitalize(&format!("{} (every entry).", factor_message(f)))).and_value(entry_values());
             return done(Judged::scored(0.0, Message::slip(named, msg)));
         }
         if self.rows == self.cols {
@@ -165,7 +175,8 @@ impl Kind for Spec {
                 (0..n).all(|c| (0..cx.points.len()).all(|i| close(got[c][i], want[t(c)][i], cx.tolerance)));
             if transposed {
                 let named =
-                    Message::words("You gave the transpose of the correct matrix: rows and columns are swapped.");
+                    Message::words("You gave the transpose of the correct matrix: rows and columns are swapped.")
+                        .and_value(entry_values());
                 return done(Judged::scored(0.0, Message::slip(named, msg)));
             }
         }

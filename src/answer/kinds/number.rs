@@ -18,7 +18,7 @@ impl Kind for Spec {
         Some(1)
     }
     fn describe(&self) -> String {
-        "a number or constant expression, e.g. 6, 2*pi, sqrt(2)/2, inf".into()
+        "a number or constant expression, e.g. 2.5, 3*pi/2, sqrt(3)/2, inf".into()
     }
     fn judge(&self, input: &str, cx: &Judging) -> Judged {
         super::formula::judge_single(input, cx)

@@ -84,6 +84,9 @@ impl Kind for Spec {
                 "; {} is listed twice, but the {n} values of the set are different: one of them is missing",
                 exprs[c]
             ));
+            let values: Vec<String> = (0..n).map(|r| crate::numbers::short(want[r][0])).collect();
+            let at = crate::answer::values::at_point(cx, &cx.points[0]);
+            msg = msg.and_value(format!(" (the correct values{at} are {})", values.join(", ")));
         }
         // Explain the first unmatched element: against a missing value it is a named slip of
         // (a sign, a reciprocal, a root, a factor, decimals), else against the nearest one.

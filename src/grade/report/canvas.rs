@@ -44,6 +44,12 @@ impl Writer for Canvas {
         if self.column.is_empty() {
             self.column = "lagrange".into();
         }
+        // Canvas names its columns "Homework 1 (12345)": fill the assignment's own column
+        // when the export has one for the title.
+        let prefix = format!("{} (", self.column);
+        if let Some(existing) = self.roster.header.iter().find(|h| h.starts_with(&prefix) && h.ends_with(')')) {
+            self.column.clone_from(existing);
+        }
         Ok(())
     }
 
@@ -66,8 +72,33 @@ impl Writer for Canvas {
         header.push(field(&self.column));
         out.write_all(header.join(",").as_bytes())?;
         out.write_all(b"\r\n")?;
+        // Which graded identity each roster row matches; an identity two rows match is
+        // left out of both (a grade on the wrong student is worse than none).
+        let hits: Vec<Option<&str>> = r
+            .rows
+            .iter()
+            .map(|row| {
+                if r.is_meta_row(row) {
+                    return None;
+                }
+                r.keys(row, self.identity).into_iter().find_map(|k| scores.get_key_value(k.as_str()).map(|(k, _)| *k))
+            })
+            .collect();
+        let mut rows_of: HashMap<&str, usize> = HashMap::new();
+        for h in hits.iter().flatten() {
+            *rows_of.entry(h).or_default() += 1;
+        }
+        let mut twice: Vec<&&str> = rows_of.iter().filter(|(_, n)| **n > 1).map(|(id, _)| id).collect();
+        twice.sort();
+        for id in twice {
+            self.warnings.push(format!(
+                "{} matches {} rows of the roster; their cells are left empty (fill them in by hand)",
+                clean(id),
+                rows_of[*id]
+            ));
+        }
         let mut matched = std::collections::HashSet::new();
-        for row in &r.rows {
+        for (row, hit) in r.rows.iter().zip(&hits) {
             let mut cells: Vec<String> = keep.iter().map(|&c| field(row.get(c).map_or("", String::as_str))).collect();
             if r.is_meta_row(row) {
                 if row.first().is_some_and(|s| s.trim() == "Points Possible") {
@@ -77,14 +108,14 @@ impl Writer for Canvas {
                 }
                 continue;
             }
-            let hit = r
-                .keys(row, self.identity)
-                .into_iter()
-                .find_map(|k| scores.get_key_value(k.as_str()).map(|(k, v)| (*k, *v)));
             match hit {
-                Some((k, (_, score))) => {
-                    matched.insert(k);
-                    cells.push(num(score));
+                Some(k) => {
+                    matched.insert(*k);
+                    if rows_of.get(k) == Some(&1) {
+                        cells.push(num(scores[k].1));
+                    } else {
+                        cells.push(String::new());
+                    }
                 }
                 None => cells.push(String::new()),
             }

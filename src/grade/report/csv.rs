@@ -33,8 +33,9 @@ impl Writer for Csv {
     }
 
     fn student(&mut self, out: &mut dyn Write, st: &StudentReport) -> io::Result<()> {
-        // A duplicate left out is no grade: a gradebook must not take its row.
-        if st.superseded {
+        // A file that was not graded (a duplicate left out, one with a problem as a whole)
+        // has no grade: a gradebook must not import a 0 for its student.
+        if st.superseded || !st.problems.is_empty() {
             return Ok(());
         }
         let problems = st.problems.len() + st.entries.iter().filter(|e| e.status == Status::Ungraded).count();

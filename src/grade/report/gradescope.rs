@@ -12,6 +12,8 @@ use std::io::{self, Write};
 
 #[derive(Default)]
 pub struct Gradescope {
+    /// What to say when no submission file was found (what was uploaded instead).
+    pub nothing_found: Option<String>,
     first: Option<StudentReport>,
     /// Problems of further files (a second upload), said in the output.
     others: Vec<String>,
@@ -38,9 +40,10 @@ impl Writer for Gradescope {
 
     fn finish(&mut self, out: &mut dyn Write, _: &ClassSummary) -> io::Result<()> {
         let Some(st) = &self.first else {
+            let found = self.nothing_found.as_deref().unwrap_or("");
             let v = serde_json::json!({
                 "score": 0.0,
-                "output": "No submission file was found: upload the JSON file that `lagrange submit` writes (or the TUI's w key).",
+                "output": format!("No submission file was found: upload the JSON file that `lagrange submit` writes (or the TUI's w key).{found}"),
                 "visibility": "visible",
                 "stdout_visibility": "hidden",
                 "tests": [],

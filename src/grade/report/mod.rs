@@ -13,7 +13,7 @@
 
 mod canvas;
 mod csv;
-mod gradescope;
+pub mod gradescope;
 pub mod json;
 mod junit;
 mod markdown;
@@ -129,11 +129,11 @@ pub fn num(x: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-/// The mean percentage of the students whose grade counts.
-fn mean_percent(summary: &ClassSummary) -> (usize, f64) {
-    let n = summary.counted().count();
-    let mean = if n > 0 { summary.counted().map(|s| s.percent).sum::<f64>() / n as f64 } else { 0.0 };
-    (n, mean)
+/// How many files there were, how many were graded, and the mean percentage of those.
+fn mean_percent(summary: &ClassSummary) -> (usize, usize, f64) {
+    let graded: Vec<f64> = summary.students.iter().filter(|s| s.graded).map(|s| s.percent).collect();
+    let mean = if graded.is_empty() { 0.0 } else { graded.iter().sum::<f64>() / graded.len() as f64 };
+    (summary.students.len(), graded.len(), mean)
 }
 
 /// "matches the variant of a, b (and 3 more)" for a copy flag.

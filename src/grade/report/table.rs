@@ -20,6 +20,9 @@ impl Writer for Table {
     fn student(&mut self, out: &mut dyn Write, st: &StudentReport) -> io::Result<()> {
         if st.superseded {
             writeln!(out, "{} · {}: not graded", name(st), clean(&st.file))?;
+            for p in &st.problems {
+                writeln!(out, "  problem: {}", clean(p))?;
+            }
             for n in &st.notes {
                 writeln!(out, "  note: {}", clean(n))?;
             }
@@ -58,7 +61,7 @@ impl Writer for Table {
     }
 
     fn finish(&mut self, out: &mut dyn Write, summary: &ClassSummary) -> io::Result<()> {
-        let (n, mean) = mean_percent(summary);
-        writeln!(out, "{n} submission(s), mean {}%", num(mean))
+        let (n, graded, mean) = mean_percent(summary);
+        writeln!(out, "{n} submission file(s), {graded} graded, mean {}% of the graded", num(mean))
     }
 }

@@ -150,7 +150,7 @@ pub enum Command {
         /// Work on this assignment: its exercises only, with points and due date.
         #[arg(long, value_name = "FILE")]
         assignment: Option<PathBuf>,
-        /// Where the w key writes the submission [default: <assignment>-submission.json].
+        /// Where the w key writes the submission [default: ID-submission.json, ID the assignment's].
         #[arg(long, value_name = "FILE", requires = "assignment")]
         out: Option<PathBuf>,
     },
@@ -294,7 +294,7 @@ pub enum Command {
         /// The student whose variants the answers were given for [default: the progress file's].
         #[arg(long, value_name = "ID")]
         student: Option<String>,
-        /// The submission file to write [default: <assignment>-submission.json].
+        /// The submission file to write [default: ID-submission.json, ID the assignment's].
         #[arg(long, short, value_name = "FILE")]
         out: Option<PathBuf>,
     },

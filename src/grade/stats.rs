@@ -17,11 +17,11 @@ const BINS: usize = 10;
 
 /// Counts a wrong or unreadable answer under its reading.
 pub fn tally_wrong(t: &mut Tally, e: &Entry) {
-    let key = e.parsed.as_deref().or(e.answer.as_deref()).unwrap_or("").trim().to_string();
-    if let Some(w) = t.wrong.get_mut(&key) {
+    let key = e.parsed.as_deref().or(e.answer.as_deref()).unwrap_or("").trim();
+    if let Some(w) = t.wrong.get_mut(key) {
         w.count += 1;
     } else if t.wrong.len() < MAX_DISTINCT {
-        t.wrong.insert(key.clone(), WrongAnswer { answer: key, count: 1, feedback: e.message.clone() });
+        t.wrong.insert(key.to_string(), WrongAnswer { answer: key.to_string(), count: 1, feedback: e.message.clone() });
     } else {
         t.wrong_other += 1;
     }

@@ -831,3 +831,50 @@ fn the_number_format_examples_answer_nothing() {
         }
     }
 }
+
+/// Streamed reports are byte-identical whatever the thread count, with an assignment, copy
+/// flags, duplicates and more files than one chunk of the grading pass (64 a thread).
+#[test]
+fn streamed_reports_are_the_same_for_any_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let course = common::bundled();
+    let a = lagrange::course::Assignment::load(Path::new(HW1), &course).unwrap();
+    let ex = course.find("8.4-double-pendulum-unequal").unwrap();
+    let ada = exact(&reference(ex, &course.version, "s0@uni.edu"));
+    for s in 0..150 {
+        let answers = match s % 5 {
+            0 => json!({"8.4-double-pendulum-unequal": ada, "2.10-eps-delta": "0"}),
+            1 => {
+                json!({"2.10-eps-delta": "delta(j,l) delta(k,m) - delta(j,m) delta(k,l)", "9.2-legendre-power": "abs(p)^2"})
+            }
+            2 => json!({"1.3-pendulum-period-ratio": "1.5 +", "2.10-eps-contract-all": "6"}),
+            3 => json!({"8.2-bead-on-hoop": "Omega^2"}),
+            _ => json!({"8.4-double-pendulum-unequal": "1, 2"}),
+        };
+        write(
+            dir.path(),
+            &format!("s{s:03}.json"),
+            &json!({"student": format!("s{}@uni.edu", s % 140), "answers": answers}),
+        );
+    }
+    let files = lagrange::grade::submission_files(dir.path()).unwrap();
+    for format in ["table", "json", "csv", "junit", "markdown"] {
+        let mut outputs = Vec::new();
+        for jobs in [1, 2, 3] {
+            let opts = lagrange::grade::Options {
+                assignment: Some(&a),
+                duplicates: lagrange::grade::Duplicates::Latest,
+                jobs,
+                ..Default::default()
+            };
+            let f = <lagrange::grade::report::Format as clap::ValueEnum>::from_str(format, true).unwrap();
+            let mut w = lagrange::grade::report::writer(f);
+            outputs.push(lagrange::grade::grade_to_string(&course, &files, &opts, w.as_mut()).0);
+        }
+        assert!(outputs.windows(2).all(|w| w[0] == w[1]), "{format} differs between thread counts");
+        if format == "json" {
+            assert!(outputs[0].contains("matches_variant_of"), "copies flagged");
+            assert!(outputs[0].contains("which --duplicates latest grades"), "duplicates resolved");
+        }
+    }
+}

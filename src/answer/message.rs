@@ -26,9 +26,7 @@ pub enum Disclosure {
 }
 
 /// What a student is shown, as assignment files and `--reveal` name it.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default, Serialize, Deserialize, clap::ValueEnum,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Reveal {
     /// Correct / incorrect / unreadable, how the answer was read, format errors.
@@ -60,6 +58,9 @@ impl Reveal {
             Reveal::Values => "values",
         }
     }
+
+    /// Every level, least first.
+    pub const ALL: [Reveal; 3] = [Reveal::Verdict, Reveal::Feedback, Reveal::Values];
 }
 
 /// What study mode shows. A value answer (a number, a list, a choice …: the reference's

@@ -52,8 +52,9 @@ pub struct GradeArgs {
     /// Report format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: crate::grade::report::Format,
-    /// What the messages show [default: the assignment's reveal, else feedback].
-    #[arg(long, value_enum, value_name = "LEVEL")]
+    /// What the messages show: verdict, feedback or values [default: the assignment's
+    /// reveal, else feedback].
+    #[arg(long, value_name = "LEVEL", value_parser = parse_reveal)]
     pub reveal: Option<crate::answer::Reveal>,
     /// Two files of one student: report both and grade neither, or grade the first or the
     /// latest (by submitted_at, else the file's modification time).
@@ -81,6 +82,14 @@ pub struct GradeArgs {
     /// Threads to grade with, 1 to 64 [default: the number of cores]; the report is the same for any.
     #[arg(long, value_name = "N", value_parser = parse_jobs)]
     pub jobs: Option<usize>,
+}
+
+/// A reveal level for --reveal, by its name in assignment files.
+fn parse_reveal(s: &str) -> Result<crate::answer::Reveal, String> {
+    crate::answer::Reveal::ALL
+        .into_iter()
+        .find(|r| r.name() == s.trim())
+        .ok_or_else(|| format!("'{}' is not a reveal level: verdict, feedback or values", crate::text::clean(s)))
 }
 
 /// A thread count for --jobs: 1 to 64.

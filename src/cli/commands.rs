@@ -59,6 +59,7 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
         Command::Study { student, assignment, out: submission } => {
             let no_color = std::env::var_os("NO_COLOR").map(|v| v.to_string_lossy().into_owned());
             let colored = cli.global.color.colored(no_color.as_deref());
+            let assignment_path = assignment.clone();
             let assignment = match assignment.map(|a| super::coursework::load_assignment(&a, &loaded.course, err)) {
                 Some(Ok(a)) => Some(a),
                 Some(Err(code)) => return code,
@@ -67,6 +68,7 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
             let session = crate::tui::Session {
                 student: student.or(cli.global.student.clone()),
                 assignment,
+                assignment_path,
                 submission,
                 colored,
             };
@@ -105,6 +107,7 @@ pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
             &loaded.course,
             &assignment,
             cli.global.exercises.as_deref(),
+            cli.global.no_bundled,
             &zip,
             binary.as_deref(),
             out,
@@ -516,7 +519,7 @@ fn variant(course: &Course, id: &str, student: &str, version: &str, json: bool, 
 /// checks (the bundled ones are checked by the test suite).
 pub fn validated(dir: Option<&Path>, no_bundled: bool) -> Result<Loaded, String> {
     let mut loaded = load_course(dir, no_bundled)?;
-    let own = |ex: &Exercise| !adds_to_bundled(dir, no_bundled) || !ex.source.starts_with("exercises/");
+    let own = |ex: &Exercise| !adds_to_bundled(dir, no_bundled) || ex.layer > 0;
     for ex in loaded.course.exercises().filter(|e| own(e)) {
         for message in course::load::check_semantics(ex, &loaded.course.version) {
             loaded.problems.push(course::Problem {

@@ -565,7 +565,7 @@ pub fn submit(
         );
     }
     let target = out_path.map_or_else(|| PathBuf::from(format!("{}-submission.json", a.id)), Path::to_path_buf);
-    if let Some(why) = not_a_submission(&target, path) {
+    if let Some(why) = grade::submission::refuses_target(&target, Some(path)) {
         return fail(err, &format!("refusing to write {}: {why}", target.display()));
     }
     if let Err(e) = grade::submission::write(&target, &doc) {
@@ -608,28 +608,12 @@ fn read_progress(path: &Path) -> Result<crate::progress::Progress, String> {
     Ok(p)
 }
 
-/// Why `target` must not be written over by a submission, if it must not: it is the
-/// assignment, or an existing file that is not a submission (a resubmission may replace an
-/// older one).
-fn not_a_submission(target: &Path, assignment: &Path) -> Option<String> {
-    let same = |a: &Path, b: &Path| matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y);
-    if same(target, assignment) {
-        return Some("it is the assignment file".into());
-    }
-    if std::fs::symlink_metadata(target).is_err() {
-        return None;
-    }
-    let is_submission = crate::files::read_regular(target, grade::MAX_SUBMISSION_BYTES)
-        .ok()
-        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
-        .is_some_and(|doc| doc.get("answers").is_some());
-    (!is_submission).then(|| "it exists and is not a submission (choose another --out)".into())
-}
-
+#[allow(clippy::too_many_arguments, reason = "one per command-line option")]
 pub fn autograder(
     course: &Course,
     path: &Path,
     exercises: Option<&Path>,
+    no_bundled: bool,
     out_path: &Path,
     binary: Option<&Path>,
     out: Out,
@@ -638,8 +622,8 @@ pub fn autograder(
     if let Err(code) = load_assignment(path, course, err) {
         return code;
     }
-    let text = match std::fs::read_to_string(path) {
-        Ok(t) => t,
+    let text = match crate::files::read_regular(path, crate::course::assignment::MAX_BYTES) {
+        Ok(b) => String::from_utf8_lossy(&b).into_owned(),
         Err(e) => return fail(err, &format!("cannot read {}: {e}", path.display())),
     };
     let mut private = Vec::new();
@@ -648,7 +632,7 @@ pub fn autograder(
             Ok(files) => {
                 for f in files {
                     let Some(name) = f.file_name().map(|n| n.to_string_lossy().into_owned()) else { continue };
-                    match std::fs::read(&f) {
+                    match crate::files::read_regular(&f, 32 << 20) {
                         Ok(b) => private.push((name, b)),
                         Err(e) => return fail(err, &format!("cannot read {}: {e}", f.display())),
                     }
@@ -661,7 +645,7 @@ pub fn autograder(
         Ok(b) => b,
         Err(e) => return fail(err, &format!("cannot find this lagrange's binary: {e}")),
     };
-    let bundle = grade::autograder::Bundle { binary: &exe, assignment: &text, exercises: private };
+    let bundle = grade::autograder::Bundle { binary: &exe, assignment: &text, exercises: private, no_bundled };
     if let Err(e) = grade::autograder::write(&bundle, out_path) {
         return fail(err, &e);
     }

@@ -54,6 +54,9 @@ pub struct Exercise {
     pub(super) cache: CacheSlot,
     /// References at the points feedback probes ([`Exercise::reference_probe`]).
     pub(super) probes: ProbeCache,
+    /// Which layer of the course it came from: 0 the first (the bundled course, when an
+    /// instructor's folder is added to it), 1 the added folder.
+    pub layer: usize,
 }
 
 /// Recently used parameter values (as bits) with their samples, most recent first; a few

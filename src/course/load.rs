@@ -378,6 +378,7 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str, systems: &Systems) -> R
         samples: spec.samples.unwrap_or(MIN_SAMPLES),
         cache: Default::default(),
         probes: Default::default(),
+        layer: 0,
     })
 }
 
@@ -587,8 +588,8 @@ pub fn load_layers(layers: &[&[(String, String)]]) -> Loaded {
     let mut problems = Vec::new();
     let mut manifest = Manifest::default();
     let mut manifest_file = MANIFEST.to_string();
-    let mut sources: Vec<&(String, String)> = Vec::new();
-    let mut layer_of: HashMap<&str, usize> = HashMap::new();
+    // Each file with the layer it came from (names may repeat across layers).
+    let mut sources: Vec<(usize, &(String, String))> = Vec::new();
     for (n, layer) in layers.iter().enumerate() {
         let (manifests, files): (Vec<_>, Vec<_>) = layer.iter().partition(|(f, _)| is_manifest(f));
         if let Some((file, _)) = manifests.first() {
@@ -598,10 +599,7 @@ pub fn load_layers(layers: &[&[(String, String)]]) -> Loaded {
                 break;
             }
         }
-        for f in files {
-            layer_of.insert(f.0.as_str(), n);
-            sources.push(f);
-        }
+        sources.extend(files.into_iter().map(|f| (n, f)));
     }
     if manifest.format_version != FORMAT_VERSION {
         // Chapter files of another format would be misread: load nothing, say why.
@@ -617,13 +615,15 @@ pub fn load_layers(layers: &[&[(String, String)]]) -> Loaded {
         });
         return Loaded { course: Course { version: manifest.course_version, ..Course::default() }, problems };
     }
-    let (system_files, chapter_files): (Vec<_>, Vec<_>) = sources.into_iter().partition(|(_, t)| is_systems_file(t));
+    let (system_files, chapter_files): (Vec<_>, Vec<_>) =
+        sources.into_iter().partition(|(_, (_, t))| is_systems_file(t));
+    let system_files: Vec<&(String, String)> = system_files.into_iter().map(|(_, f)| f).collect();
     let systems = load_systems(&system_files, &mut problems);
     let mut chapters: Vec<Chapter> = Vec::new();
     // The layer each chapter number was first defined in.
     let mut chapter_layer: HashMap<String, (usize, String)> = HashMap::new();
     let mut ids: HashMap<String, String> = HashMap::new();
-    for (file, text) in chapter_files {
+    for (layer, (file, text)) in chapter_files {
         let problem = |exercise: Option<String>, message: String| Problem { file: file.clone(), exercise, message };
         let Some((number, title, specs)) = parse_chapter(file, text, &mut problems) else { continue };
         if let Some(c) = format!("{number}{title}").chars().find(|&c| crate::text::is_unsafe(c)) {
@@ -633,7 +633,6 @@ pub fn load_layers(layers: &[&[(String, String)]]) -> Loaded {
             ));
             continue;
         }
-        let layer = layer_of.get(file.as_str()).copied().unwrap_or(0);
         let merge_into = match chapter_layer.get(&number) {
             Some((l, other)) if *l == layer => {
                 problems.push(problem(None, format!("chapter {number} is defined in {other} too")));
@@ -652,7 +651,10 @@ pub fn load_layers(layers: &[&[(String, String)]]) -> Loaded {
                 continue;
             }
             match build(&spec, &number, file, &systems) {
-                Ok(ex) => exercises.push(ex),
+                Ok(mut ex) => {
+                    ex.layer = layer;
+                    exercises.push(ex);
+                }
                 Err(errs) => {
                     problems.extend(dedup(errs).into_iter().map(|message| problem(Some(spec.id.clone()), message)));
                 }

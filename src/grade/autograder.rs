@@ -20,8 +20,9 @@ cd \"$(dirname \"${BASH_SOURCE[0]}\")\"\n\
 chmod +x lagrange run_autograder\n\
 ./lagrange --version\n";
 
-/// `run_autograder`: grade the upload, always leave a results.json.
-pub const RUN: &str = r#"#!/usr/bin/env bash
+/// `run_autograder`: grade the upload, always leave a results.json. `@EXTRA@` becomes the
+/// options that reproduce the course the bundle was built with.
+const RUN: &str = r#"#!/usr/bin/env bash
 # Written by `lagrange autograder`. Gradescope runs this once per submission.
 set -u
 ROOT="${LAGRANGE_AUTOGRADER_ROOT:-/autograder}"
@@ -32,7 +33,7 @@ if [ -e "$here/lagrange" ]; then src="$here"; else src="$here/source"; fi
 [ -x "$src/lagrange" ] || chmod +x "$src/lagrange" 2>/dev/null
 mkdir -p "$ROOT/results"
 extra=()
-if [ -d "$src/exercises" ]; then extra=(--exercises "$src/exercises"); fi
+if [ -d "$src/exercises" ]; then extra=(--exercises "$src/exercises"@EXTRA@); fi
 "$src/lagrange" grade "$ROOT/submission" --assignment "$src/assignment.json" ${extra[@]+"${extra[@]}"} \
   --metadata "$ROOT/submission_metadata.json" --format gradescope --output "$ROOT/results/results.json"
 status=$?
@@ -44,6 +45,9 @@ fi
 exit 0
 "#;
 
+/// The largest binary bundled (lagrange is about 10 MB).
+const MAX_BINARY: u64 = 1 << 30;
+
 /// What goes into a bundle.
 pub struct Bundle<'a> {
     pub binary: &'a Path,
@@ -51,12 +55,19 @@ pub struct Bundle<'a> {
     pub assignment: &'a str,
     /// The private exercise folder's `*.json` files as (file name, contents).
     pub exercises: Vec<(String, Vec<u8>)>,
+    /// Whether the folder replaces the bundled course (`--no-bundled`) rather than adding.
+    pub no_bundled: bool,
+}
+
+/// The `run_autograder` script of a bundle.
+pub fn run_script(no_bundled: bool) -> String {
+    RUN.replace("@EXTRA@", if no_bundled { " --no-bundled" } else { "" })
 }
 
 /// Writes the bundle as a zip to `out`.
 pub fn write(bundle: &Bundle, out: &Path) -> Result<(), String> {
-    let binary =
-        std::fs::read(bundle.binary).map_err(|e| format!("cannot read the binary {}: {e}", bundle.binary.display()))?;
+    let binary = crate::files::read_regular(bundle.binary, MAX_BINARY)
+        .map_err(|e| format!("cannot read the binary {}: {e}", bundle.binary.display()))?;
     let file =
         tempfile::NamedTempFile::new_in(out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new(".")))
             .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
@@ -75,7 +86,7 @@ pub fn write(bundle: &Bundle, out: &Path) -> Result<(), String> {
         zip.write_all(data).map_err(io)
     };
     add("setup.sh", 0o755, SETUP.as_bytes())?;
-    add("run_autograder", 0o755, RUN.as_bytes())?;
+    add("run_autograder", 0o755, run_script(bundle.no_bundled).as_bytes())?;
     add("lagrange", 0o755, &binary)?;
     add("assignment.json", 0o644, bundle.assignment.as_bytes())?;
     for (name, data) in &bundle.exercises {

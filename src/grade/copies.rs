@@ -64,35 +64,56 @@ fn fingerprint(ex: &Exercise, values: &[f64]) -> Option<Vec<f64>> {
     (big != 0.0).then(|| values.iter().map(|x| x / big).collect())
 }
 
-/// The class's value references, by exercise, sorted by their first component.
+/// The class's value references, by exercise, sorted by their fingerprint's first value.
+/// An entry is only that value and where the reference is kept (the file and its prepared
+/// answer): the references themselves stay where the first pass put them.
 #[derive(Debug, Default)]
 pub struct Index {
-    /// Per exercise index: (fingerprint, identity), sorted by the fingerprint's first value.
-    by_exercise: std::collections::HashMap<u32, Vec<(Vec<f64>, String)>>,
+    by_exercise: std::collections::HashMap<u32, Vec<Entry>>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    key: f64,
+    file: u32,
+    answer: u32,
 }
 
 impl Index {
-    /// Indexes the references of the files that are graded.
-    pub fn build(files: &[(Option<&str>, &[Prepared])], graded: &[bool], exercises: &[&Exercise]) -> Self {
-        let mut by_exercise: std::collections::HashMap<u32, Vec<(Vec<f64>, String)>> = Default::default();
-        for ((identity, prepared), ok) in files.iter().zip(graded) {
-            let (Some(identity), true) = (identity, ok) else { continue };
-            for p in *prepared {
+    /// Indexes the references of the files to grade: `files[i]` is file `i`'s prepared value
+    /// answers, or None where the file is not graded.
+    pub fn build(files: &[Option<&[Prepared]>], exercises: &[&Exercise]) -> Self {
+        let mut by_exercise: std::collections::HashMap<u32, Vec<Entry>> = Default::default();
+        for (file, prepared) in files.iter().enumerate() {
+            let Some(prepared) = prepared else { continue };
+            for (answer, p) in prepared.iter().enumerate() {
                 if let Some(Value::Numbers(v)) = &p.reference
                     && let Some(fp) = fingerprint(exercises[p.exercise as usize], v)
                 {
-                    by_exercise.entry(p.exercise).or_default().push((fp, (*identity).to_string()));
+                    by_exercise.entry(p.exercise).or_default().push(Entry {
+                        key: fp[0],
+                        file: file as u32,
+                        answer: answer as u32,
+                    });
                 }
             }
         }
         for list in by_exercise.values_mut() {
-            list.sort_by(|a, b| a.0[0].total_cmp(&b.0[0]).then_with(|| a.1.cmp(&b.1)));
+            list.sort_by(|a, b| a.key.total_cmp(&b.key).then(a.file.cmp(&b.file)));
         }
         Index { by_exercise }
     }
 
-    /// The other students for whose variant of `ex` the values `got` are right.
-    pub fn matches(&self, ex: &Exercise, k: u32, got: &[f64], identity: &str) -> Vec<String> {
+    /// The other files for whose student's variant of `ex` the values `got` are right, in
+    /// file order; `reference(file, answer)` gives back an indexed reference.
+    pub fn matches(
+        &self,
+        ex: &Exercise,
+        k: u32,
+        got: &[f64],
+        me: usize,
+        reference: &dyn Fn(u32, u32) -> Option<Vec<f64>>,
+    ) -> Vec<u32> {
         let (Some(list), Some(fp)) = (self.by_exercise.get(&k), fingerprint(ex, got)) else { return Vec::new() };
         let tol = ex.tolerance;
         // |a − b| ≤ abs + r·max(|a|, |b|) bounds |a − b| by (abs + r|a|)/(1 − r).
@@ -107,20 +128,20 @@ impl Index {
         } else {
             (f64::NEG_INFINITY, f64::INFINITY)
         };
-        let start = list.partition_point(|(x, _)| x[0] < lo);
-        let mut out: Vec<String> = Vec::new();
-        for (x, who) in list[start..].iter().take_while(|(x, _)| x[0] <= hi) {
-            if who != identity
-                && x.len() == fp.len()
-                && x.iter().zip(&fp).all(|(w, g)| close(*g, *w, tol))
-                && !out.contains(who)
-            {
-                out.push(who.clone());
-                if out.len() == MAX_LISTED {
-                    break;
-                }
+        let start = list.partition_point(|e| e.key < lo);
+        let mut out: Vec<u32> = Vec::new();
+        for e in list[start..].iter().take_while(|e| e.key <= hi) {
+            if e.file as usize == me {
+                continue;
+            }
+            let Some(x) = reference(e.file, e.answer).and_then(|v| fingerprint(ex, &v)) else { continue };
+            if x.len() == fp.len() && x.iter().zip(&fp).all(|(w, g)| close(*g, *w, tol)) {
+                out.push(e.file);
             }
         }
+        out.sort_unstable();
+        out.dedup();
+        out.truncate(MAX_LISTED);
         out
     }
 }

@@ -212,6 +212,8 @@ pub struct Tally {
     pub incorrect: usize,
     pub invalid: usize,
     pub unanswered: usize,
+    /// Answers that could not be graded (not a string, say).
+    pub ungraded: usize,
     /// Points earned, summed over graded submissions.
     pub score_sum: f64,
     /// Wrong and unreadable answers by how they were read.
@@ -288,7 +290,11 @@ impl ClassSummary {
                 Status::Incorrect => t.incorrect += 1,
                 Status::Invalid => t.invalid += 1,
                 Status::Unanswered => t.unanswered += 1,
-                Status::Ungraded | Status::NotAssigned => continue,
+                // An answer that could not be judged; a repeated key or an unknown id is not
+                // an answer to the exercise (its max score is 0).
+                Status::Ungraded if e.max_score > 0.0 => t.ungraded += 1,
+                Status::Ungraded => continue,
+                Status::NotAssigned => continue,
             }
             if matches!(e.status, Status::Incorrect | Status::Invalid) {
                 stats::tally_wrong(t, e);
@@ -337,10 +343,12 @@ struct Context<'a> {
     /// Points possible without an assignment: the whole course.
     course_total: f64,
     copies: copies::Index,
-    /// Per file: None to grade, or the problem (duplicates) / note (superseded).
+    /// Per file: grade it, or the problem (duplicates) / note (superseded) instead.
     decisions: Vec<Decision>,
     /// Bytes kept from the first pass so far.
     kept: std::sync::atomic::AtomicUsize,
+    /// What the first pass learnt of each file, in file order.
+    headers: Vec<Header>,
 }
 
 /// File bytes kept between the two passes, over the whole class: a class of small files is
@@ -370,6 +378,7 @@ impl<'a> Context<'a> {
             copies: copies::Index::default(),
             decisions: Vec::new(),
             kept: std::sync::atomic::AtomicUsize::new(0),
+            headers: Vec::new(),
         }
     }
 
@@ -398,8 +407,9 @@ fn identify(cx: &Context, path: &Path) -> Header {
     let Ok(bytes) = read(path) else { return Header::default() };
     let sub = submission::parse(&bytes, cx.opts.identity.is_none());
     let mut h = identify_parsed(cx, &sub);
-    // Parsed, a submission takes a few times its size in memory.
-    let cost = 4 * bytes.len();
+    // Parsed, a submission takes several times its size in memory (strings, JSON values and
+    // their vectors): counted at ten times, so the budget holds for dense answer maps too.
+    let cost = 10 * bytes.len();
     let kept = cx.kept.fetch_add(cost, std::sync::atomic::Ordering::Relaxed) + cost;
     if kept <= KEEP_BYTES {
         h.parsed = Some(sub);
@@ -412,9 +422,11 @@ fn identify_parsed(cx: &Context, sub: &submission::Submission) -> Header {
     let (_, identity) = cx.identity_of(sub);
     let mut h = Header { when: sub.submitted_at, ..Header::default() };
     let version_ok = sub.course_version.as_deref().is_none_or(|v| v == cx.version);
+    let assignment_ok =
+        sub.assignment.as_deref().is_none_or(|named| cx.opts.assignment.is_none_or(|a| named.trim() == a.id));
     let identity_ok =
         identity.as_deref().is_some_and(|i| cx.opts.assignment.is_none_or(|a| a.identity.refuses(i).is_none()));
-    h.usable = sub.problems.is_empty() && version_ok && identity_ok;
+    h.usable = sub.problems.is_empty() && version_ok && identity_ok && assignment_ok;
     h.identity = identity;
     let (Some(identity), true) = (h.identity.as_deref(), h.usable) else { return h };
     let mut seen = std::collections::HashSet::new();
@@ -531,7 +543,7 @@ fn grade_read(
     }
     let answers = if r.problems.is_empty() { sub.answers.as_deref() } else { None };
     if let (Some(answers), Some(identity)) = (answers, identity) {
-        grade_answers(cx, &mut r, answers, &identity, header);
+        grade_answers(cx, &mut r, answers, &identity, (k, header));
     }
     r.percent = if r.max_score > 0.0 { 100.0 * r.score / r.max_score } else { 0.0 };
     r
@@ -558,7 +570,7 @@ fn grade_answers(
     r: &mut StudentReport,
     answers: &[(String, serde_json::Value)],
     identity: &str,
-    header: &Header,
+    (file, header): (usize, &Header),
 ) {
     // The first answer for each id; later ones are reported. Linear in the number of keys.
     let mut first: HashMap<&str, &serde_json::Value> = HashMap::with_capacity(answers.len());
@@ -611,7 +623,7 @@ fn grade_answers(
             });
             continue;
         };
-        let entry = judge(cx, ex, k, value, max, identity, header);
+        let entry = judge(cx, ex, k, value, max, identity, (file, header));
         r.score += entry.score;
         r.entries.push(entry);
     }
@@ -626,7 +638,7 @@ fn judge(
     value: &serde_json::Value,
     max: f64,
     identity: &str,
-    header: &Header,
+    (file, header): (usize, &Header),
 ) -> Entry {
     let text = match value {
         serde_json::Value::String(s) => s.clone(),
@@ -665,7 +677,16 @@ fn judge(
     let matches_variant_of = match (status, prepared, v.samples.first()) {
         (Status::Incorrect, Some(_), Some(sample)) => {
             let got: Vec<f64> = sample.got.iter().map(|x| x.0).collect();
-            cx.copies.matches(ex, k, &got, identity)
+            let reference = |file: u32, answer: u32| {
+                let p = cx.headers.get(file as usize)?.prepared.get(answer as usize)?;
+                p.reference.as_ref().map(|r| r.numbers().to_vec())
+            };
+            cx.copies
+                .matches(ex, k, &got, file, &reference)
+                .into_iter()
+                .filter_map(|f| cx.headers.get(f as usize).and_then(|h| h.identity.clone()))
+                .filter(|who| who != identity)
+                .collect()
         }
         _ => Vec::new(),
     };
@@ -711,7 +732,8 @@ fn parallel<T: Sync, R: Send>(items: &[T], jobs: usize, f: &(dyn Fn(usize, &T) -
 fn decide_duplicates(files: &[PathBuf], headers: &[Header], how: Duplicates, uploads: bool) -> Vec<Decision> {
     let mut decisions = vec![Decision::Grade; files.len()];
     let mut by_identity: HashMap<&str, Vec<usize>> = HashMap::new();
-    for (i, h) in headers.iter().enumerate() {
+    // Only files that can be graded compete: a broken second file must not hide a good one.
+    for (i, h) in headers.iter().enumerate().filter(|(_, h)| h.usable) {
         if let Some(id) = h.identity.as_deref() {
             by_identity.entry(id).or_default().push(i);
         }
@@ -776,13 +798,18 @@ pub fn grade(
     out: &mut dyn std::io::Write,
 ) -> std::io::Result<ClassSummary> {
     let mut cx = Context::new(course, opts);
-    let headers = parallel(files, opts.jobs, &|_, p: &PathBuf| identify(&cx, p));
-    cx.decisions = decide_duplicates(files, &headers, opts.duplicates, opts.identity.is_some());
-    cx.copies = copies::Index::build(
-        &headers.iter().map(|h| (h.identity.as_deref(), &h.prepared[..])).collect::<Vec<_>>(),
-        &cx.decisions.iter().map(|d| *d == Decision::Grade).collect::<Vec<_>>(),
-        &cx.exercises,
-    );
+    cx.headers = parallel(files, opts.jobs, &|_, p: &PathBuf| identify(&cx, p));
+    cx.decisions = decide_duplicates(files, &cx.headers, opts.duplicates, opts.identity.is_some());
+    let indexed: Vec<Option<&[copies::Prepared]>> = cx
+        .headers
+        .iter()
+        .zip(&cx.decisions)
+        .map(|(h, d)| (h.usable && *d == Decision::Grade).then_some(&h.prepared[..]))
+        .collect();
+    let index = copies::Index::build(&indexed, &cx.exercises);
+    drop(indexed);
+    cx.copies = index;
+    let headers = &cx.headers;
     // The report's columns: the assignment's exercises, or every one answered.
     let ids: Vec<(String, f64)> = match opts.assignment {
         Some(a) => a.items.iter().map(|i| (i.id.clone(), i.points)).collect(),
@@ -802,12 +829,14 @@ pub fn grade(
         ids: ids.iter().map(|(id, _)| id.as_str()).collect(),
         assignment: opts.assignment,
         course_version: &cx.version,
+        points_possible: opts.assignment.map_or(cx.course_total, Assignment::total),
+        due: opts.due.or_else(|| opts.assignment.and_then(|a| a.due)),
     };
     writer.begin(out, &class)?;
     let chunk = CHUNK_PER_JOB * opts.jobs.clamp(1, 64);
     for (c, part) in files.chunks(chunk).enumerate() {
         let base = c * chunk;
-        let reports = parallel(part, opts.jobs, &|i, p: &PathBuf| grade_file(&cx, base + i, p, &headers[base + i]));
+        let reports = parallel(part, opts.jobs, &|i, p: &PathBuf| grade_file(&cx, base + i, p, &cx.headers[base + i]));
         for r in reports {
             writer.student(out, &r)?;
             summary.add(&r);
@@ -817,7 +846,7 @@ pub fn grade(
         // Without an assignment unanswered exercises have no entries: count them here.
         let graded = summary.students.iter().filter(|s| s.graded).count();
         for t in &mut summary.exercises {
-            t.unanswered = graded.saturating_sub(t.submitted());
+            t.unanswered = graded.saturating_sub(t.submitted() + t.ungraded);
         }
     }
     writer.finish(out, &summary)?;

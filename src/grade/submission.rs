@@ -6,6 +6,7 @@
 //! (schema: `schemas/submission.schema.json`; `lagrange submit` writes them).
 
 use crate::clock::Timestamp;
+use std::path::Path;
 
 /// Longest text (answer, name, unknown id) echoed back in reports.
 pub const ECHO_CHARS: usize = 200;
@@ -251,6 +252,24 @@ pub fn from_progress(
         "answers": answers,
     });
     (doc, missing)
+}
+
+/// Why `target` must not be written over by a submission, if it must not: it is the
+/// assignment, or an existing file that is not a submission (a resubmission may replace an
+/// older one).
+pub fn refuses_target(target: &Path, assignment: Option<&Path>) -> Option<String> {
+    let same = |a: &Path, b: &Path| matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y);
+    if assignment.is_some_and(|a| same(target, a)) {
+        return Some("it is the assignment file".into());
+    }
+    if std::fs::symlink_metadata(target).is_err() {
+        return None;
+    }
+    let is_submission = crate::files::read_regular(target, super::MAX_SUBMISSION_BYTES)
+        .ok()
+        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+        .is_some_and(|doc| doc.get("answers").is_some());
+    (!is_submission).then(|| "it exists and is not a submission (choose another --out)".into())
 }
 
 /// Writes a submission file (atomically: a half-written file is never left to upload).

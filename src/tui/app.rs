@@ -137,6 +137,8 @@ pub struct App {
     pub assignment: Option<crate::course::Assignment>,
     /// Where the w key writes the assignment's submission.
     pub submission_path: std::path::PathBuf,
+    /// The assignment's own file (a submission must never be written over it).
+    pub assignment_path: Option<std::path::PathBuf>,
 }
 
 /// The `/` search: a query and the selected row of its matches.
@@ -190,6 +192,7 @@ impl App {
             search: None,
             assignment: None,
             submission_path: std::path::PathBuf::new(),
+            assignment_path: None,
         }
     }
 
@@ -262,6 +265,16 @@ impl App {
         let (Some(a), Some(student)) = (&self.assignment, &self.progress.student) else { return };
         let (doc, missing) = crate::grade::submission::from_progress(a, student, &self.progress);
         let path = self.submission_path.display().to_string();
+        if missing.len() == a.items.len() {
+            self.status = Some("Nothing to submit yet: answer an exercise first, then w writes the file.".into());
+            return;
+        }
+        if let Some(why) =
+            crate::grade::submission::refuses_target(&self.submission_path, self.assignment_path.as_deref())
+        {
+            self.status = Some(format!("Not written to {path}: {why}."));
+            return;
+        }
         self.status = Some(match crate::grade::submission::write(&self.submission_path, &doc) {
             Ok(()) if missing.is_empty() => format!("Wrote {path} with all {} answers: upload it.", a.items.len()),
             Ok(()) => format!(

@@ -20,6 +20,8 @@ use std::path::{Path, PathBuf};
 pub struct Session {
     pub student: Option<String>,
     pub assignment: Option<crate::course::Assignment>,
+    /// The assignment's file, which the w key never writes over.
+    pub assignment_path: Option<PathBuf>,
     pub submission: Option<PathBuf>,
     pub colored: bool,
 }
@@ -73,6 +75,7 @@ pub fn run(loaded: Loaded, progress_path: Option<PathBuf>, session: Session) -> 
     {
         return Err(std::io::Error::other(e));
     }
+    app.assignment_path = session.assignment_path;
     app.resume();
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {

@@ -78,27 +78,27 @@ pub(crate) fn judge_components(exprs: &[Expr], cx: &Judging) -> Judged {
         .flat_map(|&c| wrong.iter().map(move |&d| (c - 1, d - 1)))
         .find(|&(c, d)| c < d && fits(c, d) && fits(d, c));
     let right = n - wrong.len();
-    // The components explained in the first message; the rest are listed after it.
-    let mut explained = wrong.first().map(|&c| vec![c]).unwrap_or_default();
-    if let Some((c, d)) = swapped {
-        first_message = Some(Message::slip(
-            Message::words(format!("Components {} and {} are swapped: each is the other's value.", c + 1, d + 1)),
-            Message::words(format!("Components {} and {} are wrong.", c + 1, d + 1)),
-        ));
-        explained = vec![c + 1, d + 1];
-    }
+    let of = if right == 1 { "is" } else { "are" };
+    // The first wrong component explained, the others listed after it.
+    let message = |first: Message, explained: &[usize]| {
+        let mut msg = Message::words(format!("{right} of {n} components {of} right. ")).and(first);
+        let rest: Vec<String> =
+            wrong.iter().filter(|c| !explained.contains(c)).map(std::string::ToString::to_string).collect();
+        if !rest.is_empty() {
+            let s = if rest.len() == 1 { "" } else { "s" };
+            msg = msg.and_words(format!(" Also wrong: component{s} {}.", rest.join(", ")));
+        }
+        msg
+    };
     let per_point = (0..cx.points.len()).map(|i| (0..n).map(|c| got[c][i]).collect()).collect();
-    let judged = match first_message {
-        None => Judged::scored(1.0, Message::words("Correct.")),
-        Some(first) => {
-            let of = if right == 1 { "is" } else { "are" };
-            let mut msg = Message::words(format!("{right} of {n} components {of} right. ")).and(first);
-            let rest: Vec<String> =
-                wrong.iter().filter(|c| !explained.contains(c)).map(std::string::ToString::to_string).collect();
-            if !rest.is_empty() {
-                let s = if rest.len() == 1 { "" } else { "s" };
-                msg = msg.and_words(format!(" Also wrong: component{s} {}.", rest.join(", ")));
-            }
+    let judged = match (first_message, swapped) {
+        (None, _) => Judged::scored(1.0, Message::words("Correct.")),
+        (Some(first), None) => Judged::scored(right as f64 / n as f64, message(first, &wrong[..1])),
+        (Some(first), Some((c, d))) => {
+            // Where slips are withheld, exactly what any two wrong components would get.
+            let swap =
+                Message::words(format!("Components {} and {} are swapped: each is the other's value.", c + 1, d + 1));
+            let msg = Message::slip(message(swap, &[c + 1, d + 1]), message(first, &wrong[..1]));
             Judged::scored(right as f64 / n as f64, msg)
         }
     };

@@ -167,7 +167,7 @@ impl Kind for Spec {
         if let Diagnosis::Factor(f) = diagnose(&flat(&got), &flat(&want), cx.tolerance) {
             let named =
                 Message::words(capitalize(&format!("{} (every entry).", factor_message(f)))).and_value(entry_values());
-            return done(Judged::scored(0.0, Message::slip(named, msg)));
+            return done(Judged::scored(right as f64 / n as f64, Message::slip(named, msg)));
         }
         if self.rows == self.cols {
             let t = |c: usize| (c % self.cols) * self.cols + c / self.cols;
@@ -177,7 +177,7 @@ impl Kind for Spec {
                 let named =
                     Message::words("You gave the transpose of the correct matrix: rows and columns are swapped.")
                         .and_value(entry_values());
-                return done(Judged::scored(0.0, Message::slip(named, msg)));
+                return done(Judged::scored(right as f64 / n as f64, Message::slip(named, msg)));
             }
         }
         let symmetric_reference = self.rows == self.cols

@@ -98,12 +98,19 @@ impl Kind for Spec {
             let missing: Vec<usize> = (0..n).filter(|&r| owner[r].is_none()).collect();
             let slip = missing.iter().copied().find(|&r| named(&diagnose(&got[c], &want[r], cx.tolerance)));
             let nearest = missing.iter().copied().min_by(|&a, &b| misfit(c, a).total_cmp(&misfit(c, b)));
-            if let Some(r) = slip.or(nearest) {
+            let against = |r: usize, words: &str| {
                 let d = diagnose(&got[c], &want[r], cx.tolerance);
                 let base = explain(&d, cx, &exprs[c], &got[c], &want[r]);
-                let why = with_dependency(cx, &exprs[c], r, &d, base);
-                let against = if slip.is_some() { "a missing value" } else { "the nearest missing value" };
-                msg = msg.and_words(format!("; for {}, compared with {against}: ", exprs[c])).and(why);
+                Message::words(format!("; for {}, compared with {words}: ", exprs[c]))
+                    .and(with_dependency(cx, &exprs[c], r, &d, base))
+            };
+            let to_nearest = nearest.map(|r| against(r, "the nearest missing value"));
+            match (slip, to_nearest) {
+                // Where slips are withheld, the words any wrong element would get.
+                (Some(r), Some(plain)) => msg = msg.and(Message::slip(against(r, "a missing value"), plain)),
+                (Some(r), None) => msg = msg.and(against(r, "a missing value")),
+                (None, Some(plain)) => msg = msg.and(plain),
+                (None, None) => {}
             }
         }
         done(Judged::scored(right as f64 / n as f64, msg.capitalized()))

@@ -34,9 +34,9 @@ impl Canvas {
 
 impl Writer for Canvas {
     fn begin(&mut self, _: &mut dyn Write, class: &Class) -> io::Result<()> {
+        self.total = class.points_possible;
         if let Some(a) = class.assignment {
             self.identity = a.identity;
-            self.total = a.total();
             if self.column.is_empty() {
                 self.column.clone_from(&a.title);
             }

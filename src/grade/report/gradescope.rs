@@ -22,7 +22,7 @@ pub struct Gradescope {
 
 impl Writer for Gradescope {
     fn begin(&mut self, _: &mut dyn Write, class: &Class) -> io::Result<()> {
-        self.due = class.assignment.and_then(|a| a.due).map(|d| d.to_string());
+        self.due = class.due.map(|d| d.to_string());
         Ok(())
     }
 

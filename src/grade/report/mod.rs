@@ -45,6 +45,10 @@ pub struct Class<'a> {
     pub ids: Vec<&'a str>,
     pub assignment: Option<&'a Assignment>,
     pub course_version: &'a str,
+    /// The points a submission is out of: the assignment's, or the whole course's.
+    pub points_possible: f64,
+    /// The due date: the LMS's where it gives one (with extensions), else the assignment's.
+    pub due: Option<crate::clock::Timestamp>,
 }
 
 /// One report format, fed as the class is graded.
@@ -104,7 +108,7 @@ pub fn render(report: &super::ClassReport, format: Format) -> String {
     for r in &report.students {
         summary.add(r);
     }
-    let class = Class { ids, assignment: None, course_version: "" };
+    let class = Class { ids, assignment: None, course_version: "", points_possible: 0.0, due: None };
     let mut w = writer(format);
     let mut out = Vec::new();
     let written = w.begin(&mut out, &class).and_then(|()| {

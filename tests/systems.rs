@@ -379,6 +379,24 @@ fn a_gauge_term_leaves_modes_alone_and_driven_systems_have_none() {
         let err = lagrange::physics::lagrangian::oscillations(&sys.bind(&p), &vec![0.0; sys.dof()], 0.0).unwrap_err();
         assert!(err.to_string().contains("change with time"), "{name}: {err}");
     }
+    // Only a system whose L mentions t is checked numerically; the others promise it.
+    use lagrange::physics::lagrangian::Lagrangian;
+    for name in lib.names() {
+        let sys = lib.get(name).unwrap();
+        let p: Vec<f64> = sys.params.iter().map(|_| 1.0).collect();
+        let bound = sys.bind(&p);
+        if !bound.may_depend_on_time() {
+            // Then L is the same at any time, at any state.
+            let (q, qd): (Vec<f64>, Vec<f64>) = (vec![0.3; sys.dof()], vec![-0.2; sys.dof()]);
+            assert_eq!(bound.value(&q, &qd, 0.0_f64).to_bits(), bound.value(&q, &qd, 7.3_f64).to_bits(), "{name}");
+        }
+    }
+    for name in ["kapitza", "caldirola-kanai", "bead-on-hoop"] {
+        assert!(
+            lib.get(name).unwrap().bind(&[1.0; 8][..lib.get(name).unwrap().params.len()]).may_depend_on_time(),
+            "{name}"
+        );
+    }
     // The gauge oscillator preset: ω² = k/m, not (k − 2b)/m.
     let sys = lib.get("gauge-oscillator").unwrap();
     let osc = lagrange::physics::lagrangian::oscillations(&sys.bind(&[2.0, 5.0, 0.7]), &[0.0], 3.0).unwrap();

@@ -367,7 +367,17 @@ impl System {
         };
         let dissipation = self.dissipation.as_ref().map(sp);
         let constraints = self.constraints.iter().map(sp).collect();
-        Bound { sys: self, params, fixed, form, dissipation, constraints }
+        // The time's slot in the layout [q, q̇, t, params]: used anywhere in L?
+        let uses_time = |e: &Expr| e.used_vars().contains(&(2 * n));
+        let time_dependent = match &form {
+            Form::Lagrangian(l) => uses_time(l),
+            Form::Particles { particles, potential } => {
+                particles.iter().any(|(m, r)| uses_time(m) || r.iter().any(uses_time))
+                    || potential.as_ref().is_some_and(uses_time)
+            }
+            Form::Hamiltonian(h) => uses_time(h),
+        };
+        Bound { sys: self, params, fixed, form, dissipation, constraints, time_dependent }
     }
 
     /// Where the named equilibrium is, for these parameters (before any refinement).
@@ -387,6 +397,8 @@ pub struct Bound<'a> {
     form: Form,
     dissipation: Option<Expr>,
     constraints: Vec<Expr>,
+    /// Whether the time appears in L (or T and U) at all.
+    time_dependent: bool,
 }
 
 impl Bound<'_> {
@@ -446,6 +458,10 @@ impl Lagrangian for Bound<'_> {
 
     fn dissipation<S: Scalar>(&self, q: &[S], qd: &[S], t: S) -> Option<S> {
         self.dissipation.as_ref().map(|f| f.eval(&self.layout(q, qd, t)))
+    }
+
+    fn may_depend_on_time(&self) -> bool {
+        self.time_dependent
     }
 
     fn constraint_count(&self) -> usize {

@@ -40,6 +40,12 @@ pub trait Lagrangian {
     fn constraint<S: Scalar>(&self, _k: usize, _q: &[S], _t: S) -> S {
         S::from(0.0)
     }
+    /// Whether `L` may depend on `t` explicitly. `false` is a promise that it does not (the
+    /// time appears nowhere in it), which spares the numeric check of the linearization's
+    /// time dependence; the default makes no promise.
+    fn may_depend_on_time(&self) -> bool {
+        true
+    }
 }
 
 /// A point of the system's state space.
@@ -355,6 +361,9 @@ pub fn rest_stiffness(l: &impl Lagrangian, s: &State) -> DMatrix<f64> {
 /// Compares M, G and K at `t` with two later times; a time-independent system gives the
 /// same matrices exactly, so the tolerance only absorbs rounding.
 fn check_autonomous(l: &impl Lagrangian, q: &[f64], t: f64) -> Result<(), CoreError> {
+    if !l.may_depend_on_time() {
+        return Ok(());
+    }
     let n = l.dof();
     let at = |t: f64| {
         let s = State { q: q.to_vec(), qd: vec![0.0; n], t };

@@ -620,10 +620,11 @@ fn the_tui_on_an_assignment_shows_its_exercises_points_and_writes_the_submission
     let list = common::screen_text(&app);
     common::press(&mut app, &[K::Code(KeyCode::Esc)]);
     let screen = common::screen_text(&app);
-    assert!(screen.contains("Homework 1 · 9 points · due 2027-02-01T23:59:00Z"), "{screen}");
+    assert!(screen.contains("Homework 1 · 9 points"), "{screen}");
+    assert!(screen.contains("due 2027-02-01T23:59:00Z"), "{screen}");
     assert!(!screen.contains("lab"), "no lab row in an assignment: {screen}");
     common::press(&mut app, &[K::Code(KeyCode::Down), K::Code(KeyCode::Enter)]);
-    assert!(list.contains("(3 pt)") && list.contains("Large swings take longer"), "{list}");
+    assert!(list.contains("3 pt") && list.contains("Large swings take longer"), "{list}");
     assert_eq!(app.course.exercises().count(), 5);
     common::press(&mut app, &[K::Code(KeyCode::Enter)]);
     assert_eq!(app.current_exercise().unwrap().id(), "1.3-pendulum-period-ratio");

@@ -167,14 +167,7 @@ pub fn dependency_note(cx: &Judging, expr: &Expr, component: usize) -> Option<St
     if cx.names.is_empty() || cx.points.len() < 2 {
         return None;
     }
-    // A probe that lands on a sample point (always, with one variable) has its reference.
-    let reference = |p: &[f64]| {
-        let known = cx.points.iter().position(|q| q.iter().zip(p).all(|(a, b)| a.to_bits() == b.to_bits()));
-        match known {
-            Some(i) => cx.references.get(i).and_then(|v| v.numbers().get(component).copied()),
-            None => (cx.reference_at)(p).and_then(|v| v.numbers().get(component).copied()),
-        }
-    };
+    let reference = |p: &[f64]| (cx.reference_at)(p).and_then(|v| v.numbers().get(component).copied());
     let student = |p: &[f64]| Some(expr.eval(p)).filter(|x| x.is_finite());
     let r = dependence(cx, &reference);
     let st = dependence(cx, &student);

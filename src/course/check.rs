@@ -78,7 +78,15 @@ fn judge(
         v.disclose(disclosure);
         return v;
     }
-    let reference_at = |p: &[f64]| ex.reference_probe(params, p);
+    // A probe that lands on a sample point (always, with one variable) has its reference;
+    // any other is computed once per variant (`Exercise::reference_probe`).
+    let reference_at = |p: &[f64]| {
+        let same = |q: &Vec<f64>| q.len() == p.len() && q.iter().zip(p).all(|(a, b)| a.to_bits() == b.to_bits());
+        match samples.points.iter().position(same) {
+            Some(i) => samples.references.get(i).cloned(),
+            None => ex.reference_probe(params, p),
+        }
+    };
     let admissible = |p: &[f64]| ex.constraints_hold(params, p);
     let names = ex.point_names();
     let cx = Judging {

@@ -23,10 +23,15 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
         .enumerate()
         .map(|(i, ch)| {
             let (done, total) = app.chapter_progress(i);
+            // An assignment's row carries its due date (the frame's title has no room for it).
+            let title = match app.assignment.as_ref().and_then(|a| a.due) {
+                Some(due) => format!("{} · due {due}", ch.title),
+                None => ch.title.clone(),
+            };
             ListItem::new(format!(
                 "{:>3}  {} {} {done}/{total}",
                 ch.number,
-                fit(&ch.title, title_width),
+                fit(&title, title_width),
                 bar(done, total, 8)
             ))
         })
@@ -35,14 +40,11 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     let total: usize = app.course.exercises().count();
     let who = app.progress.student.as_deref().map(|s| format!(" · {s}")).unwrap_or_default();
     let block = match &app.assignment {
-        Some(a) => {
-            let due = a.due.map(|d| format!(" · due {d}")).unwrap_or_default();
-            Block::bordered().title(format!(
-                " lagrange{who} · {} · {} points{due} · {solved}/{total} solved ",
-                a.title,
-                crate::grade::report::num(a.total())
-            ))
-        }
+        Some(a) => Block::bordered().title(format!(
+            " lagrange{who} · {} · {} points · {solved}/{total} solved ",
+            a.title,
+            crate::grade::report::num(a.total())
+        )),
         None => Block::bordered().title(format!(" lagrange{who} · chapters · {solved}/{total} solved ")),
     };
     if items.is_empty() {

@@ -14,11 +14,13 @@ pub fn items(app: &App, chapter: usize, width: usize, with_ids: bool) -> Vec<Lis
         .iter()
         .map(|e| {
             let m = mark(app.progress.status(e.id()));
-            let pts = app.points(e.id()).map(|p| format!(" ({} pt)", crate::grade::report::num(p))).unwrap_or_default();
+            // Points before the title, so that a narrow list never cuts them off.
+            let pts =
+                app.points(e.id()).map(|p| format!("{:>4} pt ", crate::grade::report::num(p))).unwrap_or_default();
             let text = if with_ids && width > id_width + 20 {
-                format!("{m} {} {}{pts}", fit(e.id(), id_width), e.spec.title)
+                format!("{m} {} {pts}{}", fit(e.id(), id_width), e.spec.title)
             } else {
-                format!("{m} {}{pts}", e.spec.title)
+                format!("{m} {pts}{}", e.spec.title)
             };
             ListItem::new(fit(&text, width))
         })

@@ -15,6 +15,7 @@ pub mod physics;
 pub mod plot;
 pub mod plots;
 pub mod progress;
+pub mod review;
 pub mod rng;
 pub mod text;
 pub mod tui;

@@ -2,10 +2,13 @@
 //! between runs.
 //!
 //! The file is versioned JSON, written atomically (temp file in the same folder, fsync,
-//! rename), so a crash never leaves half a file. A corrupt file is moved aside with a
+//! rename), so a crash never leaves half a file. A save merges with what is on disk under an
+//! advisory lock ([`save_merged`]), so two TUIs on one file keep both students' work. A corrupt file is moved aside with a
 //! warning rather than overwritten; a path that cannot be read at all (a device, a named
 //! pipe, a file without read permission) is never written either.
 
+use crate::clock::Timestamp;
+use crate::review::{Card, Solved};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -17,11 +20,25 @@ pub const MAX_ATTEMPTS: usize = 50;
 /// Environment variable that overrides the progress file location.
 pub const ENV_VAR: &str = "LAGRANGE_PROGRESS";
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Attempt {
     pub answer: String,
     /// "correct", "incorrect" (invalid answers are not recorded as attempts).
     pub verdict: String,
+    /// When it was made (RFC 3339); files written before attempts were timed have none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at: Option<String>,
+}
+
+/// A practice round: the exercise was reset (or opened for review) to be solved again, and
+/// this is what the round has used so far. The worked solution and hints stay hidden until
+/// the round uses them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Round {
+    /// When it began (RFC 3339).
+    pub started: String,
+    pub hints: usize,
+    pub solution: bool,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -31,6 +48,12 @@ pub struct ExerciseProgress {
     pub solved: bool,
     pub hints_used: usize,
     pub solution_seen: bool,
+    /// When it comes back for review (set when it is solved; see [`crate::review`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub review: Option<Card>,
+    /// The practice round under way, if the exercise was reset.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub round: Option<Round>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -78,18 +101,119 @@ impl Progress {
         }
     }
 
-    /// Records a graded attempt (trimming the oldest beyond [`MAX_ATTEMPTS`]).
+    /// Records a graded attempt now (trimming the oldest beyond [`MAX_ATTEMPTS`]).
     pub fn record(&mut self, id: &str, answer: &str, correct: bool) {
+        self.record_at(id, answer, correct, Timestamp::now());
+    }
+
+    /// Records a graded attempt made at `now`. The first correct answer, and the first of a
+    /// practice round, schedules the next review by how it was reached.
+    pub fn record_at(&mut self, id: &str, answer: &str, correct: bool, now: Timestamp) {
         let e = self.entry(id);
+        let solves = correct && (!e.solved || e.round.is_some() || e.review.is_none());
+        if solves {
+            // What this solve used: the round's, or the whole history's for a first solve.
+            let (solution, hints, since) = match &e.round {
+                Some(r) => (r.solution, r.hints, Timestamp::parse(&r.started).ok()),
+                None => (e.solution_seen, e.hints_used, None),
+            };
+            let wrong = e
+                .attempts
+                .iter()
+                .filter(|a| a.verdict != "correct")
+                .filter(|a| since.is_none_or(|s| a.at.as_deref().and_then(|t| Timestamp::parse(t).ok()) >= Some(s)))
+                .count();
+            e.review = Some(crate::review::schedule(e.review.as_ref(), Solved::from_use(solution, hints, wrong), now));
+            e.round = None;
+        }
         e.attempts.push(Attempt {
             answer: answer.to_string(),
             verdict: if correct { "correct" } else { "incorrect" }.into(),
+            at: Some(now.to_string()),
         });
-        if e.attempts.len() > MAX_ATTEMPTS {
-            let extra = e.attempts.len() - MAX_ATTEMPTS;
-            e.attempts.drain(..extra);
-        }
+        e.trim();
         e.solved |= correct;
+    }
+
+    /// Starts a practice round on an exercise (reset, or opened for review): its hints and
+    /// worked solution are hidden again until the round asks for them.
+    pub fn start_round(&mut self, id: &str, now: Timestamp) {
+        self.entry(id).round = Some(Round { started: now.to_string(), hints: 0, solution: false });
+    }
+
+    /// The exercises due for review at `now`, soonest due first.
+    pub fn due(&self, now: Timestamp) -> Vec<&str> {
+        let mut due: Vec<(&str, Timestamp)> = self
+            .exercises
+            .iter()
+            .filter_map(|(id, e)| {
+                let card = e.review.as_ref()?;
+                card.is_due(now).then(|| (id.as_str(), Timestamp::parse(&card.due).unwrap_or(now)))
+            })
+            .collect();
+        due.sort_by_key(|&(id, t)| (t, id));
+        due.into_iter().map(|(id, _)| id).collect()
+    }
+
+    /// Takes in what another copy of the file holds: per exercise, the union of the attempts,
+    /// solved if either solved it, the most hints, the later review (see
+    /// [`ExerciseProgress::merge`]). Who the student is and what was open last stay ours.
+    pub fn merge(&mut self, other: &Progress) {
+        for (id, theirs) in &other.exercises {
+            self.entry(id).merge(theirs);
+        }
+        if self.student.is_none() {
+            self.student.clone_from(&other.student);
+        }
+        if self.last_opened.is_none() {
+            self.last_opened.clone_from(&other.last_opened);
+        }
+    }
+}
+
+impl ExerciseProgress {
+    fn trim(&mut self) {
+        if self.attempts.len() > MAX_ATTEMPTS {
+            let extra = self.attempts.len() - MAX_ATTEMPTS;
+            self.attempts.drain(..extra);
+        }
+    }
+
+    /// Merges another copy's record of this exercise into ours. Attempts are a multiset
+    /// union (an attempt both copies hold once is kept once; one made in each is kept
+    /// twice), ordered by time, untimed ones first; the later review wins, and a practice
+    /// round survives only if it began after that review.
+    pub fn merge(&mut self, other: &ExerciseProgress) {
+        use std::collections::HashMap;
+        let mut ours: HashMap<&Attempt, usize> = HashMap::new();
+        for a in &self.attempts {
+            *ours.entry(a).or_default() += 1;
+        }
+        let mut theirs: HashMap<&Attempt, usize> = HashMap::new();
+        let mut extra = Vec::new();
+        for a in &other.attempts {
+            let seen = theirs.entry(a).or_default();
+            *seen += 1;
+            if *seen > ours.get(a).copied().unwrap_or(0) {
+                extra.push(a.clone());
+            }
+        }
+        self.attempts.extend(extra);
+        let time = |a: &Attempt| a.at.as_deref().and_then(|t| Timestamp::parse(t).ok());
+        self.attempts.sort_by_key(time); // stable: each copy's order is kept among equals
+        self.trim();
+        self.solved |= other.solved;
+        self.hints_used = self.hints_used.max(other.hints_used);
+        self.solution_seen |= other.solution_seen;
+        if let Some(card) = &other.review
+            && self.review.as_ref().is_none_or(|c| card.reviewed_at() > c.reviewed_at())
+        {
+            self.review = Some(card.clone());
+        }
+        let begun = |r: &Round| Timestamp::parse(&r.started).ok();
+        let round = [self.round.take(), other.round.clone()].into_iter().flatten().max_by_key(begun);
+        let reviewed = self.review.as_ref().map(Card::reviewed_at);
+        self.round = round.filter(|r| reviewed.is_none_or(|t| begun(r).is_some_and(|b| b > t)));
     }
 }
 
@@ -227,6 +351,32 @@ fn remove_stale_temps(dir: &Path) {
             let _ = std::fs::remove_file(e.path());
         }
     }
+}
+
+/// Saves `progress` merged with what the file holds now ([`Progress::merge`]), holding an
+/// advisory lock on `<file>.lock` from the read to the rename, so that two TUIs saving one
+/// file never lose each other's work. `progress` becomes the merged record. A file that
+/// another program left unreadable is moved aside (as [`load`] does), not merged or lost.
+pub fn save_merged(path: &Path, progress: &mut Progress) -> std::io::Result<()> {
+    let target = resolve(path);
+    let dir = target.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir)?;
+    let mut lock_name = target.file_name().unwrap_or_default().to_owned();
+    lock_name.push(".lock");
+    // The lock is on a file of its own: the progress file is replaced by rename on every
+    // save, so a lock on it would guard a file nobody reads any more.
+    let lock = std::fs::OpenOptions::new().create(true).truncate(false).write(true).open(dir.join(lock_name))?;
+    lock.lock()?;
+    match crate::files::read_regular(&target, MAX_BYTES) {
+        Ok(bytes) => match serde_json::from_slice::<Progress>(&bytes) {
+            Ok(disk) if disk.version == VERSION => progress.merge(&disk),
+            _ => std::fs::rename(&target, aside_path(&target))?,
+        },
+        Err(crate::files::ReadError::NotFound) => {}
+        Err(e) => return Err(std::io::Error::other(format!("{}: {e}", target.display()))),
+    }
+    save(path, progress)
+    // The lock is released when `lock` is dropped (and by the OS if the process dies).
 }
 
 /// Writes progress atomically: a temp file in the target's folder, synced, renamed over the

@@ -133,7 +133,11 @@ fn hints_solution_and_focus_follow_the_keys() {
     assert!(!a.study.as_ref().unwrap().solution_shown);
     assert!(a.status.as_deref().unwrap().contains("attempt first"));
     let effects = press(&mut a, &[K::Text("i"), K::Text("abs(p)"), K::Code(KeyCode::Enter), K::Code(KeyCode::F(3))]);
-    assert_eq!(effects, vec![Effect::SaveProgress, Effect::SaveProgress], "the attempt and the solution are saved");
+    assert_eq!(effects, vec![Effect::SaveProgress], "the attempt is saved; the solution asks first");
+    assert!(!a.study.as_ref().unwrap().solution_shown);
+    assert!(a.status.as_deref().unwrap().contains("Press F3 again"), "{:?}", a.status);
+    let effects = press(&mut a, &[K::Code(KeyCode::F(3))]);
+    assert_eq!(effects, vec![Effect::SaveProgress], "the solution seen is saved");
     assert!(a.study.as_ref().unwrap().solution_shown);
     // Hints beyond the last say so.
     press(&mut a, &[K::Code(KeyCode::F(2)), K::Code(KeyCode::F(2)), K::Code(KeyCode::F(2))]);

@@ -24,9 +24,16 @@ fn slash_searches_ids_and_titles_across_chapters() {
     press(&mut a, &[K::Text("Sphere")]);
     let ids: Vec<&str> = a.search_matches().iter().map(|&(c, e)| a.course.chapters[c].exercises[e].id()).collect();
     assert!(ids.contains(&"4.5-sphere-centre-of-mass") && ids.contains(&"3.2-bead-sphere-multiplier"), "{ids:?}");
-    assert!(ids.iter().all(|i| {
+    // Every match holds the word somewhere; those with it in the title or id come first.
+    let in_title = |i: &str| {
         let ex = a.course.find(i).unwrap();
         format!("{} {}", ex.id(), ex.spec.title).to_lowercase().contains("sphere")
+    };
+    let first_other = ids.iter().position(|i| !in_title(i)).unwrap_or(ids.len());
+    assert!(ids[first_other..].iter().all(|i| !in_title(i)), "title matches rank first: {ids:?}");
+    assert!(ids.iter().all(|i| {
+        let ex = a.course.find(i).unwrap();
+        format!("{} {} {}", ex.id(), ex.spec.title, ex.spec.prompt).to_lowercase().contains("sphere")
     }));
     snapshot_settings().bind(|| insta::assert_snapshot!("tui_search_sphere", common::render(&a)));
     // Down, then Enter opens that match, wherever it is.
@@ -48,7 +55,7 @@ fn search_esc_cancels_and_no_match_says_so() {
     common::open_chapter(&mut a, "7");
     press(&mut a, &[K::Text("/zzzq")]);
     assert!(a.search_matches().is_empty());
-    assert!(screen_text(&a).contains("No exercise id or title contains this."));
+    assert!(screen_text(&a).contains("No exercise holds every word"));
     press(&mut a, &[K::Code(KeyCode::Enter)]);
     assert!(a.status.as_deref().unwrap().contains("No exercise matches"));
     // q and ? are typed into the search, not obeyed.
@@ -63,11 +70,11 @@ fn g_and_shift_g_jump_to_the_ends() {
     let mut a = app(80, 24);
     let n = a.course.chapters.len();
     press(&mut a, &[K::Text("G")]);
-    assert_eq!(a.chapter_cursor, n, "the last row is the lab");
+    assert_eq!(a.chapter_cursor, n + 1, "the last rows are the lab and the review");
     press(&mut a, &[K::Text("g")]);
     assert_eq!(a.chapter_cursor, 0);
     press(&mut a, &[K::Code(KeyCode::End)]);
-    assert_eq!(a.chapter_cursor, n);
+    assert_eq!(a.chapter_cursor, n + 1);
     press(&mut a, &[K::Code(KeyCode::Home), K::Code(KeyCode::Enter), K::Text("G")]);
     assert_eq!(a.exercise_cursor, a.course.chapters[0].exercises.len() - 1);
     // In the text pane G goes to the end of the text, g back to the top.
@@ -87,7 +94,8 @@ fn the_mouse_wheel_scrolls_the_text_and_moves_in_lists() {
     assert_eq!(action_for_mouse(Context::Text, MouseEventKind::ScrollDown), Some(Action::ScrollDown));
     assert_eq!(action_for_mouse(Context::Answer, MouseEventKind::ScrollUp), Some(Action::ScrollUp));
     assert_eq!(action_for_mouse(Context::Lists, MouseEventKind::ScrollDown), Some(Action::Down));
-    assert_eq!(action_for_mouse(Context::Help, MouseEventKind::ScrollDown), None);
+    assert_eq!(action_for_mouse(Context::Help, MouseEventKind::ScrollDown), Some(Action::ScrollDown));
+    assert_eq!(action_for_mouse(Context::TooSmall, MouseEventKind::ScrollDown), None);
     assert_eq!(action_for_mouse(Context::Text, MouseEventKind::Moved), None);
     // While typing, the wheel scrolls the text without touching the answer.
     let mut a = app(60, 18);
@@ -119,9 +127,9 @@ fn the_tui_opens_where_the_student_left_off() {
     b.viewport = (80, 24);
     b.resume();
     assert_eq!(id(&b), Some("8.4-double-pendulum-general"));
-    assert!(b.status.as_deref().unwrap().contains("Esc to the lists"));
-    assert_eq!(b.context(), Context::Text, "the text pane has the keys");
-    press(&mut b, &[K::Code(KeyCode::Esc)]);
+    assert!(b.status.as_deref().unwrap().contains("Esc Esc to the lists"));
+    assert_eq!(b.context(), Context::Answer, "the answer field has the keys: typing is typing");
+    press(&mut b, &[K::Code(KeyCode::Esc), K::Code(KeyCode::Esc)]);
     assert_eq!(b.screen, Screen::Exercises);
     assert_eq!(b.course.chapters[b.chapter_cursor].number, "8");
     // Without a record, a student who has started opens at the first unsolved exercise.

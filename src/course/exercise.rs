@@ -263,6 +263,30 @@ impl Exercise {
         out
     }
 
+    /// How a half-typed answer reads, for the live line under the answer field: the parsed
+    /// formula (or list) as the checker will see it, or why it does not parse yet. Parse
+    /// only — nothing is compared, so nothing about the reference can show. None for kinds
+    /// whose reading is not one formula or list (choices, matrices, equations) and for an
+    /// empty field.
+    pub fn preview(&self, input: &str) -> Option<Result<String, String>> {
+        use crate::expr::{parse_formula, parse_index, parse_list};
+        if input.trim().is_empty() {
+            return None;
+        }
+        let one =
+            |r: Result<crate::expr::Expr, crate::expr::ParseError>| r.map(|e| e.to_string()).map_err(|e| e.message);
+        Some(match self.kind().name() {
+            "number" | "formula" | "lagrangian" | "hamiltonian" | "hamilton_jacobi" => {
+                one(parse_formula(input, &self.scope))
+            }
+            "index" => one(parse_index(input)),
+            "list" | "vector" | "set" | "direction" => parse_list(input, &self.scope)
+                .map(|v| v.iter().map(ToString::to_string).collect::<Vec<_>>().join(", "))
+                .map_err(|e| e.message),
+            _ => return None,
+        })
+    }
+
     /// The built-in symbols the answer may not use.
     pub fn forbidden(&self) -> &[&'static str] {
         &self.forbid

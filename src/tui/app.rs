@@ -23,8 +23,12 @@ pub enum Context {
     TooSmall,
     /// The lab's list of systems (typing a Lagrangian uses the answer field's keys).
     Lab,
-    /// The search box over all exercises (keys type the query).
+    /// The search box over all exercises, or the lab's presets (keys type the query).
     Search,
+    /// The list of exercises due for review.
+    Review,
+    /// The lab's field for typing a Lagrangian.
+    LabInput,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -33,7 +37,16 @@ pub enum Action {
     Down,
     Open,
     Back,
+    /// Quit; on the exercise screen it asks once (see [`App::confirm`]).
     Quit,
+    /// Quit at once (Ctrl-C).
+    QuitNow,
+    /// Open the next exercise not yet solved, from wherever the student is.
+    NextUnsolved,
+    /// Reset the open exercise for practice: hints and the solution hidden again.
+    Reset,
+    /// Delete the word before the cursor (Ctrl-W).
+    DeleteWord,
     ToggleHelp,
     ScrollUp,
     ScrollDown,
@@ -82,8 +95,10 @@ pub enum Screen {
     Chapters,
     Exercises,
     Exercise,
-    /// The Lagrangian lab, reached from the last row of the chapter list.
+    /// The Lagrangian lab, reached from the row after the chapters.
     Lab,
+    /// The exercises due for review, from the last row of the chapter list.
+    Review,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -102,6 +117,9 @@ pub struct Study {
     pub focus: Focus,
     /// Lines scrolled in the text pane; `u16::MAX` means "to the end".
     pub scroll: u16,
+    /// Lines scrolled in the verdict pane, and the most that is useful as last drawn.
+    pub verdict_scroll: u16,
+    pub verdict_max: Cell<u16>,
     /// The largest useful scroll, as last drawn (the view knows the pane's size).
     pub max_scroll: Cell<u16>,
     /// Height of the text pane as last drawn, for paging.
@@ -139,6 +157,37 @@ pub struct App {
     pub submission_path: std::path::PathBuf,
     /// The assignment's own file (a submission must never be written over it).
     pub assignment_path: Option<std::path::PathBuf>,
+    /// An action that asks once before it acts (quitting from the exercise screen, showing a
+    /// worked solution): set by the first press, done by a second press of the same key.
+    pub confirm: Option<Action>,
+    /// A warning that must stay on screen (an unreadable progress file moved aside, exercise
+    /// files with problems): shown on the chapter screen for the whole session.
+    pub notice: Option<String>,
+    /// Position in the review list.
+    pub review_cursor: usize,
+    /// Lines scrolled in the help overlay.
+    pub help_scroll: u16,
+    /// The lowercased text search looks through, built at the first search.
+    search_index: std::cell::OnceCell<Vec<SearchEntry>>,
+}
+
+/// What the search looks through for one exercise, lowercased once.
+#[derive(Debug)]
+struct SearchEntry {
+    at: (usize, usize),
+    /// Exercise title and id (the best match), the chapter's title, the prompt.
+    title_id: String,
+    chapter: String,
+    prompt: String,
+}
+
+/// What the search box searches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SearchTarget {
+    #[default]
+    Exercises,
+    /// The lab's preset systems (by name and title).
+    Presets,
 }
 
 /// The `/` search: a query and the selected row of its matches.
@@ -146,6 +195,7 @@ pub struct App {
 pub struct Search {
     pub query: LineEditor,
     pub cursor: usize,
+    pub target: SearchTarget,
 }
 
 /// The lab screen: a list of preset systems and a last row to type one's own Lagrangian;
@@ -184,6 +234,7 @@ impl App {
             chapter_cursor: 0,
             exercise_cursor: 0,
             help_open: false,
+            notice: status.clone(),
             status,
             study: None,
             viewport: (80, 24),
@@ -193,6 +244,10 @@ impl App {
             assignment: None,
             submission_path: std::path::PathBuf::new(),
             assignment_path: None,
+            confirm: None,
+            review_cursor: 0,
+            help_scroll: 0,
+            search_index: std::cell::OnceCell::new(),
         }
     }
 
@@ -286,34 +341,142 @@ impl App {
         });
     }
 
-    /// The exercises (chapter, index) whose id or title contains the query, ignoring case, in
-    /// course order; every exercise for an empty query.
+    /// The exercises (chapter, index) that contain every word of the query, in any order and
+    /// ignoring case, somewhere in their title, id, chapter title or prompt; ranked by where
+    /// the words are found (title or id 3, chapter 2, prompt 1 per word), then course order.
+    /// Every exercise for an empty query.
     pub fn search_matches(&self) -> Vec<(usize, usize)> {
         let Some(search) = &self.search else { return Vec::new() };
-        let q = search.query.text().trim().to_lowercase();
+        let query = search.query.text().to_lowercase();
+        let words: Vec<&str> = query.split_whitespace().collect();
+        let index = self.search_index.get_or_init(|| self.build_search_index());
+        let mut scored: Vec<(u32, (usize, usize))> = index
+            .iter()
+            .filter_map(|entry| {
+                let mut score = 0;
+                for w in &words {
+                    score += if entry.title_id.contains(w) {
+                        3
+                    } else if entry.chapter.contains(w) {
+                        2
+                    } else if entry.prompt.contains(w) {
+                        1
+                    } else {
+                        return None;
+                    };
+                }
+                Some((score, entry.at))
+            })
+            .collect();
+        scored.sort_by_key(|&(score, at)| (std::cmp::Reverse(score), at));
+        scored.into_iter().map(|(_, at)| at).collect()
+    }
+
+    fn build_search_index(&self) -> Vec<SearchEntry> {
         let mut out = Vec::new();
         for (c, ch) in self.course.chapters.iter().enumerate() {
+            let chapter = format!("{} {}", ch.number, ch.title).to_lowercase();
             for (e, ex) in ch.exercises.iter().enumerate() {
-                if q.is_empty() || ex.id().to_lowercase().contains(&q) || ex.spec.title.to_lowercase().contains(&q) {
-                    out.push((c, e));
-                }
+                out.push(SearchEntry {
+                    at: (c, e),
+                    title_id: format!("{} {}", ex.spec.title, ex.id()).to_lowercase(),
+                    chapter: chapter.clone(),
+                    prompt: ex.spec.prompt.to_lowercase(),
+                });
             }
         }
         out
+    }
+
+    /// The lab's presets (list positions) whose name or title holds every word of the query.
+    pub fn preset_matches(&self) -> Vec<usize> {
+        let (Some(search), Some(lab)) = (&self.search, &self.lab) else { return Vec::new() };
+        let query = search.query.text().to_lowercase();
+        lab.presets
+            .iter()
+            .enumerate()
+            .filter(|(_, name)| {
+                let hay = format!("{name} {}", self.course.systems.title(name).unwrap_or_default()).to_lowercase();
+                query.split_whitespace().all(|w| hay.contains(w))
+            })
+            .map(|(i, _)| i)
+            .collect()
+    }
+
+    /// The exercise after `from` (or the first from the start, with None) that is not solved,
+    /// or is in a practice round; through the chapters in order, wrapping round once.
+    pub fn next_unsolved(&self, from: Option<(usize, usize)>) -> Option<(usize, usize)> {
+        let all: Vec<(usize, usize)> = self
+            .course
+            .chapters
+            .iter()
+            .enumerate()
+            .flat_map(|(c, ch)| (0..ch.exercises.len()).map(move |e| (c, e)))
+            .collect();
+        let start = from.and_then(|f| all.iter().position(|&p| p == f)).map_or(0, |i| i + 1);
+        let open = |&(c, e): &(usize, usize)| {
+            let id = self.course.chapters[c].exercises[e].id();
+            self.progress.status(id) != Status::Solved || self.progress.get(id).is_some_and(|p| p.round.is_some())
+        };
+        all[start..].iter().chain(&all[..start]).find(|p| Some(**p) != from && open(p)).copied()
+    }
+
+    /// Opens the next unsolved exercise; says so when that leaves a finished chapter, and
+    /// when there is nothing left to solve.
+    fn go_next_unsolved(&mut self, from: Option<(usize, usize)>) {
+        let Some((c, e)) = self.next_unsolved(from) else {
+            self.status = Some(
+                "Every exercise is solved. The Review row of the chapter list brings them back when they are due."
+                    .into(),
+            );
+            return;
+        };
+        let left = from.map(|f| f.0).filter(|&old| old != c);
+        self.open_exercise(c, e);
+        if let Some(old) = left {
+            let (done, total) = self.chapter_progress(old);
+            let ch = &self.course.chapters[c];
+            let to = format!("{} · {}", self.chapter_label(&ch.number), ch.title);
+            self.status = Some(if done == total {
+                format!(
+                    "{} finished: all {total} solved. On to {to}.",
+                    self.chapter_label(&self.course.chapters[old].number)
+                )
+            } else {
+                format!("On to {to} ({} left unsolved in the chapter before).", total - done)
+            });
+        }
+    }
+
+    /// The review list: due exercises as (chapter, index), soonest due first.
+    pub fn review_items(&self) -> Vec<(usize, usize)> {
+        let now = crate::clock::Timestamp::now();
+        self.progress.due(now).into_iter().filter_map(|id| self.position(id)).collect()
+    }
+
+    /// Where an exercise is, by id.
+    pub fn position(&self, id: &str) -> Option<(usize, usize)> {
+        self.course
+            .chapters
+            .iter()
+            .enumerate()
+            .find_map(|(c, ch)| ch.exercises.iter().position(|e| e.id() == id).map(|e| (c, e)))
+    }
+
+    /// The row of the chapter list that opens the lab, and the one that opens the review
+    /// (neither in an assignment).
+    pub fn lab_row(&self) -> usize {
+        self.course.chapters.len()
+    }
+    pub fn review_row(&self) -> usize {
+        self.course.chapters.len() + 1
     }
 
     /// Where the student left off: the exercise opened last, or else (for a student who has
     /// started) the first one not yet solved. A new student stays on the chapter list. Esc
     /// leads back to the chapter's list and from there to the chapters.
     pub fn resume(&mut self) {
-        let position = |id: &str| {
-            self.course
-                .chapters
-                .iter()
-                .enumerate()
-                .find_map(|(c, ch)| ch.exercises.iter().position(|e| e.id() == id).map(|e| (c, e)))
-        };
-        let last = self.progress.last_opened.as_deref().and_then(position);
+        let last = self.progress.last_opened.as_deref().and_then(|id| self.position(id));
         let first_unsolved = || {
             if self.progress.exercises.is_empty() {
                 return None;
@@ -327,13 +490,10 @@ impl App {
             None => (first_unsolved(), "your first unsolved exercise"),
         };
         if let Some((c, e)) = target {
+            // The answer field has the keys, so typing an answer is never read as commands.
             self.open_exercise(c, e);
-            // The text pane takes the keys, so Esc goes straight back to the list.
-            if let Some(s) = self.study.as_mut() {
-                s.focus = Focus::Text;
-            }
             if self.status.is_none() {
-                self.status = Some(format!("Back at {why}; Tab to answer, Esc to the lists."));
+                self.status = Some(format!("Back at {why}: type your answer; Esc Esc to the lists."));
             }
         }
     }
@@ -349,9 +509,10 @@ impl App {
             return Context::Search;
         }
         match (self.screen, self.study.as_ref().map(|s| s.focus)) {
+            (Screen::Review, _) => Context::Review,
             (Screen::Exercise, Some(Focus::Answer)) => Context::Answer,
             (Screen::Exercise, _) => Context::Text,
-            (Screen::Lab, _) if self.lab.as_ref().is_some_and(|l| l.focus == Focus::Answer) => Context::Answer,
+            (Screen::Lab, _) if self.lab.as_ref().is_some_and(|l| l.focus == Focus::Answer) => Context::LabInput,
             (Screen::Lab, _) => Context::Lab,
             _ => Context::Lists,
         }
@@ -364,7 +525,7 @@ impl App {
 
     /// Solved and total exercises of a chapter.
     pub fn chapter_progress(&self, chapter: usize) -> (usize, usize) {
-        let exs = &self.course.chapters[chapter].exercises;
+        let Some(exs) = self.course.chapters.get(chapter).map(|c| &c.exercises) else { return (0, 0) };
         let solved = exs.iter().filter(|e| self.progress.status(e.id()) == Status::Solved).count();
         (solved, exs.len())
     }
@@ -380,6 +541,11 @@ impl App {
         let Some(ex) = self.course.chapters.get(chapter).and_then(|c| c.exercises.get(exercise)) else { return };
         let saved = self.progress.get(ex.id()).cloned().unwrap_or_default();
         let open = self.solutions_open();
+        // A practice round shows only what the round itself has asked for.
+        let (hints, seen) = match &saved.round {
+            Some(r) => (r.hints, r.solution),
+            None => (saved.hints_used, saved.solution_seen),
+        };
         self.study = Some(Study {
             chapter,
             exercise,
@@ -390,11 +556,13 @@ impl App {
             input: LineEditor::default(),
             focus: Focus::Answer,
             scroll: 0,
+            verdict_scroll: 0,
+            verdict_max: Cell::new(0),
             max_scroll: Cell::new(0),
             page: Cell::new(10),
             verdict: None,
-            hints_shown: saved.hints_used.min(ex.spec.hints.len()),
-            solution_shown: saved.solution_seen && open,
+            hints_shown: hints.min(ex.spec.hints.len()),
+            solution_shown: seen && open,
             plot_open: false,
             plot: None,
         });
@@ -410,31 +578,126 @@ impl App {
         if action != Action::ToggleHelp && !matches!(action, Action::Insert(_) | Action::Paste(_)) {
             self.status = None;
         }
+        // A question lasts one key: the same key again confirms it, any other key drops it.
+        let confirmed = self.confirm.take().is_some_and(|c| c == action);
         match action {
+            Action::QuitNow => return vec![Effect::SaveProgress, Effect::Quit],
+            Action::Quit
+                if self.screen == Screen::Exercise
+                    && !self.help_open
+                    && !confirmed
+                    && self.context() != Context::TooSmall =>
+            {
+                self.confirm = Some(Action::Quit);
+                self.status = Some("Press q again to quit (your progress is saved); any other key stays.".into());
+            }
             Action::Quit => return vec![Effect::SaveProgress, Effect::Quit],
             Action::WriteSubmission if self.assignment.is_some() => return vec![Effect::WriteSubmission],
             Action::WriteSubmission => {
                 self.status = Some("w writes an assignment's submission: open one with --assignment FILE.".into());
             }
-            Action::ToggleHelp => self.help_open = !self.help_open,
-            _ if self.help_open => {}
+            Action::ToggleHelp => {
+                self.help_open = !self.help_open;
+                self.help_scroll = 0;
+            }
+            _ if self.help_open => self.update_help(action),
             _ if self.search.is_some() => self.update_search(action),
-            Action::OpenSearch => self.search = Some(Search::default()),
+            Action::OpenSearch => {
+                let target = if self.screen == Screen::Lab { SearchTarget::Presets } else { SearchTarget::Exercises };
+                self.search = Some(Search { target, ..Search::default() });
+            }
+            Action::NextUnsolved => self.next_unsolved_from_here(),
             _ => match self.screen {
                 Screen::Chapters => self.update_chapters(action),
                 Screen::Exercises => self.update_exercises(action),
-                Screen::Exercise => return self.update_exercise(action),
+                Screen::Exercise => return self.update_exercise(action, confirmed),
                 Screen::Lab => self.update_lab(action),
+                Screen::Review => return self.update_review(action),
             },
         }
         Vec::new()
     }
 
+    /// The next-unsolved key: after the open exercise, or from the list cursor (which
+    /// counts itself).
+    fn next_unsolved_from_here(&mut self) {
+        let cursor = match self.screen {
+            Screen::Exercise => {
+                let from = self.study.as_ref().map(|s| (s.chapter, s.exercise));
+                return self.go_next_unsolved(from);
+            }
+            Screen::Exercises => Some((self.chapter_cursor, self.exercise_cursor)),
+            Screen::Chapters if self.chapter_cursor < self.course.chapters.len() => Some((self.chapter_cursor, 0)),
+            _ => None,
+        };
+        let cursor_open = cursor.filter(|&(c, e)| {
+            self.course.chapters.get(c).and_then(|ch| ch.exercises.get(e)).is_some_and(|ex| {
+                self.progress.status(ex.id()) != Status::Solved
+                    || self.progress.get(ex.id()).is_some_and(|p| p.round.is_some())
+            })
+        });
+        match cursor_open {
+            Some((c, e)) => self.open_exercise(c, e),
+            None => self.go_next_unsolved(cursor),
+        }
+    }
+
+    fn update_help(&mut self, action: Action) {
+        match action {
+            Action::Up | Action::ScrollUp => self.help_scroll = self.help_scroll.saturating_sub(1),
+            Action::Down | Action::ScrollDown => self.help_scroll = self.help_scroll.saturating_add(1),
+            Action::PageUp => self.help_scroll = self.help_scroll.saturating_sub(8),
+            Action::PageDown => self.help_scroll = self.help_scroll.saturating_add(8),
+            _ => {}
+        }
+    }
+
+    fn update_review(&mut self, action: Action) -> Vec<Effect> {
+        let items = self.review_items();
+        let n = items.len();
+        match action {
+            Action::Up => self.review_cursor = self.review_cursor.saturating_sub(1),
+            Action::Down => self.review_cursor = (self.review_cursor + 1).min(n.saturating_sub(1)),
+            Action::First => self.review_cursor = 0,
+            Action::Last => self.review_cursor = n.saturating_sub(1),
+            Action::Open => match items.get(self.review_cursor) {
+                Some(&(c, e)) => {
+                    // A review is a practice round: solved again without the old solution showing.
+                    let id = self.course.chapters[c].exercises[e].id().to_string();
+                    if self.progress.get(&id).is_none_or(|p| p.round.is_none()) {
+                        self.progress.start_round(&id, crate::clock::Timestamp::now());
+                    }
+                    self.open_exercise(c, e);
+                    return vec![Effect::SaveProgress];
+                }
+                None => self.status = Some("Nothing is due for review yet.".into()),
+            },
+            Action::Back => {
+                self.screen = Screen::Chapters;
+                self.chapter_cursor = self.review_row();
+            }
+            _ => {}
+        }
+        Vec::new()
+    }
+
     fn update_search(&mut self, action: Action) {
-        let matches = self.search_matches();
-        let n = matches.len();
+        let presets = self.search.as_ref().is_some_and(|s| s.target == SearchTarget::Presets);
+        let (matches, preset_rows) =
+            if presets { (Vec::new(), self.preset_matches()) } else { (self.search_matches(), Vec::new()) };
+        let n = if presets { preset_rows.len() } else { matches.len() };
         let Some(search) = self.search.as_mut() else { return };
         match action {
+            Action::Open | Action::Submit if presets => match preset_rows.get(search.cursor) {
+                Some(&row) => {
+                    self.search = None;
+                    if let Some(lab) = self.lab.as_mut() {
+                        lab.cursor = row;
+                    }
+                    self.run_lab();
+                }
+                None => self.status = Some("No preset matches; Backspace edits the search, Esc cancels.".into()),
+            },
             Action::Back => self.search = None,
             Action::Up => search.cursor = search.cursor.saturating_sub(1),
             Action::Down => search.cursor = (search.cursor + 1).min(n.saturating_sub(1)),
@@ -459,6 +722,10 @@ impl App {
                 search.query.backspace();
                 search.cursor = 0;
             }
+            Action::DeleteWord => {
+                search.query.delete_word();
+                search.cursor = 0;
+            }
             Action::ClearInput => {
                 search.query.clear();
                 search.cursor = 0;
@@ -468,15 +735,19 @@ impl App {
     }
 
     fn update_chapters(&mut self, action: Action) {
-        // The rows are the chapters, then the lab (not in an assignment).
+        // The rows are the chapters, then the lab and the review (not in an assignment).
         let n = self.course.chapters.len();
-        let last = if self.assignment.is_some() { n.saturating_sub(1) } else { n };
+        let last = if self.assignment.is_some() { n.saturating_sub(1) } else { self.review_row() };
         match action {
             Action::Up => self.chapter_cursor = self.chapter_cursor.saturating_sub(1),
             Action::Down => self.chapter_cursor = (self.chapter_cursor + 1).min(last),
             Action::First => self.chapter_cursor = 0,
             Action::Last => self.chapter_cursor = last,
-            Action::Open if self.chapter_cursor == n => self.open_lab(),
+            Action::Open if self.chapter_cursor == self.lab_row() => self.open_lab(),
+            Action::Open if self.chapter_cursor == self.review_row() => {
+                self.review_cursor = 0;
+                self.screen = Screen::Review;
+            }
             Action::Open => {
                 self.exercise_cursor = 0;
                 self.screen = Screen::Exercises;
@@ -499,7 +770,11 @@ impl App {
         }
     }
 
-    fn update_exercise(&mut self, action: Action) -> Vec<Effect> {
+    fn update_exercise(&mut self, action: Action, confirmed: bool) -> Vec<Effect> {
+        let choice_keys: Vec<String> = self
+            .current_exercise()
+            .map(|e| e.kind().options().iter().map(|o| o.key.clone()).collect())
+            .unwrap_or_default();
         // Only the history keys need the saved attempts; don't copy them on every keystroke.
         let history =
             if matches!(action, Action::HistoryPrev | Action::HistoryNext) { self.history() } else { Vec::new() };
@@ -510,9 +785,42 @@ impl App {
         match action {
             Action::Back => {
                 self.screen = Screen::Exercises;
+                self.chapter_cursor = s.chapter;
                 self.exercise_cursor = s.exercise;
                 self.study = None;
             }
+            // From the field, the page keys scroll a verdict too long for its pane.
+            Action::PageUp if s.focus == Focus::Answer && s.verdict_max.get() > 0 => {
+                s.verdict_scroll = s.verdict_scroll.min(s.verdict_max.get()).saturating_sub(3);
+            }
+            Action::PageDown if s.focus == Focus::Answer && s.verdict_max.get() > 0 => {
+                s.verdict_scroll = s.verdict_scroll.saturating_add(3).min(s.verdict_max.get());
+            }
+            // A choice is picked with ↑↓ (cycling through the options) or its number.
+            Action::HistoryPrev | Action::HistoryNext if !choice_keys.is_empty() => {
+                let n = choice_keys.len();
+                let now = choice_keys.iter().position(|k| *k == s.input.text().trim());
+                let next = match (now, action == Action::HistoryNext) {
+                    (None, true) => 0,
+                    (None, false) => n - 1,
+                    (Some(i), true) => (i + 1) % n,
+                    (Some(i), false) => (i + n - 1) % n,
+                };
+                s.input.set(&choice_keys[next]);
+            }
+            Action::Insert(c)
+                if s.input.is_empty()
+                    && c.is_ascii_digit()
+                    && !choice_keys.is_empty()
+                    && !choice_keys.iter().any(|k| k.starts_with(|k: char| k.is_ascii_digit())) =>
+            {
+                match (c as usize).checked_sub('1' as usize).and_then(|i| choice_keys.get(i)) {
+                    Some(key) => s.input.set(key),
+                    None => self.status = Some(format!("Pick an option by its number, 1 to {}.", choice_keys.len())),
+                }
+            }
+            Action::DeleteWord => s.input.delete_word(),
+            Action::Reset => return self.reset_exercise(),
             Action::FocusAnswer => s.focus = Focus::Answer,
             Action::FocusText => s.focus = Focus::Text,
             Action::ScrollUp => s.scroll = s.scroll.min(s.max_scroll.get()).saturating_sub(1),
@@ -547,25 +855,37 @@ impl App {
             }
             Action::HistoryNext => s.input.history_next(&history),
             Action::NextExercise | Action::PrevExercise => {
-                let (c, e) = (s.chapter, s.exercise);
-                let n = self.course.chapters[c].exercises.len();
-                let target = if action == Action::NextExercise { e + 1 } else { e.wrapping_sub(1) };
-                if target < n {
-                    self.open_exercise(c, target);
-                    if let Some(s) = self.study.as_mut() {
-                        s.focus = Focus::Text;
+                // On through the chapters: past a chapter's end to the next one's start.
+                let all: Vec<(usize, usize)> = self
+                    .course
+                    .chapters
+                    .iter()
+                    .enumerate()
+                    .flat_map(|(c, ch)| (0..ch.exercises.len()).map(move |e| (c, e)))
+                    .collect();
+                let here = all.iter().position(|&p| p == (s.chapter, s.exercise)).unwrap_or(0);
+                let target = if action == Action::NextExercise { here.checked_add(1) } else { here.checked_sub(1) };
+                match target.and_then(|i| all.get(i)) {
+                    Some(&(c, e)) => {
+                        let crossed = c != s.chapter;
+                        self.open_exercise(c, e);
+                        if crossed {
+                            let ch = &self.course.chapters[c];
+                            self.status = Some(format!("{} · {}", self.chapter_label(&ch.number), ch.title));
+                        }
                     }
-                } else {
-                    self.status = Some(if action == Action::NextExercise {
-                        "This is the last exercise of the chapter.".into()
-                    } else {
-                        "This is the first exercise of the chapter.".into()
-                    });
+                    None => {
+                        self.status = Some(if action == Action::NextExercise {
+                            "This is the last exercise of the course.".into()
+                        } else {
+                            "This is the first exercise of the course.".into()
+                        });
+                    }
                 }
             }
             Action::TogglePlot => self.toggle_plot(),
             Action::Hint => return self.reveal_hint(),
-            Action::Solution => return self.reveal_solution(),
+            Action::Solution => return self.reveal_solution(confirmed),
             Action::Submit => return self.submit(),
             _ => {}
         }
@@ -727,10 +1047,34 @@ impl App {
         let shown = s.hints_shown;
         let entry = self.progress.entry(&id);
         entry.hints_used = entry.hints_used.max(shown);
+        if let Some(r) = entry.round.as_mut() {
+            r.hints = r.hints.max(shown);
+        }
         vec![Effect::SaveProgress]
     }
 
-    fn reveal_solution(&mut self) -> Vec<Effect> {
+    /// Resets the open exercise for practice (R): a new round with the hints and the worked
+    /// solution hidden; the history of attempts is kept.
+    fn reset_exercise(&mut self) -> Vec<Effect> {
+        let Some(id) = self.current_exercise().map(|e| e.id().to_string()) else { return Vec::new() };
+        if self.progress.get(&id).is_none_or(|p| p.attempts.is_empty() && p.hints_used == 0) {
+            self.status = Some("Nothing to reset yet: this exercise is fresh.".into());
+            return Vec::new();
+        }
+        self.progress.start_round(&id, crate::clock::Timestamp::now());
+        if let Some(s) = self.study.as_mut() {
+            s.hints_shown = 0;
+            s.solution_shown = false;
+            s.verdict = None;
+            s.input.clear();
+            s.scroll = 0;
+            s.focus = Focus::Answer;
+        }
+        self.status = Some("Reset for practice: hints and the solution are hidden again; your history is kept.".into());
+        vec![Effect::SaveProgress]
+    }
+
+    fn reveal_solution(&mut self, confirmed: bool) -> Vec<Effect> {
         let Some(id) = self.current_exercise().map(|e| e.id().to_string()) else { return Vec::new() };
         if !self.solutions_open() {
             let due = self.assignment.as_ref().and_then(|a| a.due).map(|d| format!(" ({d})")).unwrap_or_default();
@@ -739,13 +1083,30 @@ impl App {
         }
         let attempted = self.progress.get(&id).is_some_and(|p| !p.attempts.is_empty());
         let Some(s) = self.study.as_mut() else { return Vec::new() };
+        let key = if s.focus == Focus::Answer { "F3" } else { "s" };
         if !attempted && !s.solution_shown {
-            self.status = Some("Make one attempt first; then s shows the worked solution.".into());
+            self.status = Some(format!("Make one attempt first; then {key} shows the worked solution."));
+            return Vec::new();
+        }
+        if s.solution_shown {
+            s.scroll = u16::MAX;
+            return Vec::new();
+        }
+        // Seeing the solution is recorded and cannot be taken back: ask once.
+        if !confirmed {
+            self.confirm = Some(Action::Solution);
+            self.status = Some(format!(
+                "Press {key} again to show the worked solution: it is recorded as seen and the exercise comes back for review sooner."
+            ));
             return Vec::new();
         }
         s.solution_shown = true;
         s.scroll = u16::MAX;
-        self.progress.entry(&id).solution_seen = true;
+        let entry = self.progress.entry(&id);
+        entry.solution_seen = true;
+        if let Some(r) = entry.round.as_mut() {
+            r.solution = true;
+        }
         vec![Effect::SaveProgress]
     }
 
@@ -754,6 +1115,12 @@ impl App {
         let Some(s) = self.study.as_ref() else { return Vec::new() };
         let text = s.input.text();
         if text.trim().is_empty() {
+            // After a correct answer, Enter on the empty field leads on.
+            if s.verdict.as_ref().is_some_and(|v| v.verdict == Outcome::Correct) {
+                let from = Some((s.chapter, s.exercise));
+                self.go_next_unsolved(from);
+                return Vec::new();
+            }
             self.status = Some(format!("Type an answer first: {}", ex.format_text()));
             return Vec::new();
         }
@@ -763,6 +1130,8 @@ impl App {
         let outcome = verdict.verdict;
         let Some(s) = self.study.as_mut() else { return Vec::new() };
         s.verdict = Some(verdict);
+        s.verdict_scroll = 0;
+        let chapter = s.chapter;
         if outcome == Outcome::Invalid {
             return Vec::new(); // unreadable answers are not attempts
         }
@@ -772,9 +1141,15 @@ impl App {
             s.scroll = u16::MAX;
             s.input.clear();
         }
+        let was_done = self.chapter_progress(chapter);
         self.progress.record(&id, &text, correct);
         if correct && open {
             self.progress.entry(&id).solution_seen = true;
+        }
+        let (done, total) = self.chapter_progress(chapter);
+        if correct && done == total && was_done.0 < total {
+            let label = self.chapter_label(&self.course.chapters[chapter].number);
+            self.status = Some(format!("{label} finished: all {total} solved. Enter leads on to the next unsolved."));
         }
         vec![Effect::SaveProgress]
     }

@@ -85,6 +85,20 @@ impl LineEditor {
         dropped
     }
 
+    /// Deletes the word before the cursor and the spaces after it (Ctrl-W, as in a shell).
+    pub fn delete_word(&mut self) {
+        let end = self.cursor;
+        let mut start = end;
+        while start > 0 && self.chars[start - 1].is_whitespace() {
+            start -= 1;
+        }
+        while start > 0 && !self.chars[start - 1].is_whitespace() {
+            start -= 1;
+        }
+        self.chars.drain(start..end);
+        self.cursor = start;
+    }
+
     pub fn backspace(&mut self) {
         // Remove the character before the cursor with any combining marks on it.
         while self.cursor > 0 {

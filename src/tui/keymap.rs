@@ -22,19 +22,37 @@ pub struct Binding {
     pub help: &'static str,
 }
 
-use Context::{Answer, Help, Lab, Lists, Search, Text, TooSmall};
+use Context::{Answer, Help, Lab, LabInput, Lists, Review, Search, Text, TooSmall};
 use Key::{Char, Code, Ctrl, Printable};
 
-const ALL: &[Context] = &[Lists, Text, Answer, Help, TooSmall, Lab, Search];
+const ALL: &[Context] = &[Lists, Text, Answer, Help, TooSmall, Lab, Search, Review, LabInput];
+/// Where a line of text is being edited: the answer field and the lab's Lagrangian field.
+const EDIT: &[Context] = &[Answer, LabInput];
 
 pub static BINDINGS: &[Binding] = &[
     Binding {
         contexts: ALL,
         keys: &[Ctrl('c')],
-        action: Action::Quit,
+        action: Action::QuitNow,
         label: "Ctrl-C",
-        help: "quit (progress is kept)",
+        help: "quit at once (progress is kept)",
     },
+    Binding {
+        contexts: &[Help],
+        keys: &[Code(KeyCode::Up), Char('k')],
+        action: Action::ScrollUp,
+        label: "↑↓ PgUp PgDn",
+        help: "scroll this help",
+    },
+    Binding {
+        contexts: &[Help],
+        keys: &[Code(KeyCode::Down), Char('j')],
+        action: Action::ScrollDown,
+        label: "",
+        help: "",
+    },
+    Binding { contexts: &[Help], keys: &[Code(KeyCode::PageUp)], action: Action::PageUp, label: "", help: "" },
+    Binding { contexts: &[Help], keys: &[Code(KeyCode::PageDown)], action: Action::PageDown, label: "", help: "" },
     Binding {
         contexts: &[Help],
         keys: &[Code(KeyCode::Esc), Char('?'), Char('q'), Code(KeyCode::Enter), Code(KeyCode::F(1))],
@@ -42,7 +60,8 @@ pub static BINDINGS: &[Binding] = &[
         label: "Esc ? q",
         help: "close this help",
     },
-    Binding { contexts: &[Lists, Text, Lab], keys: &[Char('q')], action: Action::Quit, label: "q", help: "quit" },
+    Binding { contexts: &[Lists, Lab, Review], keys: &[Char('q')], action: Action::Quit, label: "q", help: "quit" },
+    Binding { contexts: &[Text], keys: &[Char('q')], action: Action::Quit, label: "q q", help: "quit (asks once)" },
     Binding {
         contexts: &[TooSmall],
         keys: &[Char('q'), Code(KeyCode::Esc)],
@@ -87,58 +106,80 @@ pub static BINDINGS: &[Binding] = &[
         help: "edit the search",
     },
     Binding { contexts: &[Search], keys: &[Ctrl('u')], action: Action::ClearInput, label: "", help: "" },
+    Binding { contexts: &[Search], keys: &[Ctrl('w')], action: Action::DeleteWord, label: "", help: "" },
     Binding { contexts: &[Search], keys: &[Printable], action: Action::Insert(' '), label: "", help: "" },
     Binding {
-        contexts: &[Lists, Text, Lab],
+        contexts: &[Lists, Text, Review],
         keys: &[Char('/')],
         action: Action::OpenSearch,
         label: "/",
-        help: "search every exercise",
+        help: "search by words",
     },
     Binding {
-        contexts: &[Lists, Text, Lab],
+        contexts: &[Lab],
+        keys: &[Char('/')],
+        action: Action::OpenSearch,
+        label: "/",
+        help: "search the systems",
+    },
+    Binding {
+        contexts: &[Lists, Text, Review],
+        keys: &[Char('u'), Ctrl('n')],
+        action: Action::NextUnsolved,
+        label: "u ^N",
+        help: "next unsolved exercise",
+    },
+    Binding {
+        contexts: &[Answer],
+        keys: &[Ctrl('n')],
+        action: Action::NextUnsolved,
+        label: "Ctrl-N",
+        help: "next unsolved exercise",
+    },
+    Binding {
+        contexts: &[Lists, Text, Lab, Review],
         keys: &[Char('g'), Code(KeyCode::Home)],
         action: Action::First,
         label: "g G",
         help: "first / last (Home End)",
     },
     Binding {
-        contexts: &[Lists, Text, Lab],
+        contexts: &[Lists, Text, Lab, Review],
         keys: &[Char('G'), Code(KeyCode::End)],
         action: Action::Last,
         label: "",
         help: "",
     },
     Binding {
-        contexts: &[Lists, Text, Answer, Lab],
+        contexts: &[Lists, Text, Answer, Lab, Review, LabInput],
         keys: &[Char('?'), Code(KeyCode::F(1))],
         action: Action::ToggleHelp,
         label: "? F1",
         help: "this help",
     },
     Binding {
-        contexts: &[Lists, Lab],
+        contexts: &[Lists, Lab, Review],
         keys: &[Code(KeyCode::Up), Char('k')],
         action: Action::Up,
         label: "↑↓ j k",
         help: "move",
     },
     Binding {
-        contexts: &[Lists, Lab],
+        contexts: &[Lists, Lab, Review],
         keys: &[Code(KeyCode::Down), Char('j')],
         action: Action::Down,
         label: "",
         help: "",
     },
     Binding {
-        contexts: &[Lists, Lab],
+        contexts: &[Lists, Lab, Review],
         keys: &[Code(KeyCode::Enter), Code(KeyCode::Right), Char('l')],
         action: Action::Open,
         label: "Enter",
         help: "open",
     },
     Binding {
-        contexts: &[Lists, Text, Lab],
+        contexts: &[Lists, Text, Lab, Review],
         keys: &[Code(KeyCode::Esc), Code(KeyCode::Backspace), Code(KeyCode::Left)],
         action: Action::Back,
         label: "Esc",
@@ -159,14 +200,14 @@ pub static BINDINGS: &[Binding] = &[
         help: "",
     },
     Binding {
-        contexts: &[Text, Answer, Lab],
+        contexts: &[Text, Answer, Lab, LabInput],
         keys: &[Code(KeyCode::PageUp)],
         action: Action::PageUp,
         label: "PgUp PgDn",
         help: "scroll a page",
     },
     Binding {
-        contexts: &[Text, Answer, Lab],
+        contexts: &[Text, Answer, Lab, LabInput],
         keys: &[Code(KeyCode::PageDown)],
         action: Action::PageDown,
         label: "",
@@ -177,16 +218,23 @@ pub static BINDINGS: &[Binding] = &[
         contexts: &[Text],
         keys: &[Char('s')],
         action: Action::Solution,
-        label: "s",
-        help: "solution (after a try)",
+        label: "s s",
+        help: "solution (after a try; asks)",
+    },
+    Binding {
+        contexts: &[Text],
+        keys: &[Char('R')],
+        action: Action::Reset,
+        label: "R",
+        help: "reset to practise again",
     },
     Binding { contexts: &[Answer], keys: &[Code(KeyCode::F(2))], action: Action::Hint, label: "F2", help: "next hint" },
     Binding {
         contexts: &[Answer],
         keys: &[Code(KeyCode::F(3))],
         action: Action::Solution,
-        label: "F3",
-        help: "worked solution",
+        label: "F3 F3",
+        help: "worked solution (asks)",
     },
     Binding {
         contexts: &[Text, Lab],
@@ -232,14 +280,14 @@ pub static BINDINGS: &[Binding] = &[
         help: "to the answer field",
     },
     Binding {
-        contexts: &[Answer],
+        contexts: EDIT,
         keys: &[Code(KeyCode::Tab), Code(KeyCode::Esc)],
         action: Action::FocusText,
         label: "Tab Esc",
         help: "leave the field",
     },
     Binding {
-        contexts: &[Answer],
+        contexts: EDIT,
         keys: &[Code(KeyCode::Enter)],
         action: Action::Submit,
         label: "Enter",
@@ -250,41 +298,42 @@ pub static BINDINGS: &[Binding] = &[
         keys: &[Code(KeyCode::Up)],
         action: Action::HistoryPrev,
         label: "↑ ↓",
-        help: "earlier attempts",
+        help: "earlier attempts (a choice: options; or 1 2 …)",
     },
     Binding { contexts: &[Answer], keys: &[Code(KeyCode::Down)], action: Action::HistoryNext, label: "", help: "" },
     Binding {
-        contexts: &[Answer],
+        contexts: EDIT,
         keys: &[Code(KeyCode::Left)],
         action: Action::CursorLeft,
         label: "← →",
         help: "move the cursor",
     },
-    Binding { contexts: &[Answer], keys: &[Code(KeyCode::Right)], action: Action::CursorRight, label: "", help: "" },
+    Binding { contexts: EDIT, keys: &[Code(KeyCode::Right)], action: Action::CursorRight, label: "", help: "" },
     Binding {
-        contexts: &[Answer],
+        contexts: EDIT,
         keys: &[Code(KeyCode::Home), Ctrl('a')],
         action: Action::Home,
         label: "Home End",
         help: "line start / end (^A ^E)",
     },
-    Binding { contexts: &[Answer], keys: &[Code(KeyCode::End), Ctrl('e')], action: Action::End, label: "", help: "" },
+    Binding { contexts: EDIT, keys: &[Code(KeyCode::End), Ctrl('e')], action: Action::End, label: "", help: "" },
     Binding {
-        contexts: &[Answer],
+        contexts: EDIT,
         keys: &[Code(KeyCode::Backspace)],
         action: Action::Backspace,
         label: "Bksp Del",
         help: "delete a character",
     },
-    Binding { contexts: &[Answer], keys: &[Code(KeyCode::Delete)], action: Action::Delete, label: "", help: "" },
+    Binding { contexts: EDIT, keys: &[Code(KeyCode::Delete)], action: Action::Delete, label: "", help: "" },
     Binding {
-        contexts: &[Answer],
+        contexts: EDIT,
         keys: &[Ctrl('u')],
         action: Action::ClearInput,
-        label: "Ctrl-U",
-        help: "clear the field",
+        label: "^U ^W",
+        help: "clear the field / delete a word",
     },
-    Binding { contexts: &[Answer], keys: &[Printable], action: Action::Insert(' '), label: "", help: "" },
+    Binding { contexts: EDIT, keys: &[Ctrl('w')], action: Action::DeleteWord, label: "", help: "" },
+    Binding { contexts: EDIT, keys: &[Printable], action: Action::Insert(' '), label: "", help: "" },
 ];
 
 fn matches(key: Key, ev: &KeyEvent) -> bool {
@@ -314,7 +363,7 @@ pub fn action_for(ctx: Context, ev: &KeyEvent) -> Option<Action> {
 /// The action pasted text means in `ctx`: an insertion in the answer field, else nothing
 /// (a paste must not be read as a burst of commands).
 pub fn action_for_paste(ctx: Context, text: &str) -> Option<Action> {
-    matches!(ctx, Context::Answer | Context::Search).then(|| Action::Paste(text.to_string()))
+    matches!(ctx, Context::Answer | Context::Search | Context::LabInput).then(|| Action::Paste(text.to_string()))
 }
 
 /// The action of a mouse wheel turn in `ctx`: it scrolls the exercise text (also while
@@ -326,15 +375,23 @@ pub fn action_for_mouse(ctx: Context, kind: MouseEventKind) -> Option<Action> {
         _ => return None,
     };
     Some(match (ctx, up) {
-        (Context::Text | Context::Answer | Context::Lab, true) => Action::ScrollUp,
-        (Context::Text | Context::Answer | Context::Lab, false) => Action::ScrollDown,
-        (Context::Lists | Context::Search, true) => Action::Up,
-        (Context::Lists | Context::Search, false) => Action::Down,
-        (Context::Help | Context::TooSmall, _) => return None,
+        (Context::Text | Context::Answer | Context::Lab | Context::LabInput, true) => Action::ScrollUp,
+        (Context::Text | Context::Answer | Context::Lab | Context::LabInput, false) => Action::ScrollDown,
+        (Context::Lists | Context::Search | Context::Review, true) => Action::Up,
+        (Context::Lists | Context::Search | Context::Review, false) => Action::Down,
+        (Context::Help, true) => Action::ScrollUp,
+        (Context::Help, false) => Action::ScrollDown,
+        (Context::TooSmall, _) => return None,
     })
 }
 
-/// Help rows (keys, description) for a context, in table order.
-pub fn help_rows(ctx: Context) -> Vec<(&'static str, &'static str)> {
-    BINDINGS.iter().filter(|b| b.contexts.contains(&ctx) && !b.label.is_empty()).map(|b| (b.label, b.help)).collect()
+/// Help rows (keys, description) for a context, in table order; the submission key only
+/// when an assignment is open (it does nothing otherwise).
+pub fn help_rows(ctx: Context, assignment: bool) -> Vec<(&'static str, &'static str)> {
+    BINDINGS
+        .iter()
+        .filter(|b| b.contexts.contains(&ctx) && !b.label.is_empty())
+        .filter(|b| assignment || b.action != Action::WriteSubmission)
+        .map(|b| (b.label, b.help))
+        .collect()
 }

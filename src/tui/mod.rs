@@ -54,7 +54,12 @@ pub fn build_app_for(
         app.progress.student = Some(s);
     }
     if let Some(w) = warning {
-        app.status = Some(w);
+        // The footer line fades at the next key; the notice stays on the chapter screen.
+        app.status = Some(w.clone());
+        app.notice = Some(match app.notice.take() {
+            Some(n) => format!("{w}\n{n}"),
+            None => w,
+        });
     }
     (app, save_to)
 }
@@ -70,6 +75,7 @@ pub fn run(loaded: Loaded, progress_path: Option<PathBuf>, session: Session) -> 
     use ratatui::crossterm::execute;
     let (mut app, save_to) = build_app_for(loaded, progress_path.as_deref(), session.student);
     app.theme = theme::Theme::new(session.colored);
+    apply_color(session.colored);
     if let Some(a) = session.assignment
         && let Err(e) = app.start_assignment(a, session.submission)
     {
@@ -92,6 +98,13 @@ pub fn run(loaded: Loaded, progress_path: Option<PathBuf>, session: Session) -> 
     result
 }
 
+/// Tells crossterm whether to write colours. It drops them on its own when NO_COLOR is set,
+/// which would silently defeat `--color always`; our [`theme::ColorChoice`] has already
+/// weighed NO_COLOR, so its answer is final.
+pub fn apply_color(colored: bool) {
+    ratatui::crossterm::style::force_color_output(colored);
+}
+
 /// Events handled between two frames at most: a burst of input (a paste into a terminal
 /// without bracketed paste) is applied in one go instead of one redraw per character.
 const EVENTS_PER_FRAME: usize = 4096;
@@ -104,7 +117,12 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App, save_to: O
         let mut handled = 0;
         loop {
             let action = match event::read()? {
-                Event::Key(key) => keymap::action_for(app.context(), &key),
+                Event::Key(key) => {
+                    if press_key(app, &key, save_to) {
+                        return Ok(());
+                    }
+                    None
+                }
                 Event::Paste(text) => keymap::action_for_paste(app.context(), &text),
                 Event::Mouse(m) => keymap::action_for_mouse(app.context(), m.kind),
                 _ => None, // resizes just redraw
@@ -122,14 +140,35 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App, save_to: O
     }
 }
 
+/// Applies one key press; reports whether to quit. Two Esc presses that reach the terminal
+/// in one read arrive as Alt+Esc: that is applied as two Esc presses, each in the context the
+/// one before left (leave the field, then go back).
+pub fn press_key(app: &mut App, key: &event::KeyEvent, save_to: Option<&Path>) -> bool {
+    use ratatui::crossterm::event::{KeyCode, KeyModifiers};
+    let (key, times) = if key.code == KeyCode::Esc && key.modifiers.contains(KeyModifiers::ALT) {
+        (event::KeyEvent { modifiers: key.modifiers - KeyModifiers::ALT, ..*key }, 2)
+    } else {
+        (*key, 1)
+    };
+    for _ in 0..times {
+        if let Some(action) = keymap::action_for(app.context(), &key)
+            && carry_out(app, action, save_to)
+        {
+            return true;
+        }
+    }
+    false
+}
+
 /// Applies one action and carries out its effects: saves progress (only where it may be
 /// saved, see [`build_app_for`]) and reports whether to quit. Headless tests call this too.
 pub fn carry_out(app: &mut App, action: Action, save_to: Option<&Path>) -> bool {
     for effect in app.update(action) {
         match effect {
             Effect::SaveProgress => {
+                // Merged with the file under a lock: another window's work is kept (and seen).
                 if let Some(p) = save_to
-                    && let Err(e) = progress::save(p, &app.progress)
+                    && let Err(e) = progress::save_merged(p, &mut app.progress)
                 {
                     app.status = Some(format!("could not save progress to {}: {e}", p.display()));
                 }

@@ -41,7 +41,9 @@ fn text_lines(
     let options = ex.kind().options();
     if !options.is_empty() {
         let opts: Vec<String> = options.iter().map(|o| format!("{} = {}", o.key, o.label)).collect();
-        push_wrapped(&mut out, &format!("Options: {}", opts.join(" · ")), plain);
+        let numbered = !options.iter().any(|o| o.key.starts_with(|c: char| c.is_ascii_digit()));
+        let how = if numbered { " (↑↓ or 1, 2 … in the field)" } else { " (↑↓ in the field)" };
+        push_wrapped(&mut out, &format!("Options: {}{how}", opts.join(" · ")), plain);
     }
     push_wrapped(&mut out, &format!("Answer ({}): {}", ex.kind().name(), ex.format_text()), plain);
     if let Some(p) = points {
@@ -118,15 +120,27 @@ fn verdict_lines(v: &Verdict, disclosure: Disclosure, width: usize, theme: &Them
             lines.push(Line::from(l));
         }
     }
+    if v.verdict == Outcome::Correct {
+        lines.push(Line::from(Span::styled("Enter on the empty field: the next unsolved exercise.", theme.dim)));
+    }
     lines
+}
+
+/// Widest wrapped text, in columns: lines longer than this are hard to read.
+pub const READABLE: usize = 100;
+
+/// The side list's width beside the exercise: a quarter of the screen, 38 to 64 columns.
+pub fn side_width(total: u16) -> u16 {
+    (total / 4).clamp(38, 64)
 }
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     let (Some(s), Some(ex)) = (app.study.as_ref(), app.current_exercise()) else { return };
     let main = if area.width >= WIDE {
-        let [side, main] = Layout::horizontal([Constraint::Length(38), Constraint::Min(40)]).areas(area);
+        let side_w = side_width(area.width);
+        let [side, main] = Layout::horizontal([Constraint::Length(side_w), Constraint::Min(40)]).areas(area);
         let ch = &app.course.chapters[s.chapter];
-        let list = List::new(super::exercises::items(app, s.chapter, 32, false))
+        let list = List::new(super::exercises::items(app, s.chapter, side_w.saturating_sub(6) as usize, false))
             .block(Block::bordered().title(format!(" {} ", app.chapter_label(&ch.number))))
             .highlight_style(app.theme.selected)
             .highlight_symbol("> ");
@@ -136,14 +150,16 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     } else {
         area
     };
-    // Borders and one column of padding on each side.
-    let inner_width = main.width.saturating_sub(4) as usize;
+    // Borders and one column of padding on each side; text wraps at a readable width.
+    let inner_width = (main.width.saturating_sub(4) as usize).min(READABLE);
     let verdict =
         s.verdict.as_ref().map(|v| verdict_lines(v, app.disclosure(), inner_width, &app.theme)).unwrap_or_default();
-    // The verdict pane gets what it needs up to a third of the screen.
-    let verdict_height = if verdict.is_empty() { 0 } else { (verdict.len() as u16 + 2).min(main.height / 3).max(3) };
+    // The verdict takes what it needs from the text pane, which keeps two lines; what still
+    // does not fit scrolls (PgUp/PgDn from the field), with markers.
+    let room = main.height.saturating_sub(3 + 4);
+    let verdict_height = if verdict.is_empty() { 0 } else { (verdict.len() as u16 + 2).min(room).max(3) };
     let [text_area, verdict_area, answer_area] =
-        Layout::vertical([Constraint::Min(3), Constraint::Length(verdict_height), Constraint::Length(3)]).areas(main);
+        Layout::vertical([Constraint::Min(4), Constraint::Length(verdict_height), Constraint::Length(3)]).areas(main);
 
     // Text pane.
     let attempts = app.progress.get(ex.id()).map_or(0, |p| p.attempts.len());
@@ -178,8 +194,21 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     }
 
     if verdict_height > 0 {
-        let block = Block::bordered().title(" Verdict ").padding(Padding::horizontal(1));
-        frame.render_widget(Paragraph::new(verdict).block(block), verdict_area);
+        let shown = verdict_height.saturating_sub(2);
+        let most = (verdict.len() as u16).saturating_sub(shown);
+        s.verdict_max.set(most);
+        let at = s.verdict_scroll.min(most);
+        let mut block = Block::bordered().title(" Verdict ").padding(Padding::horizontal(1));
+        let key = if s.focus == Focus::Answer { "PgDn" } else { "Tab, PgDn" };
+        if at < most {
+            block = block.title_bottom(Line::from(format!(" ↓ more ({key}) ")).right_aligned());
+        }
+        if at > 0 {
+            block = block.title_top(Line::from(" ↑ more ").right_aligned());
+        }
+        frame.render_widget(Paragraph::new(verdict).block(block).scroll((at, 0)), verdict_area);
+    } else {
+        s.verdict_max.set(0);
     }
 
     // Answer field, scrolled horizontally so the cursor stays visible.
@@ -195,7 +224,21 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     } else {
         Line::from(format!("> {shown}"))
     };
-    let answer_block = Block::bordered().title(" Answer ").border_style(focus_style(focused));
+    // While typing, the title shows how the field reads (parse only: nothing is checked).
+    let title = match ex.preview(&text) {
+        Some(Ok(read)) if focused => format!(" Answer · read as {read} "),
+        Some(Err(why)) if focused => format!(" Answer · {why} "),
+        _ => " Answer ".to_string(),
+    };
+    let mut answer_block = Block::bordered()
+        .title(fit(&title, answer_area.width.saturating_sub(2) as usize).trim_end().to_string() + " ")
+        .border_style(focus_style(focused));
+    if skip_cols > 0 {
+        answer_block = answer_block.title_bottom(Line::from(" ◂ more "));
+    }
+    if text.width() > skip_cols + field_width {
+        answer_block = answer_block.title_bottom(Line::from(" more ▸ ").right_aligned());
+    }
     frame.render_widget(Paragraph::new(content).block(answer_block), answer_area);
     if focused {
         let x = answer_area.x + 3 + (cursor - skip_cols) as u16;

@@ -5,6 +5,7 @@ use crate::text::fit;
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::widgets::{Block, List, ListItem, ListState};
+use unicode_width::UnicodeWidthStr;
 
 /// The exercise list of a chapter, as list items sized for `width` columns.
 pub fn items(app: &App, chapter: usize, width: usize, with_ids: bool) -> Vec<ListItem<'static>> {
@@ -13,7 +14,8 @@ pub fn items(app: &App, chapter: usize, width: usize, with_ids: bool) -> Vec<Lis
     ch.exercises
         .iter()
         .map(|e| {
-            let m = mark(app.progress.status(e.id()));
+            let practising = app.progress.get(e.id()).is_some_and(|p| p.round.is_some());
+            let m = if practising { "↻" } else { mark(app.progress.status(e.id())) };
             // Points before the title, so that a narrow list never cuts them off.
             let pts =
                 app.points(e.id()).map(|p| format!("{:>4} pt ", crate::grade::report::num(p))).unwrap_or_default();
@@ -22,7 +24,13 @@ pub fn items(app: &App, chapter: usize, width: usize, with_ids: bool) -> Vec<Lis
             } else {
                 format!("{m} {pts}{}", e.spec.title)
             };
-            ListItem::new(fit(&text, width))
+            // The answer kind at the right, where there is room for it beside the whole title.
+            let kind = e.kind().name().replace('_', "-");
+            if with_ids && text.width() + 17 <= width {
+                ListItem::new(format!("{} {:>16}", fit(&text, width - 17), kind))
+            } else {
+                ListItem::new(fit(&text, width))
+            }
         })
         .collect()
 }

@@ -6,6 +6,7 @@ mod exercise;
 mod exercises;
 mod help;
 mod lab;
+mod review;
 mod search;
 
 use super::app::{App, Screen};
@@ -13,6 +14,7 @@ use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Wrap};
+use unicode_width::UnicodeWidthStr;
 
 /// The smallest terminal the screens are laid out for.
 pub const MIN_WIDTH: u16 = 60;
@@ -26,14 +28,18 @@ pub fn draw(frame: &mut Frame, app: &App) {
         too_small(frame, area);
         return;
     }
-    let [body, footer] = Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(area);
+    // A long message takes up to three lines of footer rather than being cut off.
+    let footer_lines = footer_lines(app, area.width as usize);
+    let [body, footer] =
+        Layout::vertical([Constraint::Min(1), Constraint::Length(footer_lines.len() as u16)]).areas(area);
     match app.screen {
         Screen::Chapters => chapters::draw(frame, body, app),
         Screen::Exercises => exercises::draw(frame, body, app),
         Screen::Exercise => exercise::draw(frame, body, app),
         Screen::Lab => lab::draw(frame, body, app),
+        Screen::Review => review::draw(frame, body, app),
     }
-    draw_footer(frame, footer, app);
+    frame.render_widget(Paragraph::new(footer_lines), footer);
     if app.search.is_some() {
         search::draw(frame, body, app);
     }
@@ -51,32 +57,68 @@ fn too_small(frame: &mut Frame, area: Rect) {
     frame.render_widget(Paragraph::new(text).wrap(Wrap { trim: true }), area);
 }
 
-fn key_hints(app: &App) -> &'static str {
+/// The footer's key hints: the screen's keys, most useful first, then the ones that must
+/// always show (help, and how to leave).
+fn key_hints(app: &App) -> (&'static [&'static str], &'static [&'static str]) {
     use super::app::Context;
     match app.context() {
-        Context::Help => "Esc close help",
-        Context::TooSmall => "q quit",
-        Context::Search => "type to search ids and titles · ↑↓ choose · Enter open · Esc cancel",
-        Context::Lists if app.screen == Screen::Chapters => "↑↓ move · Enter open · / search · ? help · q quit",
-        Context::Lab => "↑↓ move · Enter analyse · Tab type L · p plot · PgUp/PgDn scroll · Esc back",
-        Context::Answer if app.screen == Screen::Lab => {
-            "Enter analyse · Ctrl-U clear · Tab/Esc back to the list · ? help"
+        Context::Help => (&["↑↓ scroll"], &["Esc close help"]),
+        Context::TooSmall => (&[], &["q quit"]),
+        Context::Search => (&["type words to search", "↑↓ choose", "Enter open"], &["Esc cancel"]),
+        Context::Lists if app.assignment.is_some() => {
+            (&["↑↓ move", "Enter open", "w write submission", "u next unsolved"], &["? help", "q quit"])
         }
-        Context::Lists => "↑↓ move · Enter open · Esc back · / search · ? help · q quit",
-        Context::Text => "h hint · s solution · p plot · Tab answer · n/N next/prev · Esc back · ? help",
-        Context::Answer => "Enter check · ↑↓ history · F2 hint · F3 solution · Tab/Esc keys · ? help",
+        Context::Lists if app.screen == Screen::Chapters => {
+            (&["↑↓ move", "Enter open", "u next unsolved", "/ search"], &["? help", "q quit"])
+        }
+        Context::Review => (&["↑↓ move", "Enter practise", "Esc back"], &["? help", "q quit"]),
+        Context::Lab => (
+            &["↑↓ move", "Enter analyse", "Tab type L", "p plot", "/ search", "PgUp/PgDn scroll"],
+            &["Esc back", "? help"],
+        ),
+        Context::LabInput => (&["Enter analyse", "Ctrl-U clear"], &["Tab/Esc list", "? help"]),
+        Context::Lists => {
+            (&["↑↓ move", "Enter open", "Esc back", "u next unsolved", "/ search"], &["? help", "q quit"])
+        }
+        Context::Text => (
+            &["Tab answer", "h hint", "s solution", "p plot", "n/N next/prev", "u unsolved", "R reset"],
+            &["Esc back", "? help"],
+        ),
+        Context::Answer => {
+            (&["Enter check", "↑↓ history", "F2 hint", "F3 solution", "PgDn verdict"], &["Esc leave field", "? help"])
+        }
     }
 }
 
-fn draw_footer(frame: &mut Frame, area: Rect, app: &App) {
-    let line = match &app.status {
-        Some(msg) => Line::from(Span::styled(format!(" {msg}"), app.theme.invalid)),
-        None if app.assignment.is_some() && matches!(app.context(), super::app::Context::Lists) => {
-            Line::from(Span::styled(" ↑↓ move · Enter open · w write submission · ? help · q quit", app.theme.dim))
+/// As many of `items` as fit in `width` with all of `always` after them.
+fn fit_hints(items: &[&str], always: &[&str], width: usize) -> String {
+    let tail = always.join(" · ");
+    let mut out = String::new();
+    for item in items {
+        let candidate = if out.is_empty() { item.to_string() } else { format!("{out} · {item}") };
+        if candidate.width() + 3 + tail.width() + 1 > width {
+            break;
         }
-        None => Line::from(Span::styled(format!(" {}", key_hints(app)), app.theme.dim)),
-    };
-    frame.render_widget(Paragraph::new(line), area);
+        out = candidate;
+    }
+    if out.is_empty() { format!(" {tail}") } else { format!(" {out} · {tail}") }
+}
+
+fn footer_lines(app: &App, width: usize) -> Vec<Line<'static>> {
+    match &app.status {
+        Some(msg) => {
+            let mut lines: Vec<Line> = crate::text::wrap(msg, width.saturating_sub(2).max(10))
+                .into_iter()
+                .map(|l| Line::from(Span::styled(format!(" {l}"), app.theme.invalid)))
+                .collect();
+            lines.truncate(3);
+            lines
+        }
+        None => {
+            let (items, always) = key_hints(app);
+            vec![Line::from(Span::styled(fit_hints(items, always, width), app.theme.dim))]
+        }
+    }
 }
 
 /// A completion bar such as `████░░░░`.

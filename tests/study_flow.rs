@@ -7,7 +7,7 @@ mod common;
 use common::{K, app, open, press, render, screen_text, snapshot_settings};
 use lagrange::progress::Progress;
 use lagrange::tui::app::{Action, App, Context, Effect, Screen};
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ratatui::crossterm::event::KeyCode;
 
 fn id(a: &App) -> Option<&str> {
     a.current_exercise().map(lagrange::course::Exercise::id)
@@ -163,7 +163,7 @@ fn a_correct_answer_leads_on_to_the_next_unsolved_exercise() {
     // n goes on past a chapter's end.
     let mut b = app(80, 24);
     open(&mut b, &ids[ids.len() - 1]);
-    press(&mut b, &[K::Code(KeyCode::Esc), K::Text("n")]);
+    press(&mut b, &[K::Code(KeyCode::Tab), K::Text("n")]);
     assert_eq!(id(&b), Some(b.course.chapters[chapter + 1].exercises[0].id()));
 }
 
@@ -231,7 +231,7 @@ fn the_review_row_lists_what_is_due_and_a_reset_hides_the_solution() {
     assert!(e.round.is_none());
     assert!(!e.review.as_ref().unwrap().is_due(Timestamp::now()));
     // R resets any exercise the student has tried.
-    press(&mut a, &[K::Code(KeyCode::Esc)]);
+    press(&mut a, &[K::Code(KeyCode::Tab)]);
     assert!(a.study.as_ref().unwrap().solution_shown);
     let effects = press(&mut a, &[K::Text("R")]);
     assert_eq!(effects, vec![Effect::SaveProgress]);
@@ -316,13 +316,21 @@ fn choices_are_picked_with_arrows_or_digits_and_the_field_previews_and_scrolls()
 }
 
 #[test]
-fn two_esc_in_one_read_are_two_presses() {
+fn one_esc_from_an_empty_field_goes_back_and_drafts_are_kept() {
+    // Terminals without the kitty protocol deliver a quick Esc Esc as one Esc: from an empty
+    // field one is enough to go back.
     let mut a = app(80, 24);
     open(&mut a, "2.2-fermat-crossing");
-    // Terminals deliver a fast Esc Esc as Alt+Esc.
-    let alt_esc = KeyEvent::new(KeyCode::Esc, KeyModifiers::ALT);
-    assert!(!lagrange::tui::press_key(&mut a, &alt_esc, None));
-    assert_eq!(a.screen, Screen::Exercises, "left the field, then went back");
+    press(&mut a, &[K::Code(KeyCode::Esc)]);
+    assert_eq!(a.screen, Screen::Exercises);
+    // With text in the field, Esc leaves the field and a second goes back; the draft waits.
+    press(&mut a, &[enter(), K::Text("0.3"), K::Code(KeyCode::Esc)]);
+    assert_eq!((a.screen, a.context()), (Screen::Exercise, Context::Text));
+    press(&mut a, &[K::Code(KeyCode::Esc), K::Code(KeyCode::Enter)]);
+    assert_eq!(a.study.as_ref().unwrap().input.text(), "0.3", "the unsent answer came back");
+    // n and N keep it too.
+    press(&mut a, &[K::Code(KeyCode::Tab), K::Text("n"), K::Code(KeyCode::Tab), K::Text("N")]);
+    assert_eq!(a.study.as_ref().unwrap().input.text(), "0.3");
 }
 
 #[test]

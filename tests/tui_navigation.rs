@@ -127,9 +127,9 @@ fn the_tui_opens_where_the_student_left_off() {
     b.viewport = (80, 24);
     b.resume();
     assert_eq!(id(&b), Some("8.4-double-pendulum-general"));
-    assert!(b.status.as_deref().unwrap().contains("Esc Esc to the lists"));
+    assert!(b.status.as_deref().unwrap().contains("Esc to the lists"));
     assert_eq!(b.context(), Context::Answer, "the answer field has the keys: typing is typing");
-    press(&mut b, &[K::Code(KeyCode::Esc), K::Code(KeyCode::Esc)]);
+    press(&mut b, &[K::Code(KeyCode::Esc)]);
     assert_eq!(b.screen, Screen::Exercises);
     assert_eq!(b.course.chapters[b.chapter_cursor].number, "8");
     // Without a record, a student who has started opens at the first unsolved exercise.

@@ -47,6 +47,8 @@ pub enum Action {
     Reset,
     /// Delete the word before the cursor (Ctrl-W).
     DeleteWord,
+    /// Esc in the answer field: leave the field, or go back when it is empty.
+    LeaveField,
     ToggleHelp,
     ScrollUp,
     ScrollDown,
@@ -167,6 +169,9 @@ pub struct App {
     pub review_cursor: usize,
     /// Lines scrolled in the help overlay.
     pub help_scroll: u16,
+    /// Unsent answers by exercise id: leaving an exercise keeps what was typed for the
+    /// session, so no key ever throws an answer away.
+    pub drafts: std::collections::HashMap<String, String>,
     /// The lowercased text search looks through, built at the first search.
     search_index: std::cell::OnceCell<Vec<SearchEntry>>,
 }
@@ -245,6 +250,7 @@ impl App {
             submission_path: std::path::PathBuf::new(),
             assignment_path: None,
             confirm: None,
+            drafts: std::collections::HashMap::new(),
             review_cursor: 0,
             help_scroll: 0,
             search_index: std::cell::OnceCell::new(),
@@ -493,7 +499,7 @@ impl App {
             // The answer field has the keys, so typing an answer is never read as commands.
             self.open_exercise(c, e);
             if self.status.is_none() {
-                self.status = Some(format!("Back at {why}: type your answer; Esc Esc to the lists."));
+                self.status = Some(format!("Back at {why}: type your answer, or Esc to the lists."));
             }
         }
     }
@@ -537,8 +543,24 @@ impl App {
             .unwrap_or_default()
     }
 
+    /// Keeps the open exercise's unsent answer (see [`App::drafts`]).
+    fn keep_draft(&mut self) {
+        let Some(id) = self.current_exercise().map(|e| e.id().to_string()) else { return };
+        let Some(s) = self.study.as_ref() else { return };
+        if s.input.is_empty() {
+            self.drafts.remove(&id);
+        } else {
+            self.drafts.insert(id, s.input.text());
+        }
+    }
+
     fn open_exercise(&mut self, chapter: usize, exercise: usize) {
+        self.keep_draft();
         let Some(ex) = self.course.chapters.get(chapter).and_then(|c| c.exercises.get(exercise)) else { return };
+        let mut input = LineEditor::default();
+        if let Some(draft) = self.drafts.get(ex.id()) {
+            input.set(draft);
+        }
         let saved = self.progress.get(ex.id()).cloned().unwrap_or_default();
         let open = self.solutions_open();
         // A practice round shows only what the round itself has asked for.
@@ -553,7 +575,7 @@ impl App {
                 Some(student) => crate::course::variant::params_for(ex, &self.course.version, student),
                 None => ex.default_params(),
             },
-            input: LineEditor::default(),
+            input,
             focus: Focus::Answer,
             scroll: 0,
             verdict_scroll: 0,
@@ -778,12 +800,18 @@ impl App {
         // Only the history keys need the saved attempts; don't copy them on every keystroke.
         let history =
             if matches!(action, Action::HistoryPrev | Action::HistoryNext) { self.history() } else { Vec::new() };
+        if matches!(action, Action::Back | Action::LeaveField) {
+            self.keep_draft();
+        }
         let Some(s) = self.study.as_mut() else {
             self.screen = Screen::Exercises;
             return Vec::new();
         };
         match action {
-            Action::Back => {
+            // Esc leaves a field with text in it; from an empty field it goes straight back
+            // (terminals often deliver a quick Esc Esc as one key).
+            Action::LeaveField if !s.input.is_empty() => s.focus = Focus::Text,
+            Action::Back | Action::LeaveField => {
                 self.screen = Screen::Exercises;
                 self.chapter_cursor = s.chapter;
                 self.exercise_cursor = s.exercise;

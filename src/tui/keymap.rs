@@ -280,11 +280,25 @@ pub static BINDINGS: &[Binding] = &[
         help: "to the answer field",
     },
     Binding {
-        contexts: EDIT,
+        contexts: &[Answer],
+        keys: &[Code(KeyCode::Tab)],
+        action: Action::FocusText,
+        label: "Tab",
+        help: "leave the field (to use letter keys)",
+    },
+    Binding {
+        contexts: &[Answer],
+        keys: &[Code(KeyCode::Esc)],
+        action: Action::LeaveField,
+        label: "Esc",
+        help: "leave the field; back, if it is empty",
+    },
+    Binding {
+        contexts: &[LabInput],
         keys: &[Code(KeyCode::Tab), Code(KeyCode::Esc)],
         action: Action::FocusText,
         label: "Tab Esc",
-        help: "leave the field",
+        help: "back to the list of systems",
     },
     Binding {
         contexts: EDIT,

@@ -70,7 +70,8 @@ pub fn build_app_for(
 /// and mouse capture off again).
 pub fn run(loaded: Loaded, progress_path: Option<PathBuf>, session: Session) -> std::io::Result<()> {
     use ratatui::crossterm::event::{
-        DisableBracketedPaste, DisableMouseCapture, EnableBracketedPaste, EnableMouseCapture,
+        DisableBracketedPaste, DisableMouseCapture, EnableBracketedPaste, EnableMouseCapture, KeyboardEnhancementFlags,
+        PopKeyboardEnhancementFlags, PushKeyboardEnhancementFlags,
     };
     use ratatui::crossterm::execute;
     let (mut app, save_to) = build_app_for(loaded, progress_path.as_deref(), session.student);
@@ -86,13 +87,26 @@ pub fn run(loaded: Loaded, progress_path: Option<PathBuf>, session: Session) -> 
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
         let _ = execute!(std::io::stdout(), DisableBracketedPaste, DisableMouseCapture);
+        let _ = execute!(std::io::stdout(), PopKeyboardEnhancementFlags);
         previous(info);
     }));
     let mut terminal = ratatui::init();
     // A paste then arrives as one event, not as thousands of key presses; the wheel scrolls
     // the text pane (hold Shift to select text with the mouse in most terminals).
     let _ = execute!(std::io::stdout(), EnableBracketedPaste, EnableMouseCapture);
+    // Where the terminal speaks the kitty keyboard protocol, Esc is a sequence of its own,
+    // so two quick presses stay two (in the classic encoding crossterm reads ESC ESC as one).
+    let enhanced = ratatui::crossterm::terminal::supports_keyboard_enhancement().unwrap_or(false);
+    if enhanced {
+        let _ = execute!(
+            std::io::stdout(),
+            PushKeyboardEnhancementFlags(KeyboardEnhancementFlags::DISAMBIGUATE_ESCAPE_CODES)
+        );
+    }
     let result = event_loop(&mut terminal, &mut app, save_to.as_deref());
+    if enhanced {
+        let _ = execute!(std::io::stdout(), PopKeyboardEnhancementFlags);
+    }
     let _ = execute!(std::io::stdout(), DisableBracketedPaste, DisableMouseCapture);
     ratatui::restore();
     result
@@ -117,12 +131,7 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App, save_to: O
         let mut handled = 0;
         loop {
             let action = match event::read()? {
-                Event::Key(key) => {
-                    if press_key(app, &key, save_to) {
-                        return Ok(());
-                    }
-                    None
-                }
+                Event::Key(key) => keymap::action_for(app.context(), &key),
                 Event::Paste(text) => keymap::action_for_paste(app.context(), &text),
                 Event::Mouse(m) => keymap::action_for_mouse(app.context(), m.kind),
                 _ => None, // resizes just redraw
@@ -138,26 +147,6 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App, save_to: O
             }
         }
     }
-}
-
-/// Applies one key press; reports whether to quit. Two Esc presses that reach the terminal
-/// in one read arrive as Alt+Esc: that is applied as two Esc presses, each in the context the
-/// one before left (leave the field, then go back).
-pub fn press_key(app: &mut App, key: &event::KeyEvent, save_to: Option<&Path>) -> bool {
-    use ratatui::crossterm::event::{KeyCode, KeyModifiers};
-    let (key, times) = if key.code == KeyCode::Esc && key.modifiers.contains(KeyModifiers::ALT) {
-        (event::KeyEvent { modifiers: key.modifiers - KeyModifiers::ALT, ..*key }, 2)
-    } else {
-        (*key, 1)
-    };
-    for _ in 0..times {
-        if let Some(action) = keymap::action_for(app.context(), &key)
-            && carry_out(app, action, save_to)
-        {
-            return true;
-        }
-    }
-    false
 }
 
 /// Applies one action and carries out its effects: saves progress (only where it may be

@@ -5,9 +5,17 @@
 //!
 //! Pure: `lagrange lab` prints an [`Analysis`] as text or JSON, the TUI's lab screen shows
 //! the same text.
+//!
+//! Never frozen, never nonsense: [`analyse_with`] takes a [`Control`] shared with whoever
+//! waits (the UI sets `cancel`, the integrator reports the fraction `done`); a step budget
+//! stops a stiff or collapsing integration early (the fixed step of Yoshida-4 is known
+//! before it starts, DOPRI5's pace is projected, see `ode::dopri5_watched`); an
+//! integration that stops keeps the static analysis and says why in physics terms
+//! ([`Stopped`]); a NaN or infinity anywhere is a [`LabError::NotFinite`] naming the
+//! quantity and the state.
 
 use crate::expr::{Scope, identifiers, parse_formula};
-use crate::models::mechanics::{Evolution, evolve, evolve_phase, probe_states};
+use crate::models::mechanics::{Evolution, Halted, evolve_phase_watched, evolve_watched, probe_states};
 use crate::models::{System, SystemSpec, Systems};
 use crate::numbers::{Num, short};
 use crate::physics::CoreError;
@@ -17,6 +25,69 @@ use crate::plot::{Layer, Panel, Plot, Style};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+/// Which front end asks: messages name its own way of doing things (a CLI flag, or the
+/// TUI's `; name=value` settings and keys).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Front {
+    #[default]
+    Cli,
+    Tui,
+}
+
+impl Front {
+    /// The wording for this front end.
+    pub fn say<'a>(self, cli: &'a str, tui: &'a str) -> &'a str {
+        match self {
+            Front::Cli => cli,
+            Front::Tui => tui,
+        }
+    }
+}
+
+/// Shared with a worker thread: the UI sets `cancel`; the integrator reads it between steps
+/// and writes the time it has reached.
+#[derive(Debug, Clone, Default)]
+pub struct Control {
+    pub cancel: Arc<AtomicBool>,
+    /// Fraction of the integration done, 0..=1, as f64 bits (f64::to_bits), updated now and then.
+    pub done: Arc<AtomicU64>,
+}
+
+impl Control {
+    /// The fraction of the integration done so far (0 before it starts).
+    pub fn fraction(&self) -> f64 {
+        f64::from_bits(self.done.load(Ordering::Relaxed)).clamp(0.0, 1.0)
+    }
+
+    /// Asks the analysis to stop at the next step; it returns [`LabError::Cancelled`].
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    fn cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+
+    fn report(&self, fraction: f64) {
+        self.done.store(fraction.clamp(0.0, 1.0).to_bits(), Ordering::Relaxed);
+    }
+
+    /// The integrator's "keep going?" hook: the fraction from the time reached, every 256
+    /// steps (an atomic store per step would be cheap too, but nobody looks that often),
+    /// and false once cancelled.
+    fn watch(&self, t0: f64, duration: f64) -> impl FnMut(f64) -> bool + '_ {
+        let mut calls = 0u32;
+        move |t| {
+            calls = calls.wrapping_add(1);
+            if calls.is_multiple_of(256) && duration > 0.0 {
+                self.report((t - t0) / duration);
+            }
+            !self.cancelled()
+        }
+    }
+}
 
 /// What the user asks the lab for.
 #[derive(Debug, Clone, Default)]
@@ -33,6 +104,8 @@ pub struct Request {
     pub equilibrium: Option<Vec<(String, f64)>>,
     /// Integrate for this long.
     pub evolve: Option<f64>,
+    /// Who asks, for the wording of messages.
+    pub front: Front,
 }
 
 /// Why the lab cannot analyse the request.
@@ -47,6 +120,12 @@ pub enum LabError {
     Input(String),
     #[error("{0}")]
     Core(#[from] CoreError),
+    /// A quantity came out NaN or infinite: which, and at what state.
+    #[error("{what} is not finite at {at}")]
+    NotFinite { what: String, at: String },
+    /// [`Control::cancel`] was called during the analysis.
+    #[error("cancelled")]
+    Cancelled,
 }
 
 /// A system ready to analyse, with its parameter values and the state.
@@ -70,13 +149,19 @@ fn typed_system(
     hamiltonian: bool,
     coords: Option<&[String]>,
     given: &[(String, f64)],
+    front: Front,
 ) -> Result<SystemSpec, LabError> {
     let names = identifiers(formula).map_err(|e| LabError::Formula(format!("the formula:\n{}", e.render(formula))))?;
     let coords: Vec<String> = match coords {
         Some(c) => c.to_vec(),
         None if hamiltonian => {
             return Err(LabError::Input(
-                "a Hamiltonian needs its coordinates: --coords q1,q2 (momenta are p_q1, p_q2)".into(),
+                front
+                    .say(
+                        "a Hamiltonian needs its coordinates: --coords q1,q2 (momenta are p_q1, p_q2)",
+                        "a Hamiltonian needs its coordinates, which this screen cannot take: type a Lagrangian, or use `lagrange lab --hamiltonian H --coords q1,q2`",
+                    )
+                    .into(),
             ));
         }
         None => names
@@ -87,7 +172,12 @@ fn typed_system(
     };
     if coords.is_empty() {
         return Err(LabError::Input(
-            "no coordinates: name them with --coords, or write the velocities as d<q> (dtheta for θ̇)".into(),
+            front
+                .say(
+                    "no coordinates: name them with --coords, or write the velocities as d<q> (dtheta for θ̇)",
+                    "no coordinates: write the velocities as d<q> (dtheta for θ̇), e.g. m dx^2/2 - k x^2/2; k=2",
+                )
+                .into(),
         ));
     }
     let second: Vec<String> =
@@ -145,19 +235,33 @@ pub fn prepare(presets: &Systems, req: &Request) -> Result<Lab, LabError> {
             Err(e) => return Err(LabError::Input(e.to_string())),
         },
         (None, Some(l), None) => Arc::new(
-            System::compile(&typed_system(l, false, req.coords.as_deref(), &req.params)?)
+            System::compile(&typed_system(l, false, req.coords.as_deref(), &req.params, req.front)?)
                 .map_err(|e| LabError::Input(e.to_string()))?,
         ),
         (None, None, Some(h)) => Arc::new(
-            System::compile(&typed_system(h, true, req.coords.as_deref(), &req.params)?)
+            System::compile(&typed_system(h, true, req.coords.as_deref(), &req.params, req.front)?)
                 .map_err(|e| LabError::Input(e.to_string()))?,
         ),
         (None, None, None) => {
             return Err(LabError::Input(
-                "name a preset (lagrange lab --list) or give --lagrangian or --hamiltonian".into(),
+                req.front
+                    .say(
+                        "name a preset (lagrange lab --list) or give --lagrangian or --hamiltonian",
+                        "choose a system with ↑↓ and Enter, or press Tab to type your own Lagrangian",
+                    )
+                    .into(),
             ));
         }
-        _ => return Err(LabError::Input("give one of a preset, --lagrangian or --hamiltonian".into())),
+        _ => {
+            return Err(LabError::Input(
+                req.front
+                    .say(
+                        "give one of a preset, --lagrangian or --hamiltonian",
+                        "choose a system with ↑↓ and Enter, or press Tab to type your own Lagrangian",
+                    )
+                    .into(),
+            ));
+        }
     };
     let mut params = Vec::new();
     let mut defaulted = Vec::new();
@@ -169,8 +273,9 @@ pub fn prepare(presets: &Systems, req: &Request) -> Result<Lab, LabError> {
         });
         if !v.is_finite() || (p.positive && v <= 0.0) {
             return Err(LabError::Input(format!(
-                "parameter {} = {v} must be {}",
+                "parameter {} = {} must be {}",
                 p.name,
+                short(v),
                 if p.positive { "positive" } else { "finite" }
             )));
         }
@@ -231,7 +336,23 @@ pub struct Analysis {
     pub equilibrium: Result<EquilibriumReport, String>,
     /// H at the state's (q, p), by a numeric Legendre transform.
     pub hamiltonian: Result<f64, String>,
-    pub evolution: Option<Evolution>,
+    /// The integration asked for: its result, or why it stopped before the end. Either
+    /// way the static analysis above stands.
+    pub evolution: Option<Result<Evolution, Stopped>>,
+}
+
+/// An integration that stopped before the time asked for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stopped {
+    /// Why, in physics terms where the last state shows it (`r → 0`, a mass matrix gone
+    /// singular, a coordinate running off, a stiff system), numbers at display precision.
+    pub reason: String,
+    /// The integrator's own account (step size, budget).
+    pub cause: CoreError,
+    /// Accepted steps before it stopped.
+    pub steps: usize,
+    /// The last state it reached (finite).
+    pub last: State,
 }
 
 fn rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
@@ -247,14 +368,40 @@ pub struct Cyclic {
     pub leak: Option<&'static str>,
 }
 
-/// Analyses the prepared system at its state.
+/// Analyses the prepared system at its state (see [`analyse_with`]).
 pub fn analyse(lab: Lab, req: &Request) -> Result<Analysis, LabError> {
+    analyse_with(lab, req, &Control::default())
+}
+
+/// `what` at state `s`, as the text of a [`LabError::NotFinite`].
+fn state_text(sys: &System, s: &State) -> String {
+    let second: Vec<String> = if sys.is_hamiltonian() { sys.momenta.clone() } else { sys.velocity_names() };
+    format!("{}, {}, t = {}", pairs(&sys.coords, &s.q), pairs(&second, &s.qd), short(s.t))
+}
+
+/// Refuses a NaN or an infinity in `values`, naming the quantity and the state.
+fn finite(what: &str, values: &[f64], sys: &System, s: &State) -> Result<(), LabError> {
+    if values.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(LabError::NotFinite { what: what.to_string(), at: state_text(sys, s) })
+    }
+}
+
+/// Analyses the prepared system at its state, integrating under `control`: it returns
+/// [`LabError::Cancelled`] once `control.cancel` is set, and keeps `control.done` at the
+/// fraction of the integration done.
+pub fn analyse_with(lab: Lab, req: &Request, control: &Control) -> Result<Analysis, LabError> {
     let sys = lab.system.clone();
     let b = sys.bind(&lab.params);
     let s = lab.state.clone();
     let probes = probe_states(&s);
+    control.report(0.0);
     if sys.is_hamiltonian() {
+        let energy = b.value(&s.q, &s.qd, s.t);
+        finite("H", &[energy], &sys, &s)?;
         let (qd, pd) = ham::flow(&b, &s.q, &s.qd, s.t);
+        finite("Hamilton's equations (∂H/∂p, −∂H/∂q)", &[qd.as_slice(), pd.as_slice()].concat(), &sys, &s)?;
         let cyclic = (0..sys.dof())
             .filter(|&i| {
                 std::iter::once(&s).chain(&probes).all(|st| {
@@ -264,8 +411,9 @@ pub fn analyse(lab: Lab, req: &Request) -> Result<Analysis, LabError> {
             })
             .map(|i| Cyclic { coord: sys.coords[i].clone(), momentum: s.qd[i], leak: None })
             .collect();
-        let energy = b.value(&s.q, &s.qd, s.t);
-        let evolution = req.evolve.map(|t| evolve_phase(&b, &s.q, &s.qd, s.t, t)).transpose()?;
+        let evolution =
+            integrate(&b, &sys, &s, req, control, |watch, t| evolve_phase_watched(&b, &s.q, &s.qd, s.t, t, watch))?;
+        control.report(1.0);
         return Ok(Analysis {
             accelerations: qd.into_iter().chain(pd).collect(),
             multipliers: Vec::new(),
@@ -278,9 +426,14 @@ pub fn analyse(lab: Lab, req: &Request) -> Result<Analysis, LabError> {
             lab,
         });
     }
+    finite("the Lagrangian L", &[lag::Lagrangian::value(&b, &s.q, &s.qd, s.t)], &sys, &s)?;
     let motion = lag::accelerations(&b, &s)?;
+    finite("the accelerations", &motion.qdd, &sys, &s)?;
+    finite("the constraint multipliers", &motion.multipliers, &sys, &s)?;
     let momenta = lag::momenta(&b, &s);
+    finite("the momenta ∂L/∂q̇", &momenta, &sys, &s)?;
     let energy = lag::energy(&b, &s);
+    finite("the energy", &[energy], &sys, &s)?;
     let cyclic = lag::cyclic(&b, &s, &probes)
         .into_iter()
         .enumerate()
@@ -291,48 +444,12 @@ pub fn analyse(lab: Lab, req: &Request) -> Result<Analysis, LabError> {
             leak: lag::momentum_leak(&b, &s, &probes, i),
         })
         .collect();
-    let guess: Vec<f64> = match &req.equilibrium {
-        Some(g) => {
-            let mut q = s.q.clone();
-            for (name, v) in g {
-                let i = sys.coords.iter().position(|c| c == name).ok_or_else(|| {
-                    LabError::Input(format!("--equilibrium: '{name}' is not a coordinate ({})", sys.coords.join(", ")))
-                })?;
-                q[i] = *v;
-            }
-            q
-        }
-        None => s.q.clone(),
-    };
-    let equilibrium = if lag::Lagrangian::constraint_count(&b) > 0 {
-        Err(CoreError::Domain(
-            "not searched for constrained systems; describe the system in coordinates that solve the constraints"
-                .into(),
-        ))
-    } else {
-        lag::equilibrium(&b, &guess, s.t)
-    };
-    let equilibrium = match equilibrium {
-        Ok(q) => match lag::oscillations(&b, &q, s.t) {
-            Ok(osc) => Ok(EquilibriumReport {
-                m: rows(&osc.m),
-                k: rows(&osc.k),
-                omega2: osc.omega_squared,
-                shapes: osc.shapes,
-                stable: osc.stable,
-                gyroscopic: osc.gyroscopic,
-                q,
-            }),
-            // The equilibrium is there; only its small oscillations are not defined.
-            Err(e) => Err(format!("{} at t = {}; no modes: {e}", pairs(&sys.coords, &q), s.t)),
-        },
-        Err(e) if req.equilibrium.is_some() => {
-            return Err(LabError::Input(format!("no equilibrium near the guess: {e}")));
-        }
-        Err(e) => Err(format!("none near the state ({e})")),
-    };
-    let hamiltonian = lag::hamiltonian(&b, &s.q, &momenta, s.t).map_err(|e| e.to_string());
-    let evolution = req.evolve.map(|t| evolve(&b, &s, t)).transpose()?;
+    let equilibrium = equilibrium_near(&b, &sys, req, &s)?;
+    let hamiltonian = lag::hamiltonian(&b, &s.q, &momenta, s.t)
+        .map_err(|e| e.to_string())
+        .and_then(|h| if h.is_finite() { Ok(h) } else { Err("H(q, p) is not finite at this state".to_string()) });
+    let evolution = integrate(&b, &sys, &s, req, control, |watch, t| evolve_watched(&b, &s, t, watch))?;
+    control.report(1.0);
     Ok(Analysis {
         lab,
         accelerations: motion.qdd,
@@ -344,6 +461,176 @@ pub fn analyse(lab: Lab, req: &Request) -> Result<Analysis, LabError> {
         hamiltonian,
         evolution,
     })
+}
+
+/// The equilibrium near the guess (`req.equilibrium`) or the state, with its normal modes;
+/// an `Err` inside when there is none near the state, an error when there is none near a
+/// guess the user gave.
+fn equilibrium_near(
+    b: &crate::models::system::Bound<'_>,
+    sys: &System,
+    req: &Request,
+    s: &State,
+) -> Result<Result<EquilibriumReport, String>, LabError> {
+    let guess: Vec<f64> = match &req.equilibrium {
+        Some(g) => {
+            let mut q = s.q.clone();
+            for (name, v) in g {
+                let i = sys.coords.iter().position(|c| c == name).ok_or_else(|| {
+                    LabError::Input(format!(
+                        "{}: '{name}' is not a coordinate ({})",
+                        req.front.say("--equilibrium", "the equilibrium guess"),
+                        sys.coords.join(", ")
+                    ))
+                })?;
+                q[i] = *v;
+            }
+            q
+        }
+        None => s.q.clone(),
+    };
+    let equilibrium = if lag::Lagrangian::constraint_count(b) > 0 {
+        Err(CoreError::Domain(
+            "not searched for constrained systems; describe the system in coordinates that solve the constraints"
+                .into(),
+        ))
+    } else {
+        lag::equilibrium(b, &guess, s.t)
+    };
+    Ok(match equilibrium {
+        Ok(q) => match lag::oscillations(b, &q, s.t) {
+            Ok(osc) => {
+                let all = [osc.m.as_slice(), osc.k.as_slice(), osc.omega_squared.as_slice()].concat();
+                let shapes: Vec<f64> = osc.shapes.iter().flatten().copied().collect();
+                if all.iter().chain(&shapes).all(|x| x.is_finite()) {
+                    Ok(EquilibriumReport {
+                        m: rows(&osc.m),
+                        k: rows(&osc.k),
+                        omega2: osc.omega_squared,
+                        shapes: osc.shapes,
+                        stable: osc.stable,
+                        gyroscopic: osc.gyroscopic,
+                        q,
+                    })
+                } else {
+                    Err(format!(
+                        "{} at t = {}; no modes: M, K or ω² is not finite there",
+                        pairs(&sys.coords, &q),
+                        short(s.t)
+                    ))
+                }
+            }
+            // The equilibrium is there; only its small oscillations are not defined.
+            Err(e) => Err(format!("{} at t = {}; no modes: {e}", pairs(&sys.coords, &q), short(s.t))),
+        },
+        Err(e) if req.equilibrium.is_some() => {
+            return Err(LabError::Input(format!("no equilibrium near the guess: {e}")));
+        }
+        Err(e) => Err(format!("none near the state ({e})")),
+    })
+}
+
+/// The integration `req.evolve` asks for, run by `run(watch, duration)` under `control`:
+/// `None` when none is asked, the evolution or why it stopped (diagnosed from its last
+/// state), [`LabError::Cancelled`] when the control cancelled it.
+fn integrate(
+    b: &crate::models::system::Bound<'_>,
+    sys: &System,
+    s: &State,
+    req: &Request,
+    control: &Control,
+    run: impl FnOnce(&mut dyn FnMut(f64) -> bool, f64) -> Result<Evolution, Halted>,
+) -> Result<Option<Result<Evolution, Stopped>>, LabError> {
+    let Some(duration) = req.evolve else { return Ok(None) };
+    let mut watch = control.watch(s.t, duration);
+    match run(&mut watch, duration) {
+        Ok(ev) => Ok(Some(Ok(ev))),
+        Err(h) if h.error == CoreError::Stopped => Err(LabError::Cancelled),
+        Err(h) => Ok(Some(Err(Stopped {
+            reason: diagnose(b, sys, s, &h, duration),
+            cause: h.error,
+            steps: h.steps,
+            last: h.last,
+        }))),
+    }
+}
+
+/// Why an integration from `s0` stopped, read off the last state it reached, in the terms
+/// of the physics where possible:
+///
+/// 1. a coordinate near 0 where L is not finite (`r → 0` in a central potential: the
+///    orbit falls into the centre);
+/// 2. the mass matrix ∂²L/∂q̇² gone singular along the path (a kinetic term like |ẋ|⁴ at
+///    ẋ = 0: the equations no longer give ẍ);
+/// 3. a coordinate or velocity running off to infinity;
+/// 4. else the integrator's own reason (a stiff system, a step budget), with the time.
+fn diagnose<B: lag::Lagrangian + PhaseFunction>(b: &B, sys: &System, s0: &State, h: &Halted, duration: f64) -> String {
+    let last = &h.last;
+    let when = format!("t ≈ {}", short(last.t));
+    let of = format!("(stopped after {} steps, of T = {})", h.steps, short(duration));
+    let here = {
+        let second: Vec<String> = if sys.is_hamiltonian() { sys.momenta.clone() } else { sys.velocity_names() };
+        format!("{}, {}", pairs(&sys.coords, &last.q), pairs(&second, &last.qd))
+    };
+    match &h.error {
+        CoreError::Stiff { .. } => return format!("{}: a stiff system; shorten T or soften the fast part", h.error),
+        CoreError::Domain(_) if h.steps == 0 => return h.error.to_string(),
+        _ => {}
+    }
+    let value = |q: &[f64], qd: &[f64], t: f64| {
+        if sys.is_hamiltonian() { PhaseFunction::value(b, q, qd, t) } else { lag::Lagrangian::value(b, q, qd, t) }
+    };
+    let what = if sys.is_hamiltonian() { "H" } else { "L" };
+    for (i, c) in sys.coords.iter().enumerate() {
+        let near = last.q[i].abs() <= 1e-2 * (1.0 + s0.q[i].abs());
+        let mut at_zero = last.q.clone();
+        at_zero[i] = 0.0;
+        if near && !value(&at_zero, &last.qd, last.t).is_finite() {
+            return format!(
+                "{c} → 0: the motion runs into {c} = 0, where {what} is not finite, at {when} ({c} = {} when the integration stopped after {} steps, of T = {})",
+                short(last.q[i]),
+                h.steps,
+                short(duration)
+            );
+        }
+    }
+    if !sys.is_hamiltonian() {
+        let sigma = |s: &State| {
+            let m = lag::mass_matrix(b, s);
+            let sv = m.singular_values();
+            (sv.min(), sv.max())
+        };
+        let (_, start) = sigma(s0);
+        let (small, _) = sigma(last);
+        let cond = lag::condition_number(&lag::mass_matrix(b, last));
+        if start > 0.0 && (small <= 1e-6 * start || cond > 1e8) {
+            return format!(
+                "the mass matrix ∂²L/∂q̇² becomes singular along the path at {when}, at {here} (its smallest singular value is {}, against {} at the start): the equations of motion no longer give q̈ {of}",
+                short(small),
+                short(start)
+            );
+        }
+    }
+    let names: Vec<String> = if sys.is_hamiltonian() {
+        sys.coords.iter().chain(&sys.momenta).cloned().collect()
+    } else {
+        sys.coords.iter().cloned().chain(sys.velocity_names()).collect()
+    };
+    let start_size = s0.q.iter().chain(&s0.qd).fold(1.0f64, |a, x| a.max(x.abs()));
+    let values: Vec<f64> = last.q.iter().chain(&last.qd).copied().collect();
+    if let Some((k, v)) = values.iter().enumerate().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+        && v.abs() > 1e6 * start_size
+    {
+        return format!("{} runs off to infinity: {} = {} at {when} {of}", names[k], names[k], short(*v));
+    }
+    if let CoreError::TooManySteps { h: step, budget, .. } = &h.error {
+        return format!(
+            "{} {of}; about T = {} fits in the budget at this pace",
+            h.error,
+            short(*step * *budget as f64)
+        );
+    }
+    format!("{} at {here} {of}", h.error)
 }
 
 /// `name = value` pairs for the text report; values within 1e-12 of zero (an equilibrium
@@ -452,15 +739,19 @@ impl Analysis {
                 Err(e) => out.push(format!("equilibrium: {e}")),
             }
         }
-        if let Some(ev) = &self.evolution {
-            out.push(format!(
-                "after t = {} ({}): {}, {}",
-                short(ev.last.t - s.t),
-                ev.method,
-                pairs(&sys.coords, &ev.last.q),
-                pairs(&self.second_names(), &ev.last.qd)
-            ));
-            out.push(format!("  largest relative energy error on the way: {}", short(ev.max_energy_error)));
+        match &self.evolution {
+            Some(Ok(ev)) => {
+                out.push(format!(
+                    "after t = {} ({}): {}, {}",
+                    short(ev.last.t - s.t),
+                    ev.method,
+                    pairs(&sys.coords, &ev.last.q),
+                    pairs(&self.second_names(), &ev.last.qd)
+                ));
+                out.push(format!("  largest relative energy error on the way: {}", short(ev.max_energy_error)));
+            }
+            Some(Err(stop)) => out.push(format!("the integration stopped: {}", stop.reason)),
+            None => {}
         }
         // What the system is comes last: the results fit first on a small screen.
         out.push(String::new());
@@ -473,12 +764,15 @@ impl Analysis {
 
     /// The phase plot of the evolution: (q, q̇) for one coordinate, q_i(t) for several.
     pub fn plot(&self) -> Option<Plot> {
-        let ev = self.evolution.as_ref()?;
+        let ev = self.evolution.as_ref()?.as_ref().ok()?;
         let sys = &self.lab.system;
+        // Padded by 5% of the half-width, computed so that values near f64::MAX do not
+        // overflow the span (`crate::plot::check` refuses what still would).
         let range = |xs: &mut dyn Iterator<Item = f64>| {
             let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-            let pad = 0.05 * (hi - lo).max(1e-9);
-            (lo - pad, hi + pad)
+            let half = (0.5 * hi - 0.5 * lo).max(1e-9 * (1.0 + 0.5 * lo.abs() + 0.5 * hi.abs()));
+            let mid = 0.5 * lo + 0.5 * hi;
+            (mid - 1.1 * half, mid + 1.1 * half)
         };
         let second = self.second_names();
         let panel = if sys.dof() == 1 {
@@ -555,7 +849,16 @@ impl Analysis {
                 Err(why) => serde_json::json!({ "error": why }),
             };
         }
-        if let Some(ev) = &self.evolution {
+        if let Some(Err(stop)) = &self.evolution {
+            out["evolution_error"] = serde_json::json!(stop.reason);
+            out["stopped_at"] = serde_json::json!(keyed(
+                &sys.coords.iter().chain(&second).cloned().collect::<Vec<_>>(),
+                &stop.last.q.iter().chain(&stop.last.qd).copied().collect::<Vec<_>>()
+            ));
+            out["stopped_time"] = serde_json::json!(Num(stop.last.t));
+            out["steps"] = serde_json::json!(stop.steps);
+        }
+        if let Some(Ok(ev)) = &self.evolution {
             out["final_state"] = serde_json::json!(keyed(
                 &sys.coords.iter().chain(&second).cloned().collect::<Vec<_>>(),
                 &ev.last.q.iter().chain(&ev.last.qd).copied().collect::<Vec<_>>()

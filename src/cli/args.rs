@@ -345,7 +345,7 @@ pub enum Command {
     /// The Lagrangian lab: analyse a system at a state (accelerations, momenta, energy,
     /// cyclic coordinates, equilibrium and normal modes, Hamiltonian), optionally integrated.
     #[command(
-        after_help = "Examples:\n  lagrange lab --list\n  lagrange lab double-pendulum --state theta1=0.3,theta2=-0.2\n  lagrange lab bead-on-hoop --equilibrium theta=1 --param Omega=8\n  lagrange lab pendulum --evolve 100 --plot\n  lagrange lab --lagrangian 'm l^2 dtheta^2/2 + m g l cos(theta)' --param g=9.81 --json\n  lagrange lab --hamiltonian 'p_x^2/2 + x^4/4' --coords x --state x=1,p_x=0 --evolve 20\n\nExit status: 0 analysed, 2 the system or the state could not be read, the mass matrix is singular, or there is no equilibrium near --equilibrium."
+        after_help = "Examples:\n  lagrange lab --list\n  lagrange lab double-pendulum --state theta1=0.3,theta2=-0.2\n  lagrange lab bead-on-hoop --equilibrium theta=1 --param Omega=8\n  lagrange lab pendulum --evolve 100 --plot\n  lagrange lab --lagrangian 'm l^2 dtheta^2/2 + m g l cos(theta)' --param g=9.81 --json\n  lagrange lab --hamiltonian 'p_x^2/2 + x^4/4' --coords x --state x=1,p_x=0 --evolve 20\n\nExit status: 0 analysed, 2 the system or the state could not be read, the mass matrix is singular, a value is not finite, there is no equilibrium near --equilibrium, or the integration stopped before T (the analysis is still printed, with the reason)."
     )]
     Lab(LabArgs),
     /// Check exercise files and report every problem with file and exercise id.

@@ -701,7 +701,7 @@ fn lab(course: &Course, a: &LabArgs, out: Out, err: Out) -> i32 {
     if let Some(t) = a.evolve
         && !(t.is_finite() && (0.0..=1e6).contains(&t))
     {
-        return fail(err, &format!("--evolve {t} must be a time from 0 to 10⁶"));
+        return fail(err, &format!("--evolve {} must be a time from 0 to 10⁶", crate::numbers::short(t)));
     }
     let req = Request {
         preset: a.preset.clone(),
@@ -712,14 +712,23 @@ fn lab(course: &Course, a: &LabArgs, out: Out, err: Out) -> i32 {
         state,
         equilibrium,
         evolve: a.evolve,
+        front: lab::Front::Cli,
     };
-    let analysis = match lab::prepare(&course.systems, &req).and_then(|l| lab::analyse(l, &req)) {
+    let analysis = match lab::prepare(&course.systems, &req).and_then(|l| analyse_showing_progress(l, &req)) {
         Ok(x) => x,
         Err(e) => return fail(err, &e),
     };
+    // The static analysis stands when the integration stopped; the exit code says it did.
+    let code = match &analysis.evolution {
+        Some(Err(stop)) => {
+            let _ = writeln!(err, "lagrange: the integration stopped: {}", clean(&stop.reason));
+            USAGE
+        }
+        _ => OK,
+    };
     if a.json {
         let _ = writeln!(out, "{}", crate::json::to_string(&analysis.json()));
-        return OK;
+        return code;
     }
     for line in analysis.text() {
         // Wrap long lines, keeping their indentation.
@@ -730,19 +739,59 @@ fn lab(course: &Course, a: &LabArgs, out: Out, err: Out) -> i32 {
         }
     }
     if a.plot {
-        match analysis.plot() {
-            Some(p) => {
+        match analysis.plot().map(|p| p.check().map(|()| p)) {
+            Some(Ok(p)) => {
                 let _ = writeln!(out);
                 for line in crate::plot::render(&p, 80, 24, crate::plot::Mode::Ascii).lines {
                     let _ = writeln!(out, "{line}");
                 }
+            }
+            Some(Err(why)) => return fail(err, &format!("--plot: {why}")),
+            None if a.evolve.is_some() => {
+                let _ = writeln!(err, "lagrange: --plot draws a finished integration; this one stopped");
             }
             None => {
                 let _ = writeln!(err, "lagrange: --plot draws an integration: add --evolve T");
             }
         }
     }
-    OK
+    code
+}
+
+/// Runs the analysis on a worker thread; when it takes longer than half a second and
+/// stderr is a terminal, shows the fraction done on stderr, updated in place (stdout and
+/// JSON stay clean). Ctrl-C ends the process as usual, so a long integration can be
+/// cancelled.
+fn analyse_showing_progress(
+    lab: crate::lab::Lab,
+    req: &crate::lab::Request,
+) -> Result<crate::lab::Analysis, crate::lab::LabError> {
+    use std::io::IsTerminal;
+    use std::time::{Duration, Instant};
+    let control = crate::lab::Control::default();
+    let start = Instant::now();
+    let show = std::io::stderr().is_terminal();
+    std::thread::scope(|scope| {
+        let worker = scope.spawn(|| crate::lab::analyse_with(lab, req, &control));
+        let mut shown = String::new();
+        while !worker.is_finished() {
+            std::thread::sleep(Duration::from_millis(50));
+            if show && start.elapsed() > Duration::from_millis(500) {
+                let done = control.fraction();
+                let eta = if done > 0.0 { start.elapsed().as_secs_f64() * (1.0 / done - 1.0) } else { f64::NAN };
+                let eta = if eta.is_finite() { format!(", about {:.0} s to go", eta.ceil()) } else { String::new() };
+                let line = format!("lagrange: integrating… {:>3.0}%{eta} (Ctrl-C stops)", 100.0 * done);
+                if line != shown {
+                    eprint!("\r{line:<60}");
+                    shown = line;
+                }
+            }
+        }
+        if !shown.is_empty() {
+            eprint!("\r{}\r", " ".repeat(60));
+        }
+        worker.join().unwrap_or_else(|_| Err(crate::lab::LabError::Input("the analysis failed unexpectedly".into())))
+    })
 }
 
 /// One exercise's key: the reference for its parameters.

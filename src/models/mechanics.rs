@@ -454,9 +454,9 @@ pub struct Evolution {
     pub method: &'static str,
 }
 
-/// Calls `$body` with `N` set to the const `$n` (1 to 12).
+/// Calls `$body` with `N` set to the const `$n` (1 to 12); else `$none`.
 macro_rules! with_dim {
-    ($n:expr, $N:ident => $body:expr) => {
+    ($n:expr, $N:ident => $body:expr, else $none:expr) => {
         match $n {
             1 => {
                 const $N: usize = 1;
@@ -506,38 +506,84 @@ macro_rules! with_dim {
                 const $N: usize = 12;
                 $body
             }
-            _ => Err(CoreError::Domain("too many coordinates to integrate".into())),
+            _ => $none,
         }
     };
+}
+
+/// Steps an integration may take: DOPRI5 steps cost a mass matrix and a solve each, so
+/// a million is some seconds; the fixed-step Yoshida-4 costs a force per stage.
+pub const DOPRI5_BUDGET: usize = 1_000_000;
+pub const YOSHIDA_BUDGET: usize = 50_000_000;
+
+/// An integration that stopped before its end: why, after how many steps, and the last
+/// state it reached (finite), where a caller can look for the cause in physics terms (a
+/// coordinate at a singular point, a mass matrix gone singular, a value running off).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Halted {
+    pub error: CoreError,
+    pub steps: usize,
+    pub last: State,
+}
+
+impl Halted {
+    fn at_start(error: CoreError, s0: &State) -> Self {
+        Self { error, steps: 0, last: s0.clone() }
+    }
 }
 
 /// Integrates from `s0` for time `duration`: Yoshida-4 with a fixed step when the system is
 /// separable with a constant mass matrix (energy error bounded, no drift), else DOPRI5 at
 /// rtol 1e-12.
 pub fn evolve(l: &impl Lagrangian, s0: &State, duration: f64) -> Result<Evolution, CoreError> {
+    evolve_watched(l, s0, duration, &mut |_| true).map_err(|h| h.error)
+}
+
+/// [`evolve`] watched: `keep_going(t)` after every step (`false` stops it with
+/// [`CoreError::Stopped`]), a step budget enforced before it is spent (the fixed step is
+/// known in advance; DOPRI5's pace is projected, see [`ode::dopri5_watched`]), and every
+/// state checked finite. A failure keeps the last good state.
+pub fn evolve_watched(
+    l: &impl Lagrangian,
+    s0: &State,
+    duration: f64,
+    keep_going: &mut dyn FnMut(f64) -> bool,
+) -> Result<Evolution, Halted> {
     if !(duration.is_finite() && duration >= 0.0) || duration > 1e6 {
-        return Err(CoreError::Domain(format!("duration {duration} must be between 0 and 10⁶")));
+        return Err(Halted::at_start(
+            CoreError::Domain(format!("duration {} must be between 0 and 10⁶", crate::numbers::short(duration))),
+            s0,
+        ));
     }
     let n = l.dof();
     let e0 = lag::energy(l, s0);
+    if !e0.is_finite() {
+        return Err(Halted::at_start(CoreError::NotFinite { what: "the energy".into(), t: s0.t }, s0));
+    }
     let scale = e0.abs().max(1e-300);
     let mut probes = vec![s0.clone()];
     probes.extend(probe_states(s0));
     let samples_every = |steps: usize| (steps / 2000).max(1);
     if lag::is_separable(l, &probes) {
         let m = lag::mass_matrix(l, s0);
-        let minv = m
-            .clone()
-            .try_inverse()
-            .ok_or_else(|| CoreError::Singular { what: "M".into(), condition: f64::INFINITY })?;
+        // M need only be invertible here (an indefinite M is a regular Lagrangian): LU.
+        let minv =
+            m.clone().lu().try_inverse().ok_or_else(|| {
+                Halted::at_start(CoreError::Singular { what: "M".into(), condition: f64::INFINITY }, s0)
+            })?;
         // Steps: 2000 per period of the fastest local oscillation, at least 1000 in all.
         let k = lag::stiffness(l, &State { qd: vec![0.0; n], ..s0.clone() });
         let w2 = (&minv * &k).iter().map(|x| x.abs()).fold(0.0, f64::max).max(1e-12);
-        let h_target = (2.0 * std::f64::consts::PI / w2.sqrt() / 2000.0).min(duration / 1000.0).max(1e-6);
-        let steps = if duration == 0.0 { 0 } else { (duration / h_target).ceil() as usize };
-        if steps > 50_000_000 {
-            return Err(CoreError::Domain("the integration would take too many steps".into()));
+        if !w2.is_finite() {
+            return Err(Halted::at_start(CoreError::NotFinite { what: "the stiffness M⁻¹K".into(), t: s0.t }, s0));
         }
+        let h_target = (2.0 * std::f64::consts::PI / w2.sqrt() / 2000.0).min(duration / 1000.0);
+        let needed = if duration == 0.0 { 0.0 } else { (duration / h_target).ceil() };
+        if needed > YOSHIDA_BUDGET as f64 {
+            let error = CoreError::Stiff { omega: w2.sqrt(), needed, duration, budget: YOSHIDA_BUDGET };
+            return Err(Halted::at_start(error, s0));
+        }
+        let steps = needed as usize;
         let h = if steps == 0 { 0.0 } else { duration / steps as f64 };
         let t0 = s0.t;
         let force = |q: &[f64]| -> Vec<f64> {
@@ -553,19 +599,28 @@ pub fn evolve(l: &impl Lagrangian, s0: &State, duration: f64) -> Result<Evolutio
             let mut q: [f64; N] = std::array::from_fn(|i| s0.q[i]);
             let mut v: [f64; N] = std::array::from_fn(|i| s0.qd[i]);
             let mut samples = vec![s0.clone()];
+            let mut last = s0.clone();
             let mut worst: f64 = 0.0;
             let every = samples_every(steps);
             for k in 1..=steps {
                 ode::yoshida4_step(&accel, &mut q, &mut v, h);
                 let s = State { q: q.to_vec(), qd: v.to_vec(), t: t0 + k as f64 * h };
-                worst = worst.max((lag::energy(l, &s) - e0).abs() / scale);
-                if k % every == 0 || k == steps {
-                    samples.push(s);
+                let e = lag::energy(l, &s);
+                if !e.is_finite() {
+                    let what = if s.q.iter().chain(&s.qd).all(|x| x.is_finite()) { "the energy" } else { "the state" };
+                    return Err(Halted { error: CoreError::NotFinite { what: what.into(), t: s.t }, steps: k - 1, last });
                 }
+                worst = worst.max((e - e0).abs() / scale);
+                if k % every == 0 || k == steps {
+                    samples.push(s.clone());
+                }
+                if !keep_going(s.t) {
+                    return Err(Halted { error: CoreError::Stopped, steps: k, last: s });
+                }
+                last = s;
             }
-            let last = samples.last().cloned().unwrap_or_else(|| s0.clone());
             Ok(Evolution { samples, last, max_energy_error: worst, method: "yoshida4" })
-        });
+        }, else Err(Halted::at_start(too_many(), s0)));
     }
     let failure = std::cell::RefCell::new(None);
     with_dim!(2 * n, N => {
@@ -580,21 +635,38 @@ pub fn evolve(l: &impl Lagrangian, s0: &State, duration: f64) -> Result<Evolutio
             }
         };
         let y0: [f64; N] = std::array::from_fn(|i| if i < n { s0.q[i] } else { s0.qd[i - n] });
-        let tol = ode::Tolerances { rtol: 1e-12, atol: 1e-14, ..Default::default() };
-        let traj = ode::dopri5(rhs, s0.t, y0, s0.t + duration, tol).map_err(|e| failure.take().unwrap_or(e))?;
+        let tol = ode::Tolerances { rtol: 1e-12, atol: 1e-14, max_steps: DOPRI5_BUDGET, ..Default::default() };
+        let (traj, stop) = ode::dopri5_watched(rhs, s0.t, y0, s0.t + duration, tol, keep_going);
+        let at = |k: usize| State { q: traj.y[k][..n].to_vec(), qd: traj.y[k][n..].to_vec(), t: traj.t[k] };
+        if let Some(e) = stop {
+            let e = match e {
+                CoreError::NotFinite { .. } => failure.take().unwrap_or(e),
+                e => e,
+            };
+            return Err(Halted { error: e, steps: traj.t.len() - 1, last: at(traj.t.len() - 1) });
+        }
         let every = samples_every(traj.t.len());
         let mut samples = Vec::new();
         let mut worst: f64 = 0.0;
-        for (k, (t, y)) in traj.t.iter().zip(&traj.y).enumerate() {
-            let s = State { q: y[..n].to_vec(), qd: y[n..].to_vec(), t: *t };
-            worst = worst.max((lag::energy(l, &s) - e0).abs() / scale);
+        for k in 0..traj.t.len() {
+            let s = at(k);
+            let e = lag::energy(l, &s);
+            if !e.is_finite() {
+                let error = CoreError::NotFinite { what: "the energy".into(), t: s.t };
+                return Err(Halted { error, steps: k, last: at(k.saturating_sub(1)) });
+            }
+            worst = worst.max((e - e0).abs() / scale);
             if k % every == 0 || k + 1 == traj.t.len() {
                 samples.push(s);
             }
         }
         let last = samples.last().cloned().unwrap_or_else(|| s0.clone());
         Ok(Evolution { samples, last, max_energy_error: worst, method: "dopri5" })
-    })
+    }, else Err(Halted::at_start(too_many(), s0)))
+}
+
+fn too_many() -> CoreError {
+    CoreError::Domain("too many coordinates to integrate (at most 6)".into())
 }
 
 /// Integrates Hamilton's equations of `h` from `(q0, p0)` at `t0` for `duration` by DOPRI5
@@ -606,11 +678,30 @@ pub fn evolve_phase(
     t0: f64,
     duration: f64,
 ) -> Result<Evolution, CoreError> {
+    evolve_phase_watched(h, q0, p0, t0, duration, &mut |_| true).map_err(|h| h.error)
+}
+
+/// [`evolve_phase`] watched like [`evolve_watched`].
+pub fn evolve_phase_watched(
+    h: &impl hamiltonian::PhaseFunction,
+    q0: &[f64],
+    p0: &[f64],
+    t0: f64,
+    duration: f64,
+    keep_going: &mut dyn FnMut(f64) -> bool,
+) -> Result<Evolution, Halted> {
+    let start = State { q: q0.to_vec(), qd: p0.to_vec(), t: t0 };
     if !(duration.is_finite() && duration >= 0.0) || duration > 1e6 {
-        return Err(CoreError::Domain(format!("duration {duration} must be between 0 and 10⁶")));
+        return Err(Halted::at_start(
+            CoreError::Domain(format!("duration {} must be between 0 and 10⁶", crate::numbers::short(duration))),
+            &start,
+        ));
     }
     let n = h.dof();
     let e0 = h.value(q0, p0, t0);
+    if !e0.is_finite() {
+        return Err(Halted::at_start(CoreError::NotFinite { what: "H".into(), t: t0 }, &start));
+    }
     let scale = e0.abs().max(1e-300);
     with_dim!(2 * n, N => {
         let rhs = |t: f64, y: &[f64; N]| -> [f64; N] {
@@ -618,20 +709,30 @@ pub fn evolve_phase(
             std::array::from_fn(|i| if i < n { qd[i] } else { pd[i - n] })
         };
         let y0: [f64; N] = std::array::from_fn(|i| if i < n { q0[i] } else { p0[i - n] });
-        let tol = ode::Tolerances { rtol: 1e-12, atol: 1e-14, ..Default::default() };
-        let traj = ode::dopri5(rhs, t0, y0, t0 + duration, tol)?;
+        let tol = ode::Tolerances { rtol: 1e-12, atol: 1e-14, max_steps: DOPRI5_BUDGET, ..Default::default() };
+        let (traj, stop) = ode::dopri5_watched(rhs, t0, y0, t0 + duration, tol, keep_going);
+        let at = |k: usize| State { q: traj.y[k][..n].to_vec(), qd: traj.y[k][n..].to_vec(), t: traj.t[k] };
+        if let Some(e) = stop {
+            return Err(Halted { error: e, steps: traj.t.len() - 1, last: at(traj.t.len() - 1) });
+        }
         let every = (traj.t.len() / 2000).max(1);
         let mut samples = Vec::new();
         let mut worst: f64 = 0.0;
-        for (k, (t, y)) in traj.t.iter().zip(&traj.y).enumerate() {
-            worst = worst.max((h.value(&y[..n], &y[n..], *t) - e0).abs() / scale);
+        for k in 0..traj.t.len() {
+            let s = at(k);
+            let e = h.value(&s.q, &s.qd, s.t);
+            if !e.is_finite() {
+                let error = CoreError::NotFinite { what: "H".into(), t: s.t };
+                return Err(Halted { error, steps: k, last: at(k.saturating_sub(1)) });
+            }
+            worst = worst.max((e - e0).abs() / scale);
             if k % every == 0 || k + 1 == traj.t.len() {
-                samples.push(State { q: y[..n].to_vec(), qd: y[n..].to_vec(), t: *t });
+                samples.push(s);
             }
         }
-        let last = samples.last().cloned().unwrap_or(State { q: q0.to_vec(), qd: p0.to_vec(), t: t0 });
+        let last = samples.last().cloned().unwrap_or(start.clone());
         Ok(Evolution { samples, last, max_energy_error: worst, method: "dopri5" })
-    })
+    }, else Err(Halted::at_start(too_many(), &start)))
 }
 
 /// `sup_v (p·v − f(v))` for a formula `f`: one variable by bracketing (non-smooth `f` and

@@ -128,16 +128,18 @@ pub fn mass_matrix(l: &impl Lagrangian, s: &State) -> DMatrix<f64> {
     m
 }
 
-/// The condition number of a symmetric matrix after Jacobi scaling `D^{-1/2} M D^{-1/2}`,
-/// `D = diag|M_ii|` (ratio of largest to smallest |eigenvalue|). The scaling makes it blind
-/// to the units of the coordinates: polar coordinates far out (`M = diag(m, m r²)`) are
-/// well-conditioned at any r, while a mass matrix that is singular in every scaling (two
-/// coordinates moving together) stays infinite.
+/// The condition number of a symmetric matrix after symmetric scaling `D^{-1/2} M D^{-1/2}`,
+/// `D = diag(‖row_i‖)` (ratio of largest to smallest |eigenvalue|). The scaling makes it
+/// blind to the units of the coordinates: polar coordinates far out (`M = diag(m, m r²)`)
+/// are well-conditioned at any r, while a mass matrix that is singular in every scaling
+/// (two coordinates moving together) stays infinite. Row norms rather than the diagonal
+/// (Jacobi scaling): an indefinite M such as that of `L = ẋẏ − xy`, `[[0, 1], [1, 0]]`,
+/// has a zero diagonal and is still perfectly regular; only a zero row is singular.
 pub fn condition_number(m: &DMatrix<f64>) -> f64 {
     if m.iter().any(|x| !x.is_finite()) {
         return f64::INFINITY;
     }
-    let d: Vec<f64> = m.diagonal().iter().map(|x| x.abs().sqrt()).collect();
+    let d: Vec<f64> = m.row_iter().map(|r| r.norm().sqrt()).collect();
     if d.contains(&0.0) {
         return f64::INFINITY;
     }
@@ -186,7 +188,9 @@ pub struct Motion {
 }
 
 /// `q̈` from the Euler-Lagrange equations at `s` (and the multipliers of the constraints).
-/// A singular mass matrix is refused with its condition number.
+/// A singular mass matrix is refused with its condition number. M need only be invertible,
+/// not positive definite (`L = ẋẏ − xy` is regular with det M = −1): Cholesky is the fast
+/// path for the usual positive-definite M, partial-pivoting LU solves the rest.
 pub fn accelerations(l: &impl Lagrangian, s: &State) -> Result<Motion, CoreError> {
     check_state(l, s)?;
     let n = l.dof();

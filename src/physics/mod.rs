@@ -46,6 +46,27 @@ pub enum CoreError {
     /// A matrix that must be inverted is singular, or too close to it to trust the result.
     #[error("{what} is singular{}", condition_text(*condition))]
     Singular { what: String, condition: f64 },
+    /// A quantity came out NaN or infinite at time `t` of an integration.
+    #[error("{what} is not finite at t = {}", crate::numbers::short(*t))]
+    NotFinite { what: String, t: f64 },
+    /// An integration would need more steps than its budget: at `t` the steps take `h`
+    /// each, so the rest of the time needs about `needed` steps in all. The step size is
+    /// the sign of a stiff system or of a motion running into a singularity.
+    #[error(
+        "at t = {} the steps are down to h ≈ {}: the whole time would need about {} steps, more than the budget of {}",
+        crate::numbers::short(*t), crate::numbers::short(*h), crate::numbers::short(*needed), crate::numbers::short(*budget as f64)
+    )]
+    TooManySteps { t: f64, h: f64, needed: f64, budget: usize },
+    /// A fixed-step integration would need more steps than its budget to resolve the
+    /// fastest oscillation `omega` over `duration` (a stiff system).
+    #[error(
+        "the fastest oscillation, ω ≈ {}, would need about {} steps over T = {}, more than the budget of {}",
+        crate::numbers::short(*omega), crate::numbers::short(*needed), crate::numbers::short(*duration), crate::numbers::short(*budget as f64)
+    )]
+    Stiff { omega: f64, needed: f64, duration: f64, budget: usize },
+    /// The caller asked an integration to stop (see `ode::dopri5_watched`).
+    #[error("stopped")]
+    Stopped,
 }
 
 fn condition_text(condition: f64) -> String {

@@ -12,6 +12,7 @@
 //! measure each method's order and long-time behaviour directly.
 
 use super::CoreError;
+use crate::numbers::short;
 
 /// A state vector of fixed dimension.
 pub type State<const N: usize> = [f64; N];
@@ -68,21 +69,84 @@ pub fn dopri5<const N: usize>(
     t1: f64,
     tol: Tolerances,
 ) -> Result<Trajectory<N>, CoreError> {
+    match run_dopri5(f, t0, y0, t1, tol, None) {
+        (traj, None) => Ok(traj),
+        (_, Some(e)) => Err(e),
+    }
+}
+
+/// [`dopri5`] for a long integration someone waits for. `keep_going(t)` is called after
+/// every accepted step with the time reached; `false` stops with [`CoreError::Stopped`]
+/// (how a caller cancels or shows progress, without the core knowing of threads or
+/// clocks). The step budget `tol.max_steps` is enforced by projection: once the steps so
+/// far plus the remaining time at the recent pace would exceed it, the integration stops
+/// with [`CoreError::TooManySteps`] at once, rather than after spending the whole budget
+/// (a stiff system or a collapse shows in the step size long before). Returns the
+/// trajectory reached and, when it stopped early, why.
+pub fn dopri5_watched<const N: usize>(
+    f: impl Fn(f64, &State<N>) -> State<N>,
+    t0: f64,
+    y0: State<N>,
+    t1: f64,
+    tol: Tolerances,
+    keep_going: &mut dyn FnMut(f64) -> bool,
+) -> (Trajectory<N>, Option<CoreError>) {
+    run_dopri5(f, t0, y0, t1, tol, Some(keep_going))
+}
+
+/// The pace over the last `window` accepted steps (time per step): a passage through a
+/// pericentre does not look like a collapse, a collapse does not hide behind an early
+/// stretch of long steps.
+struct Pace {
+    times: Vec<f64>,
+    next: usize,
+}
+
+impl Pace {
+    fn new(budget: usize) -> Self {
+        Self { times: Vec::with_capacity((budget / 100).clamp(100, 10_000)), next: 0 }
+    }
+
+    /// Records the time of an accepted step; the time per step over the window once full.
+    fn record(&mut self, t: f64) -> Option<f64> {
+        let cap = self.times.capacity();
+        if self.times.len() < cap {
+            self.times.push(t);
+            return None;
+        }
+        let oldest = std::mem::replace(&mut self.times[self.next], t);
+        self.next = (self.next + 1) % cap;
+        Some((t - oldest).abs() / cap as f64)
+    }
+}
+
+fn run_dopri5<const N: usize>(
+    f: impl Fn(f64, &State<N>) -> State<N>,
+    t0: f64,
+    y0: State<N>,
+    t1: f64,
+    tol: Tolerances,
+    mut watch: Option<&mut dyn FnMut(f64) -> bool>,
+) -> (Trajectory<N>, Option<CoreError>) {
     let span = t1 - t0;
+    let mut out = Trajectory { t: vec![t0], y: vec![y0], rejected: 0 };
     if !span.is_finite() || y0.iter().any(|x| !x.is_finite()) {
-        return Err(CoreError::Domain("the time span and the initial state must be finite".into()));
+        return (out, Some(CoreError::Domain("the time span and the initial state must be finite".into())));
     }
     let dir = if span >= 0.0 { 1.0 } else { -1.0 };
-    let mut out = Trajectory { t: vec![t0], y: vec![y0], rejected: 0 };
     if span == 0.0 {
-        return Ok(out);
+        return (out, None);
     }
     let (mut t, mut y) = (t0, y0);
     let mut h = (span.abs() * 1e-3).min(tol.max_step) * dir;
+    // Below this a step no longer moves t: relative to t, or to the span when it is short
+    // (an integration over 1e-300 takes steps of 1e-303).
+    let floor = |t: f64| 1e-14 * t.abs().max(span.abs().min(1.0));
+    let mut pace = Pace::new(tol.max_steps);
     let mut k1 = f(t, &y);
     for _ in 0..tol.max_steps {
         if (t1 - t) * dir <= 0.0 {
-            return Ok(out);
+            return (out, None);
         }
         if (t + h - t1) * dir > 0.0 {
             h = t1 - t;
@@ -110,7 +174,7 @@ pub fn dopri5<const N: usize>(
         }
         // f64::max skips a NaN, so a NaN derivative is caught on the new state itself.
         if !err.is_finite() || y5.iter().any(|v| !v.is_finite()) {
-            return Err(CoreError::Domain(format!("the solution is not finite at t = {t}")));
+            return (out, Some(CoreError::NotFinite { what: "the solution".into(), t }));
         }
         if err <= 1.0 {
             t += h;
@@ -118,17 +182,29 @@ pub fn dopri5<const N: usize>(
             k1 = k[6]; // first-same-as-last
             out.t.push(t);
             out.y.push(y);
+            if let Some(keep_going) = watch.as_mut() {
+                if !keep_going(t) {
+                    return (out, Some(CoreError::Stopped));
+                }
+                let steps = out.t.len() - 1;
+                if let Some(per_step) = pace.record(t) {
+                    let needed = steps as f64 + (t1 - t).abs() / per_step;
+                    if needed > tol.max_steps as f64 && (t1 - t) * dir > 0.0 {
+                        return (out, Some(CoreError::TooManySteps { t, h: per_step, needed, budget: tol.max_steps }));
+                    }
+                }
+            }
         } else {
             out.rejected += 1;
         }
         // Step-size control with safety factor 0.9, growth limited to [0.2, 5].
         let factor = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
         h = (h * factor).abs().min(tol.max_step) * dir;
-        if h.abs() < 1e-14 * t.abs().max(1.0) {
-            return Err(CoreError::NoConvergence(format!("step size underflow at t = {t}")));
+        if h.abs() < floor(t) {
+            return (out, Some(CoreError::NoConvergence(format!("step size underflow at t = {}", short(t)))));
         }
     }
-    Err(CoreError::NoConvergence(format!("more than {} steps", tol.max_steps)))
+    (out, Some(CoreError::NoConvergence(format!("more than {} steps", tol.max_steps))))
 }
 
 /// One velocity-Verlet step for `q̈ = a(q)` (unit mass): kick, drift, kick.

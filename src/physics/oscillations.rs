@@ -16,7 +16,8 @@ pub struct NormalModes {
 }
 
 /// Solves `K a = ω² M a` for symmetric K and symmetric positive-definite M by Cholesky
-/// reduction: `M = L Lᵀ`, `C = L⁻¹ K L⁻ᵀ`, `C y = ω² y`, `a = L⁻ᵀ y` (triangular solves).
+/// reduction. Here M must be positive definite, not only invertible: normal modes with real
+/// ω² and an M-orthonormal basis exist only for a positive kinetic energy. The reduction: `M = L Lᵀ`, `C = L⁻¹ K L⁻ᵀ`, `C y = ω² y`, `a = L⁻ᵀ y` (triangular solves).
 pub fn normal_modes(m: &DMatrix<f64>, k: &DMatrix<f64>) -> Result<NormalModes, CoreError> {
     let n = m.nrows();
     if m.ncols() != n || k.nrows() != n || k.ncols() != n || n == 0 {
@@ -30,7 +31,9 @@ pub fn normal_modes(m: &DMatrix<f64>, k: &DMatrix<f64>) -> Result<NormalModes, C
         return Err(CoreError::Domain("M and K must be finite".into()));
     }
     let chol =
-        m.clone().cholesky().ok_or_else(|| CoreError::Domain("the mass matrix M is not positive definite".into()))?;
+        m.clone().cholesky().ok_or_else(|| CoreError::Domain(
+            "the mass matrix M is not positive definite (normal modes need a positive kinetic energy; M may still be invertible)".into(),
+        ))?;
     let l = chol.l();
     // X = L⁻¹ K, then C = L⁻¹ Xᵀ = L⁻¹ K L⁻ᵀ (K symmetric).
     let x = l.solve_lower_triangular(k).ok_or_else(|| CoreError::Domain("singular Cholesky factor".into()))?;

@@ -65,6 +65,28 @@ pub struct Plot {
     pub legend: Vec<(String, String)>,
 }
 
+impl Plot {
+    /// Refuses a plot whose axes cannot be drawn: a range that is not finite, empty, or
+    /// whose width overflows (its ticks and labels would be NaN). The error names the panel
+    /// and the axis, so the caller can say which parameter pushed it there.
+    pub fn check(&self) -> Result<(), String> {
+        for panel in self.rows.iter().flatten() {
+            for (axis, name, (lo, hi)) in [("x", &panel.x_name, panel.x_range), ("y", &panel.y_name, panel.y_range)] {
+                if !(lo.is_finite() && hi.is_finite() && (hi - lo).is_finite() && hi > lo) {
+                    let name = if name.is_empty() { String::new() } else { format!(" ({name})") };
+                    return Err(format!(
+                        "the {axis} axis{name} of '{}' cannot be drawn: it would run from {} to {}",
+                        panel.title,
+                        crate::numbers::short(lo),
+                        crate::numbers::short(hi)
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 impl std::fmt::Debug for Plot {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Plot").field("title", &self.title).finish_non_exhaustive()

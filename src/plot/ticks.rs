@@ -28,7 +28,8 @@ fn nice(x: f64, round: bool) -> f64 {
 
 /// About `count` round tick values inside `[lo, hi]`.
 pub fn ticks(lo: f64, hi: f64, count: usize) -> Vec<f64> {
-    if !(lo.is_finite() && hi.is_finite()) || hi <= lo || count == 0 {
+    // A span that overflows (−1e308 to 1e308) would make every tick NaN.
+    if !(lo.is_finite() && hi.is_finite() && (hi - lo).is_finite()) || hi <= lo || count == 0 {
         return Vec::new();
     }
     let range = nice(hi - lo, false);

@@ -30,6 +30,9 @@ pub enum PlotError {
     /// Parameters that do not make sense together (a bound orbit needs E < 0, …).
     #[error("{0}")]
     Params(String),
+    /// The parameters push an axis out of the finite numbers (see `Plot::check`).
+    #[error("{0}; try less extreme parameters")]
+    Axis(String),
     #[error("{0}")]
     Core(#[from] CoreError),
 }
@@ -78,8 +81,11 @@ impl PlotSpec {
         Ok(p)
     }
 
+    /// The plot with `overrides`, refused when they make an axis non-finite.
     pub fn build_with(&self, overrides: &[String]) -> Result<Plot, PlotError> {
-        (self.build)(&self.params(overrides)?)
+        let plot = (self.build)(&self.params(overrides)?)?;
+        plot.check().map_err(PlotError::Axis)?;
+        Ok(plot)
     }
 }
 

@@ -1,0 +1,280 @@
+//! The lab never freezes and never reports nonsense as success: integrations that stop keep
+//! the static analysis and say why, stiff systems stop within their step budget, NaN and
+//! infinity are errors, numbers print at display precision, cancellation works, messages
+//! speak the front end's language, plots refuse axes they cannot draw.
+
+use insta_cmd::get_cargo_bin;
+use lagrange::lab::{self, Analysis, Control, Front, Lab, LabError, Request};
+use lagrange::models::mechanics::{DOPRI5_BUDGET, YOSHIDA_BUDGET};
+use lagrange::physics::CoreError;
+use lagrange::physics::ode::{self, Tolerances};
+use std::process::Command;
+
+fn presets() -> lagrange::models::Systems {
+    lagrange::course::bundled().course.systems
+}
+
+fn typed(l: &str, params: &[(&str, f64)], state: &[(&str, f64)], evolve: Option<f64>) -> Request {
+    Request {
+        lagrangian: Some(l.into()),
+        params: params.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
+        state: state.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
+        evolve,
+        ..Default::default()
+    }
+}
+
+fn run(req: &Request) -> Result<Analysis, LabError> {
+    lab::analyse(lab::prepare(&presets(), req)?, req)
+}
+
+fn stopped(a: &Analysis) -> &lab::Stopped {
+    match &a.evolution {
+        Some(Err(s)) => s,
+        other => panic!("expected a stopped integration, got {other:?}"),
+    }
+}
+
+#[test]
+fn the_lab_types_can_move_to_a_worker_thread() {
+    fn send<T: Send>() {}
+    send::<Lab>();
+    send::<Request>();
+    send::<Analysis>();
+    send::<LabError>();
+    send::<Control>();
+}
+
+#[test]
+fn a_stiff_fixed_step_integration_is_refused_before_it_starts() {
+    let req = typed("m dx^2/2 - k x^2/2", &[("k", 1e15)], &[("x", 1.0)], Some(20.0));
+    let a = run(&req).unwrap();
+    // The static analysis stands.
+    assert!((a.accelerations[0] + 1e15).abs() < 1e3, "{:?}", a.accelerations);
+    let s = stopped(&a);
+    let CoreError::Stiff { omega, needed, budget, .. } = s.cause else { panic!("{:?}", s.cause) };
+    assert_eq!(budget, YOSHIDA_BUDGET);
+    assert!(needed > budget as f64, "{needed}");
+    assert!((omega - 1e15f64.sqrt()).abs() < 1e-6 * omega);
+    assert_eq!(s.steps, 0);
+    assert!(s.reason.contains("ω ≈ 3.162e7") && s.reason.contains("stiff"), "{}", s.reason);
+    assert!(!a.text().join("\n").contains("NaN"));
+}
+
+#[test]
+fn a_stiff_adaptive_integration_stops_by_projection_well_inside_its_budget() {
+    // M = 1 + x²/10 depends on x, so DOPRI5 runs: ω ≈ 1e5 over T = 20 is ~10⁸ steps.
+    let req = typed("(1 + x^2/10) dx^2/2 - k x^2/2", &[("k", 1e10)], &[("x", 1.0)], Some(20.0));
+    let a = run(&req).unwrap();
+    let s = stopped(&a);
+    let CoreError::TooManySteps { needed, budget, h, .. } = s.cause else { panic!("{:?}", s.cause) };
+    assert_eq!(budget, DOPRI5_BUDGET);
+    assert!(needed > budget as f64 && h > 0.0, "{needed} {h}");
+    assert!(s.steps <= budget / 50, "{} steps", s.steps);
+    assert!(s.reason.contains("budget"), "{}", s.reason);
+}
+
+#[test]
+fn the_watched_integrator_stops_when_asked_and_projects_its_budget() {
+    let tol = Tolerances { max_steps: 100_000, ..Tolerances::default() };
+    let mut calls = 0;
+    let (traj, stop) = ode::dopri5_watched(|_, y: &[f64; 2]| [y[1], -y[0]], 0.0, [1.0, 0.0], 100.0, tol, &mut |_| {
+        calls += 1;
+        calls < 10
+    });
+    assert_eq!(stop, Some(CoreError::Stopped));
+    assert_eq!(traj.t.len(), 11);
+    // ω = 1e4 over T = 1e3 needs ~10⁸ steps: refused after the first window of 1000.
+    let (traj, stop) =
+        ode::dopri5_watched(|_, y: &[f64; 2]| [y[1], -1e8 * y[0]], 0.0, [1.0, 0.0], 1e3, tol, &mut |_| true);
+    assert!(matches!(stop, Some(CoreError::TooManySteps { .. })), "{stop:?}");
+    assert!(traj.t.len() <= 2_000, "{}", traj.t.len());
+}
+
+#[test]
+fn a_collapsing_orbit_keeps_its_static_analysis_and_names_r_to_0() {
+    let req = Request { preset: Some("relativistic-central".into()), evolve: Some(10.0), ..Default::default() };
+    let a = run(&req).unwrap();
+    assert_eq!(a.accelerations.len(), 2);
+    assert!(a.energy.is_finite() && a.momenta.iter().all(|p| p.is_finite()));
+    let s = stopped(&a);
+    assert!(s.reason.contains("r → 0") && s.reason.contains("r = 0"), "{}", s.reason);
+    assert!(s.last.q[0] < 0.01, "{:?}", s.last);
+    let text = a.text().join("\n");
+    assert!(text.contains("accelerations:") && text.contains("the integration stopped: r → 0"), "{text}");
+    let json = a.json();
+    assert!(json["evolution_error"].as_str().unwrap().contains("r → 0"));
+    assert!(json.get("accelerations").is_some() && json.get("stopped_at").is_some());
+    assert!(json.get("final_state").is_none());
+    assert!(a.plot().is_none());
+}
+
+#[test]
+fn a_kinetic_term_that_vanishes_is_a_singular_mass_matrix_along_the_path() {
+    let req = Request { preset: Some("homogeneous-kinetic".into()), evolve: Some(10.0), ..Default::default() };
+    let s = run(&req).unwrap().evolution.unwrap().unwrap_err();
+    assert!(s.reason.contains("mass matrix") && s.reason.contains("singular along the path"), "{}", s.reason);
+    assert!(!s.reason.contains("underflow at t = 2.468338762813311"));
+}
+
+#[test]
+fn an_indefinite_mass_matrix_is_regular() {
+    // L = ẋẏ − xy: p_x = ẏ, p_y = ẋ, and Euler-Lagrange gives ÿ = −y, ẍ = −x; det M = −1.
+    let (x, y, dx, dy) = (0.3, -0.7, 0.2, 0.5);
+    let req = typed("dx dy - x y", &[], &[("x", x), ("y", y), ("dx", dx), ("dy", dy)], Some(2.0));
+    let a = run(&req).unwrap();
+    assert!((a.accelerations[0] + x).abs() < 1e-12 && (a.accelerations[1] + y).abs() < 1e-12, "{:?}", a.accelerations);
+    assert!((a.momenta[0] - dy).abs() < 1e-12 && (a.momenta[1] - dx).abs() < 1e-12);
+    // Each coordinate oscillates on its own: x(t) = x cos t + ẋ sin t.
+    let ev = a.evolution.as_ref().unwrap().as_ref().unwrap();
+    let t = ev.last.t;
+    assert!((ev.last.q[0] - (x * t.cos() + dx * t.sin())).abs() < 1e-8, "{:?}", ev.last);
+    assert!((ev.last.q[1] - (y * t.cos() + dy * t.sin())).abs() < 1e-8, "{:?}", ev.last);
+    // Its equilibrium has no normal modes (those need a positive-definite M), and says so.
+    let why = a.equilibrium.unwrap_err();
+    assert!(why.contains("positive definite") && !why.contains("singular"), "{why}");
+    // A mass matrix that is singular in every scaling still is.
+    let e = run(&typed("(dx + dy)^2/2 - x^2 - y^2", &[], &[], None)).unwrap_err();
+    assert!(e.to_string().contains("singular"), "{e}");
+}
+
+#[test]
+fn nan_and_infinity_are_errors_naming_the_quantity_and_the_state() {
+    let e = run(&typed("0/0 + dx^2", &[], &[("x", 1.0)], None)).unwrap_err();
+    let LabError::NotFinite { what, at } = &e else { panic!("{e}") };
+    assert!(what.contains("Lagrangian") && at.contains("x = 1"), "{e}");
+    let h = Request { hamiltonian: Some("inf".into()), coords: Some(vec!["x".into()]), ..Default::default() };
+    assert!(matches!(run(&h), Err(LabError::NotFinite { .. })));
+    let h =
+        Request { hamiltonian: Some("p_x^2/2 + inf*x".into()), coords: Some(vec!["x".into()]), ..Default::default() };
+    assert!(matches!(run(&h), Err(LabError::NotFinite { .. })));
+}
+
+#[test]
+fn cancelling_returns_cancelled_and_progress_reaches_one() {
+    let req = Request { preset: Some("double-pendulum".into()), evolve: Some(1000.0), ..Default::default() };
+    let control = Control::default();
+    control.cancel();
+    let lab = lab::prepare(&presets(), &req).unwrap();
+    assert_eq!(lab::analyse_with(lab, &req, &control).unwrap_err(), LabError::Cancelled);
+    assert_eq!(LabError::Cancelled.to_string(), "cancelled");
+    // From another thread, as the TUI does.
+    let control = Control::default();
+    let worker = {
+        let (lab, req, control) = (lab::prepare(&presets(), &req).unwrap(), req.clone(), control.clone());
+        std::thread::spawn(move || lab::analyse_with(lab, &req, &control))
+    };
+    control.cancel();
+    assert!(matches!(worker.join().unwrap(), Err(LabError::Cancelled)));
+    let short = Request { preset: Some("pendulum".into()), evolve: Some(5.0), ..Default::default() };
+    let control = Control::default();
+    lab::analyse_with(lab::prepare(&presets(), &short).unwrap(), &short, &control).unwrap();
+    assert_eq!(control.fraction(), 1.0);
+}
+
+#[test]
+fn messages_name_the_front_ends_own_way() {
+    let cli = run(&typed("x^2", &[], &[], None)).unwrap_err().to_string();
+    assert!(cli.contains("--coords"), "{cli}");
+    let tui = Request { front: Front::Tui, ..typed("x^2", &[], &[], None) };
+    let tui = run(&tui).unwrap_err().to_string();
+    assert!(!tui.contains("--") && tui.contains("dx^2"), "{tui}");
+    let none = Request { front: Front::Tui, ..Default::default() };
+    let e = run(&none).unwrap_err().to_string();
+    assert!(!e.contains("--") && e.contains("Tab"), "{e}");
+}
+
+#[test]
+fn plots_refuse_axes_that_are_not_finite() {
+    use lagrange::plot::{Layer, Panel, Plot, Style};
+    let panel = Panel::new("wide", (-1e308, 1e308), (0.0, 1.0), "q", "p")
+        .with(Layer::Curve { points: vec![(0.0, 0.0)], style: Style::Line });
+    let plot = Plot { title: "t".into(), rows: vec![vec![panel]], legend: Vec::new() };
+    let e = plot.check().unwrap_err();
+    assert!(e.contains("x axis (q)") && e.contains("'wide'"), "{e}");
+    assert!(lagrange::plot::ticks::ticks(-1e308, 1e308, 5).is_empty());
+    // Every plot of the catalog at extreme parameter values: refused, or drawn without NaN.
+    for spec in lagrange::plots::all() {
+        for (name, _, _) in spec.params {
+            for v in ["1e300", "-1e300", "1e-300"] {
+                if let Ok(p) = spec.build_with(&[format!("{name}={v}")]) {
+                    let lines = lagrange::plot::render(&p, 80, 24, lagrange::plot::Mode::Ascii).lines;
+                    let text = lines.join("\n");
+                    assert!(!text.contains("NaN"), "{} {name}={v}:\n{text}", spec.name);
+                }
+            }
+        }
+    }
+}
+
+fn lagrange(args: &[&str]) -> (Option<i32>, String, String) {
+    let out = Command::new(get_cargo_bin("lagrange"))
+        .args(args)
+        .env("LAGRANGE_PROGRESS", "/nonexistent/progress.json")
+        .env_remove("LAGRANGE_EXERCISES")
+        .output()
+        .unwrap();
+    (out.status.code(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+#[test]
+fn the_cli_keeps_the_analysis_and_exits_2_when_an_integration_stops() {
+    let (code, out, err) =
+        lagrange(&["lab", "--lagrangian", "m dx^2/2 - k x^2/2", "--param", "k=1e15", "--evolve", "20"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(out.contains("accelerations:") && out.contains("ω ≈ 3.162e7"), "{out}");
+    assert!(err.contains("the integration stopped") && !out.contains("NaN"), "{err}");
+    let (code, out, _) = lagrange(&["lab", "relativistic-central", "--evolve", "10", "--json"]);
+    assert_eq!(code, Some(2));
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(json["evolution_error"].as_str().unwrap().contains("r → 0"));
+}
+
+#[test]
+fn the_cli_refuses_nan_and_infinity_with_exit_2() {
+    for args in [
+        vec!["lab", "--lagrangian", "0/0 + dx^2"],
+        vec!["lab", "--hamiltonian", "inf", "--coords", "x"],
+        vec!["lab", "--lagrangian", "0/0 + dx^2", "--json"],
+    ] {
+        let (code, out, err) = lagrange(&args);
+        assert_eq!(code, Some(2), "{args:?}");
+        assert!(err.contains("not finite"), "{args:?}: {err}");
+        assert!(!out.contains("NaN") && !out.to_lowercase().contains("inf"), "{args:?}: {out}");
+    }
+}
+
+#[test]
+fn tiny_and_huge_times_print_at_display_precision() {
+    let long_number = long_digit_run;
+    for args in [
+        vec!["lab", "pendulum", "--evolve", "1e-300", "--plot"],
+        vec!["lab", "double-pendulum", "--evolve", "1e-300"],
+        vec!["lab", "relativistic-central", "--evolve", "1e-300"],
+        vec!["lab", "--hamiltonian", "p_x^2/2 + x^2/2", "--coords", "x", "--evolve", "1e-300"],
+        vec!["lab", "pendulum", "--evolve", "1e-320"],
+        vec!["lab", "pendulum", "--evolve", "1e300"],
+    ] {
+        let (code, out, err) = lagrange(&args);
+        assert!(code.is_some(), "{args:?}");
+        for text in [&out, &err] {
+            assert!(long_number(text).is_none(), "{args:?}: {:?} in\n{text}", long_number(text));
+        }
+    }
+}
+
+/// The first run of more than 8 digits (display precision is 4 significant digits; the
+/// longest honest run is an exponent or a step count like 10000000).
+fn long_digit_run(text: &str) -> Option<String> {
+    let mut run = String::new();
+    for c in text.chars().chain(std::iter::once(' ')) {
+        if c.is_ascii_digit() {
+            run.push(c);
+        } else if run.len() > 8 {
+            return Some(run);
+        } else {
+            run.clear();
+        }
+    }
+    None
+}

@@ -547,7 +547,7 @@ fn integrate(
         Ok(ev) => Ok(Some(Ok(ev))),
         Err(h) if h.error == CoreError::Stopped => Err(LabError::Cancelled),
         Err(h) => Ok(Some(Err(Stopped {
-            reason: diagnose(b, sys, s, &h, duration),
+            reason: diagnose(b, sys, s, &h, duration, req.front),
             cause: h.error,
             steps: h.steps,
             last: h.last,
@@ -564,7 +564,16 @@ fn integrate(
 ///    ẋ = 0: the equations no longer give ẍ);
 /// 3. a coordinate or velocity running off to infinity;
 /// 4. else the integrator's own reason (a stiff system, a step budget), with the time.
-fn diagnose<B: lag::Lagrangian + PhaseFunction>(b: &B, sys: &System, s0: &State, h: &Halted, duration: f64) -> String {
+///
+/// The advice at the end is worded for `front` (the TUI integrates over a fixed time).
+fn diagnose<B: lag::Lagrangian + PhaseFunction>(
+    b: &B,
+    sys: &System,
+    s0: &State,
+    h: &Halted,
+    duration: f64,
+    front: Front,
+) -> String {
     let last = &h.last;
     let when = format!("t ≈ {}", short(last.t));
     let of = format!("(stopped after {} steps, of T = {})", h.steps, short(duration));
@@ -573,7 +582,10 @@ fn diagnose<B: lag::Lagrangian + PhaseFunction>(b: &B, sys: &System, s0: &State,
         format!("{}, {}", pairs(&sys.coords, &last.q), pairs(&second, &last.qd))
     };
     match &h.error {
-        CoreError::Stiff { .. } => return format!("{}: a stiff system; shorten T or soften the fast part", h.error),
+        CoreError::Stiff { .. } => {
+            let advice = front.say("shorten --evolve T or soften the fast part", "soften the fast part");
+            return format!("{}: a stiff system; {advice}", h.error);
+        }
         CoreError::Domain(_) if h.steps == 0 => return h.error.to_string(),
         _ => {}
     }
@@ -623,9 +635,11 @@ fn diagnose<B: lag::Lagrangian + PhaseFunction>(b: &B, sys: &System, s0: &State,
     {
         return format!("{} runs off to infinity: {} = {} at {when} {of}", names[k], names[k], short(*v));
     }
-    if let CoreError::TooManySteps { h: step, budget, .. } = &h.error {
+    if let CoreError::TooManySteps { h: step, budget, .. } = &h.error
+        && front == Front::Cli
+    {
         return format!(
-            "{} {of}; about T = {} fits in the budget at this pace",
+            "{} {of}; about --evolve {} fits in the budget at this pace",
             h.error,
             short(*step * *budget as f64)
         );

@@ -179,6 +179,11 @@ fn messages_name_the_front_ends_own_way() {
     let tui = Request { front: Front::Tui, ..typed("x^2", &[], &[], None) };
     let tui = run(&tui).unwrap_err().to_string();
     assert!(!tui.contains("--") && tui.contains("dx^2"), "{tui}");
+    let stiff = typed("m dx^2/2 - k x^2/2", &[("k", 1e15)], &[("x", 1.0)], Some(20.0));
+    assert!(stopped(&run(&stiff).unwrap()).reason.contains("--evolve"));
+    let stiff = Request { front: Front::Tui, ..stiff };
+    let reason = stopped(&run(&stiff).unwrap()).reason.clone();
+    assert!(!reason.contains("--") && reason.contains("stiff"), "{reason}");
     let none = Request { front: Front::Tui, ..Default::default() };
     let e = run(&none).unwrap_err().to_string();
     assert!(!e.contains("--") && e.contains("Tab"), "{e}");

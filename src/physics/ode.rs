@@ -99,17 +99,20 @@ pub fn dopri5_watched<const N: usize>(
 /// stretch of long steps.
 struct Pace {
     times: Vec<f64>,
+    window: usize,
     next: usize,
 }
 
 impl Pace {
+    /// A window of 1% of the budget (100 to 10 000 steps): decided within a percent of it.
     fn new(budget: usize) -> Self {
-        Self { times: Vec::with_capacity((budget / 100).clamp(100, 10_000)), next: 0 }
+        let window = (budget / 100).clamp(100, 10_000);
+        Self { times: Vec::with_capacity(window), window, next: 0 }
     }
 
     /// Records the time of an accepted step; the time per step over the window once full.
     fn record(&mut self, t: f64) -> Option<f64> {
-        let cap = self.times.capacity();
+        let cap = self.window;
         if self.times.len() < cap {
             self.times.push(t);
             return None;

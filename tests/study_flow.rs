@@ -416,3 +416,39 @@ fn color_always_keeps_colour_under_no_color() {
         .unwrap();
     assert!(status.success(), "the child's checks failed (run it with --nocapture to see)");
 }
+
+/// The lab, from the chapter list's lab row, with the preset `name` selected.
+fn lab_on(a: &mut App, name: &str) {
+    press(a, &[K::Text("G"), K::Code(KeyCode::Up), enter()]);
+    assert_eq!(a.screen, Screen::Lab);
+    let row = a.lab.as_ref().unwrap().presets.iter().position(|p| p == name).unwrap();
+    press(a, &vec![K::Code(KeyCode::Down); row]);
+}
+
+#[test]
+fn the_lab_works_off_the_ui_thread_keeps_the_static_analysis_and_can_be_cancelled() {
+    // The orbit that falls into the centre: the screen stays live while it runs, and the
+    // result keeps the accelerations and energy beside why the integration stopped.
+    let mut a = app(100, 30);
+    lab_on(&mut a, "relativistic-central");
+    press(&mut a, &[enter()]);
+    assert!(a.lab_busy());
+    assert!(screen_text(&a).contains("Esc cancels"));
+    press(&mut a, &[K::Code(KeyCode::Down), K::Code(KeyCode::Up)]);
+    assert!(a.lab_busy() || a.poll_lab(), "keys are taken while it runs");
+    a.wait_lab();
+    let out = a.lab.as_ref().unwrap().output.join("\n");
+    assert!(out.contains("energy"), "the static analysis is kept: {out}");
+    assert!(out.contains("r = 0") || out.contains("r → 0") || out.contains("centre"), "{out}");
+    assert!(!out.contains("NaN") && !out.contains("--"), "TUI words, no NaN, no CLI flags: {out}");
+    // Esc while it runs cancels it (whether the worker saw the flag before finishing is a
+    // race; either way the lab is free again and says what happened).
+    let mut b = app(100, 30);
+    lab_on(&mut b, "relativistic-central");
+    press(&mut b, &[enter(), K::Code(KeyCode::Esc)]);
+    assert!(b.status.as_deref().unwrap_or_default().contains("Cancelling") || !b.lab_busy());
+    b.wait_lab();
+    assert!(!b.lab_busy() && b.screen == Screen::Lab);
+    let out = b.lab.as_ref().unwrap().output.join("\n");
+    assert!(out.contains("Cancelled") || out.contains("energy"), "{out}");
+}

@@ -301,6 +301,9 @@ fn the_lab_analyses_presets_and_typed_lagrangians() {
         let row = a.lab.as_ref().unwrap().presets.iter().position(|p| p == "double-pendulum").unwrap();
         press(&mut a, &vec![K::Code(KeyCode::Down); row]);
         press(&mut a, &[K::Code(KeyCode::Enter)]);
+        // The analysis runs on a worker; the screen says so until it is back.
+        assert!(a.lab_busy() && screen_text(&a).contains("analysing double-pendulum…"));
+        a.wait_lab();
         let text = screen_text(&a);
         assert!(text.contains("ω² = 5.747, 33.49 (stable)"), "{text}");
         insta::assert_snapshot!("tui_lab_preset", render(&a));
@@ -311,11 +314,13 @@ fn the_lab_analyses_presets_and_typed_lagrangians() {
         let mut a = app(80, 24);
         open_lab(&mut a);
         press(&mut a, &[K::Code(KeyCode::Tab), K::Text("m dx^2/2 - k x^2/2; k=4; x=1"), K::Code(KeyCode::Enter)]);
+        a.wait_lab();
         let text = screen_text(&a);
         assert!(text.contains("ddx = -4") && text.contains("ω² = 4 (stable)"), "{text}");
         insta::assert_snapshot!("tui_lab_typed", render(&a));
         // A formula that does not parse gets the checker's caret display.
         press(&mut a, &[K::Ctrl('u'), K::Text("dx^2/2 - k x^^2"), K::Code(KeyCode::Enter)]);
+        a.wait_lab();
         let text = screen_text(&a);
         assert!(text.contains("^ an operator needs something on its"), "{text}");
         insta::assert_snapshot!("tui_lab_bad_formula", render(&a));
@@ -325,7 +330,9 @@ fn the_lab_analyses_presets_and_typed_lagrangians() {
         for (w, h) in [(60, 18), (120, 40), (200, 60)] {
             let mut a = app(w, h);
             open_lab(&mut a);
-            press(&mut a, &[K::Code(KeyCode::Enter), K::Text("p")]);
+            press(&mut a, &[K::Code(KeyCode::Enter)]);
+            a.wait_lab();
+            press(&mut a, &[K::Text("p")]);
             let _ = render(&a);
         }
     });

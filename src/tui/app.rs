@@ -174,6 +174,43 @@ pub struct App {
     pub drafts: std::collections::HashMap<String, String>,
     /// The lowercased text search looks through, built at the first search.
     search_index: std::cell::OnceCell<Vec<SearchEntry>>,
+    /// The lab analysis running on a worker thread, if one is.
+    pub lab_job: Option<LabJob>,
+}
+
+/// A lab analysis on a worker thread: the UI keeps drawing, shows its progress and can
+/// cancel it; the result comes back over a channel, already turned into lines and a plot.
+pub struct LabJob {
+    pub control: crate::lab::Control,
+    pub started: std::time::Instant,
+    /// What is being analysed, for the "analysing …" line.
+    pub what: String,
+    result: std::sync::mpsc::Receiver<Result<crate::lab::Analysis, crate::lab::LabError>>,
+}
+
+/// What the lab shows of a finished job.
+struct LabOutcome {
+    output: Vec<String>,
+    plot: Option<crate::plot::Plot>,
+    error: bool,
+}
+
+impl LabOutcome {
+    /// The analysis as text and its plot (built here: a plot holds closures that stay on
+    /// the UI thread), or the error in lines.
+    fn of(result: Result<crate::lab::Analysis, crate::lab::LabError>) -> Self {
+        match result {
+            Ok(a) => LabOutcome { output: a.text(), plot: a.plot(), error: false },
+            Err(crate::lab::LabError::Cancelled) => LabOutcome {
+                output: vec!["Cancelled (Esc). Enter analyses the system again.".into()],
+                plot: None,
+                error: true,
+            },
+            Err(e) => {
+                LabOutcome { output: e.to_string().lines().map(str::to_string).collect(), plot: None, error: true }
+            }
+        }
+    }
 }
 
 /// What the search looks through for one exercise, lowercased once.
@@ -254,6 +291,7 @@ impl App {
             review_cursor: 0,
             help_scroll: 0,
             search_index: std::cell::OnceCell::new(),
+            lab_job: None,
         }
     }
 
@@ -945,12 +983,61 @@ impl App {
         self.screen = Screen::Lab;
     }
 
-    /// Runs the lab on the selected preset, or on the typed Lagrangian.
-    fn run_lab(&mut self) {
+    /// Whether a lab analysis is running.
+    pub fn lab_busy(&self) -> bool {
+        self.lab_job.is_some()
+    }
+
+    /// Takes in a finished lab job's result, if there is one; reports whether anything
+    /// changed (the loop calls this between events, and redraws).
+    pub fn poll_lab(&mut self) -> bool {
+        let Some(job) = &self.lab_job else { return false };
+        match job.result.try_recv() {
+            Ok(result) => self.finish_lab(Some(LabOutcome::of(result))),
+            Err(std::sync::mpsc::TryRecvError::Empty) => return false,
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => self.finish_lab(None),
+        }
+        true
+    }
+
+    /// Waits for the running lab job and takes in its result (headless tests and benches).
+    pub fn wait_lab(&mut self) {
+        if let Some(job) = &self.lab_job {
+            let outcome = job.result.recv().ok().map(LabOutcome::of);
+            self.finish_lab(outcome);
+        }
+    }
+
+    fn finish_lab(&mut self, outcome: Option<LabOutcome>) {
+        self.lab_job = None;
         let Some(lab) = self.lab.as_mut() else { return };
-        let mut req = crate::lab::Request { evolve: Some(20.0), ..Default::default() };
+        let outcome = outcome.unwrap_or_else(|| LabOutcome {
+            output: vec!["The analysis stopped without a result (an internal error); please report it.".into()],
+            plot: None,
+            error: true,
+        });
+        lab.scroll = 0;
+        lab.output = outcome.output;
+        lab.error = outcome.error;
+        lab.plot = outcome.plot.map(Rc::new);
+        if lab.plot.is_none() {
+            lab.plot_open = false;
+        }
+    }
+
+    /// Runs the lab on the selected preset, or on the typed Lagrangian: the request is read
+    /// here, the analysis runs on a worker thread (see [`LabJob`]).
+    fn run_lab(&mut self) {
+        if self.lab_busy() {
+            self.status = Some("An analysis is running: Esc cancels it.".into());
+            return;
+        }
+        let Some(lab) = self.lab.as_mut() else { return };
+        let mut req = crate::lab::Request { evolve: Some(20.0), front: crate::lab::Front::Tui, ..Default::default() };
+        let what;
         if let Some(name) = lab.presets.get(lab.cursor) {
             req.preset = Some(name.clone());
+            what = name.clone();
         } else {
             let text = lab.input.text();
             let mut parts = text.split(';');
@@ -972,25 +1059,28 @@ impl App {
             }
             // Settings of coordinates and velocities are the state; the rest, parameters.
             let (state, params) = crate::lab::split_settings(&formula, settings);
+            what = crate::text::clean(&formula).into_owned();
             req.lagrangian = Some(formula);
             req.params = params;
             req.state = state;
         }
-        let result = crate::lab::prepare(&self.course.systems, &req).and_then(|l| crate::lab::analyse(l, &req));
-        lab.scroll = 0;
-        match result {
-            Ok(a) => {
-                lab.output = a.text();
-                lab.error = false;
-                lab.plot = a.plot().map(Rc::new);
-            }
+        let prepared = match crate::lab::prepare(&self.course.systems, &req) {
+            Ok(p) => p,
             Err(e) => {
-                lab.output = e.to_string().lines().map(str::to_string).collect();
-                lab.error = true;
-                lab.plot = None;
-                lab.plot_open = false;
+                self.finish_lab(Some(LabOutcome::of(Err(e))));
+                return;
             }
-        }
+        };
+        let control = crate::lab::Control::default();
+        let (tx, rx) = std::sync::mpsc::channel();
+        let worker = control.clone();
+        std::thread::spawn(move || {
+            // The app may be gone (quit while analysing): then nobody listens, and that is fine.
+            let _ = tx.send(crate::lab::analyse_with(prepared, &req, &worker));
+        });
+        lab.output.clear();
+        lab.plot_open = false;
+        self.lab_job = Some(LabJob { control, started: std::time::Instant::now(), what, result: rx });
     }
 
     fn update_lab(&mut self, action: Action) {
@@ -1000,6 +1090,13 @@ impl App {
         };
         let rows = lab.presets.len() + 1;
         match action {
+            // While an analysis runs, Esc cancels it (the list still moves).
+            Action::Back | Action::FocusText if self.lab_job.is_some() => {
+                if let Some(job) = &self.lab_job {
+                    job.control.cancel();
+                }
+                self.status = Some("Cancelling the analysis…".into());
+            }
             Action::Up => lab.cursor = lab.cursor.saturating_sub(1),
             Action::Down => lab.cursor = (lab.cursor + 1).min(rows - 1),
             Action::First => lab.cursor = 0,

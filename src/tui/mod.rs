@@ -125,9 +125,14 @@ const EVENTS_PER_FRAME: usize = 4096;
 
 fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App, save_to: Option<&Path>) -> std::io::Result<()> {
     loop {
+        app.poll_lab();
         let size = terminal.size()?;
         app.viewport = (size.width, size.height);
         terminal.draw(|f| view::draw(f, app))?;
+        // While the lab works, redraw ten times a second for its progress line.
+        if app.lab_busy() && !event::poll(std::time::Duration::from_millis(100))? {
+            continue;
+        }
         let mut handled = 0;
         loop {
             let action = match event::read()? {

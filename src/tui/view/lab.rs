@@ -8,7 +8,7 @@ use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Position, Rect};
 use ratatui::style::Style;
 use ratatui::text::Line;
-use ratatui::widgets::{Block, List, ListItem, ListState, Paragraph};
+use ratatui::widgets::{Block, List, ListItem, ListState, Paragraph, Wrap};
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     let Some(lab) = app.lab.as_ref() else { return };
@@ -32,7 +32,22 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     let mut state = ListState::default().with_selected(Some(lab.cursor));
     frame.render_stateful_widget(list, list_area, &mut state);
 
-    if lab.plot_open
+    if let Some(job) = &app.lab_job {
+        // The analysis runs on a worker: say what, how far, and how to stop it.
+        let secs = job.started.elapsed().as_secs_f64();
+        let progress = if secs >= 0.5 {
+            format!(" · {:.0}% of the integration · {secs:.1} s", 100.0 * job.control.fraction())
+        } else {
+            String::new()
+        };
+        let lines = vec![
+            Line::from(format!("analysing {}…{progress}", fit(&job.what, 40).trim_end())),
+            Line::from(""),
+            Line::styled("Esc cancels; the rest of the lab keeps working.", app.theme.dim),
+        ];
+        let block = Block::bordered().title(" analysis ");
+        frame.render_widget(Paragraph::new(lines).block(block).wrap(Wrap { trim: true }), out_area);
+    } else if lab.plot_open
         && let Some(plot) = &lab.plot
     {
         let block = Block::bordered().title(" plot (p hides it) ");

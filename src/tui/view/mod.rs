@@ -72,6 +72,7 @@ fn key_hints(app: &App) -> (&'static [&'static str], &'static [&'static str]) {
             (&["↑↓ move", "Enter open", "u next unsolved", "/ search"], &["? help", "q quit"])
         }
         Context::Review => (&["↑↓ move", "Enter practise", "Esc back"], &["? help", "q quit"]),
+        Context::Lab if app.lab_busy() => (&["analysing…", "↑↓ move"], &["Esc cancel", "? help"]),
         Context::Lab => (
             &["↑↓ move", "Enter analyse", "Tab type L", "p plot", "/ search", "PgUp/PgDn scroll"],
             &["Esc back", "? help"],

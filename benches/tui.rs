@@ -54,7 +54,40 @@ fn keys(c: &mut Criterion) {
                 key_and_frame(&mut a, &mut t, black_box(Action::Backspace));
             });
         });
+        // Search by words: type a letter of a two-word query, then take it back.
+        let mut a = app(a.course.clone());
+        let _ = a.update(Action::OpenSearch);
+        for c in "pendulum doubl".chars() {
+            let _ = a.update(Action::Insert(c));
+        }
+        g.bench_function(format!("{name}: search, type then delete"), |b| {
+            b.iter(|| {
+                key_and_frame(&mut a, &mut t, Action::Insert('e'));
+                key_and_frame(&mut a, &mut t, black_box(Action::Backspace));
+            });
+        });
     }
+    // A long verdict (the bundled course only): scroll it down and up from the field.
+    let mut a = app(lagrange::course::bundled().course);
+    let (c, e) = a.position("2.9-foucault-modes").unwrap();
+    for _ in 0..c {
+        let _ = a.update(Action::Down);
+    }
+    let _ = a.update(Action::Open);
+    for _ in 0..e {
+        let _ = a.update(Action::Down);
+    }
+    let _ = a.update(Action::Open);
+    let _ = a.update(Action::Paste("sqrt(g/l) - Omega, sqrt(g/l) + Omega".into()));
+    let _ = a.update(Action::Submit);
+    a.viewport = (60, 18);
+    let mut t = Terminal::new(TestBackend::new(60, 18)).unwrap();
+    g.bench_function("bundled course: long verdict at 60x18, PgDn then PgUp", |b| {
+        b.iter(|| {
+            key_and_frame(&mut a, &mut t, Action::PageDown);
+            key_and_frame(&mut a, &mut t, black_box(Action::PageUp));
+        });
+    });
     g.finish();
 }
 

@@ -91,3 +91,74 @@ fn merging_is_a_union_that_keeps_repeats_and_the_later_review() {
     assert_eq!(progress::load(&path).progress.status("x"), Status::Solved);
     assert_eq!(mine.status("x"), Status::Solved, "the saving copy sees the other's work too");
 }
+
+mod properties {
+    use lagrange::clock::Timestamp;
+    use lagrange::progress::Progress;
+    use proptest::prelude::*;
+
+    /// A random history: attempts at a few exercises at a few times, some hints, some
+    /// solutions seen, some practice rounds.
+    fn history() -> impl Strategy<Value = Progress> {
+        let event = (0..4usize, 0..6i64, any::<bool>(), 0..3u8, 0..4u8);
+        proptest::collection::vec(event, 0..20).prop_map(|mut events| {
+            // One copy's clock runs forward.
+            events.sort_by_key(|e| e.1);
+            let mut p = Progress::default();
+            for (ex, at, correct, answer, extra) in events {
+                let id = format!("e{ex}");
+                let now = Timestamp { seconds: 1_800_000_000 + at * 3600, nanos: 0 };
+                match extra {
+                    0 => p.entry(&id).hints_used += 1,
+                    1 => p.start_round(&id, now),
+                    2 => p.entry(&id).solution_seen = true,
+                    _ => {}
+                }
+                p.record_at(&id, &answer.to_string(), correct, now);
+            }
+            p
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+
+        /// Whatever two copies hold, the merge keeps every attempt of each, solved if either
+        /// solved, the most hints; merging again changes nothing; the JSON still reads back.
+        #[test]
+        fn merge_loses_nothing_and_is_idempotent(a in history(), b in history()) {
+            let mut m = a.clone();
+            m.merge(&b);
+            for (id, e) in a.exercises.iter().chain(&b.exercises) {
+                let got = m.get(id).unwrap();
+                prop_assert!(got.solved || !e.solved);
+                prop_assert!(got.hints_used >= e.hints_used);
+                prop_assert!(got.solution_seen || !e.solution_seen);
+                for at in &e.attempts {
+                    let want = e.attempts.iter().filter(|x| *x == at).count();
+                    let have = got.attempts.iter().filter(|x| *x == at).count();
+                    prop_assert!(have >= want.min(lagrange::progress::MAX_ATTEMPTS), "{at:?}");
+                }
+                prop_assert!(got.attempts.windows(2).all(|w| w[0].at <= w[1].at));
+            }
+            let mut twice = m.clone();
+            twice.merge(&b);
+            prop_assert_eq!(&twice, &m);
+            let json = serde_json::to_string(&m).unwrap();
+            let back: Progress = serde_json::from_str(&json).unwrap();
+            prop_assert_eq!(back, m);
+        }
+
+        /// Arbitrary bytes as a progress file never panic the loader or the merging save.
+        #[test]
+        fn any_file_on_disk_is_survived(bytes in proptest::collection::vec(any::<u8>(), 0..300)) {
+            let dir = tempfile::tempdir().unwrap();
+            let path = dir.path().join("p.json");
+            std::fs::write(&path, &bytes).unwrap();
+            let mut p = Progress::default();
+            p.record("x", "1", true);
+            lagrange::progress::save_merged(&path, &mut p).unwrap();
+            prop_assert_eq!(lagrange::progress::load(&path).progress.status("x"), lagrange::progress::Status::Solved);
+        }
+    }
+}

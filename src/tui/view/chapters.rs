@@ -110,7 +110,10 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
         let lines: Vec<Line> = ch
             .exercises
             .iter()
-            .map(|e| Line::from(format!("{} {}", super::mark(app.progress.status(e.id())), e.spec.title)))
+            .map(|e| {
+                let kind = e.kind().name().replace('_', "-");
+                Line::from(format!("{} {} · {kind}", super::mark(app.progress.status(e.id())), e.spec.title))
+            })
             .collect();
         let preview = Paragraph::new(lines)
             .block(Block::bordered().title(format!(" {} · {} ", app.chapter_label(&ch.number), ch.title)))

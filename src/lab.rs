@@ -635,14 +635,30 @@ fn diagnose<B: lag::Lagrangian + PhaseFunction>(
     {
         return format!("{} runs off to infinity: {} = {} at {when} {of}", names[k], names[k], short(*v));
     }
-    if let CoreError::TooManySteps { h: step, budget, .. } = &h.error
-        && front == Front::Cli
-    {
-        return format!(
-            "{} {of}; about --evolve {} fits in the budget at this pace",
-            h.error,
-            short(*step * *budget as f64)
-        );
+    if let CoreError::TooManySteps { h: step, budget, .. } = &h.error {
+        // The fastest oscillation at the start, √max|M⁻¹K|, says whether the pace is that of
+        // a stiff spring (a few steps a period of a large ω) or only of a long time.
+        let fast = (!sys.is_hamiltonian())
+            .then(|| {
+                let rest = State { qd: vec![0.0; s0.qd.len()], ..s0.clone() };
+                let k = lag::stiffness(b, &rest);
+                lag::mass_matrix(b, &rest).lu().solve(&k).map(|x| x.iter().fold(0.0f64, |a, v| a.max(v.abs())).sqrt())
+            })
+            .flatten()
+            .filter(|w| w.is_finite() && *w > 0.0)
+            .map(|w| {
+                format!(
+                    "; the fastest oscillation, ω ≈ {}, takes about {} steps a period",
+                    short(w),
+                    short((2.0 * std::f64::consts::PI / (w * step)).max(1.0).round())
+                )
+            })
+            .unwrap_or_default();
+        let fits = match front {
+            Front::Cli => format!("; about --evolve {} fits in the budget at this pace", short(*step * *budget as f64)),
+            Front::Tui => String::new(),
+        };
+        return format!("{}{fast} {of}{fits}", h.error);
     }
     format!("{} at {here} {of}", h.error)
 }

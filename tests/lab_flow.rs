@@ -71,7 +71,7 @@ fn a_stiff_adaptive_integration_stops_by_projection_well_inside_its_budget() {
     assert_eq!(budget, DOPRI5_BUDGET);
     assert!(needed > budget as f64 && h > 0.0, "{needed} {h}");
     assert!(s.steps <= budget / 50, "{} steps", s.steps);
-    assert!(s.reason.contains("budget"), "{}", s.reason);
+    assert!(s.reason.contains("budget") && s.reason.contains("ω ≈ 95346"), "{}", s.reason);
 }
 
 #[test]

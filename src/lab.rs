@@ -630,9 +630,8 @@ fn diagnose<B: lag::Lagrangian + PhaseFunction>(
     };
     let start_size = s0.q.iter().chain(&s0.qd).fold(1.0f64, |a, x| a.max(x.abs()));
     let values: Vec<f64> = last.q.iter().chain(&last.qd).copied().collect();
-    if let Some((k, v)) = values.iter().enumerate().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-        && v.abs() > 1e6 * start_size
-    {
+    // A coordinate first: when x runs off, so does ẋ, and "x runs off" is the news.
+    if let Some((k, v)) = values.iter().enumerate().find(|(_, v)| v.abs() > 1e6 * start_size) {
         return format!("{} runs off to infinity: {} = {} at {when} {of}", names[k], names[k], short(*v));
     }
     if let CoreError::TooManySteps { h: step, budget, .. } = &h.error {

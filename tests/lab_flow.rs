@@ -118,6 +118,22 @@ fn a_kinetic_term_that_vanishes_is_a_singular_mass_matrix_along_the_path() {
 }
 
 #[test]
+fn a_motion_that_blows_up_in_finite_time_runs_off_to_infinity() {
+    // ẍ = 4x³ from x = 1 at rest: x reaches infinity at t ≈ 0.93.
+    let s = run(&typed("dx^2/2 + x^4", &[], &[("x", 1.0)], Some(20.0))).unwrap().evolution.unwrap().unwrap_err();
+    assert!(s.reason.starts_with("x runs off to infinity") && s.reason.contains("t ≈ 0.9"), "{}", s.reason);
+    let h = Request {
+        hamiltonian: Some("p_x^2/2 - 1/abs(x)".into()),
+        coords: Some(vec!["x".into()]),
+        state: vec![("x".into(), 1.0)],
+        evolve: Some(20.0),
+        ..Default::default()
+    };
+    let s = run(&h).unwrap().evolution.unwrap().unwrap_err();
+    assert!(s.reason.contains("x → 0") && s.reason.contains("where H is not finite"), "{}", s.reason);
+}
+
+#[test]
 fn an_indefinite_mass_matrix_is_regular() {
     // L = ẋẏ − xy: p_x = ẏ, p_y = ẋ, and Euler-Lagrange gives ÿ = −y, ẍ = −x; det M = −1.
     let (x, y, dx, dy) = (0.3, -0.7, 0.2, 0.5);

@@ -373,7 +373,7 @@ pub fn analyse(lab: Lab, req: &Request) -> Result<Analysis, LabError> {
     analyse_with(lab, req, &Control::default())
 }
 
-/// `what` at state `s`, as the text of a [`LabError::NotFinite`].
+/// The state `s` in the system's own names (`x = 1, dx = 0, t = 0`), for messages.
 fn state_text(sys: &System, s: &State) -> String {
     let second: Vec<String> = if sys.is_hamiltonian() { sys.momenta.clone() } else { sys.velocity_names() };
     format!("{}, {}, t = {}", pairs(&sys.coords, &s.q), pairs(&second, &s.qd), short(s.t))

@@ -373,7 +373,7 @@ pub fn analyse(lab: Lab, req: &Request) -> Result<Analysis, LabError> {
     analyse_with(lab, req, &Control::default())
 }
 
-/// `what` at state `s`, as the text of a [`LabError::NotFinite`].
+/// The state `s` in the system's own names (`x = 1, dx = 0, t = 0`), for messages.
 fn state_text(sys: &System, s: &State) -> String {
     let second: Vec<String> = if sys.is_hamiltonian() { sys.momenta.clone() } else { sys.velocity_names() };
     format!("{}, {}, t = {}", pairs(&sys.coords, &s.q), pairs(&second, &s.qd), short(s.t))
@@ -630,19 +630,34 @@ fn diagnose<B: lag::Lagrangian + PhaseFunction>(
     };
     let start_size = s0.q.iter().chain(&s0.qd).fold(1.0f64, |a, x| a.max(x.abs()));
     let values: Vec<f64> = last.q.iter().chain(&last.qd).copied().collect();
-    if let Some((k, v)) = values.iter().enumerate().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-        && v.abs() > 1e6 * start_size
-    {
+    // A coordinate first: when x runs off, so does ẋ, and "x runs off" is the news.
+    if let Some((k, v)) = values.iter().enumerate().find(|(_, v)| v.abs() > 1e6 * start_size) {
         return format!("{} runs off to infinity: {} = {} at {when} {of}", names[k], names[k], short(*v));
     }
-    if let CoreError::TooManySteps { h: step, budget, .. } = &h.error
-        && front == Front::Cli
-    {
-        return format!(
-            "{} {of}; about --evolve {} fits in the budget at this pace",
-            h.error,
-            short(*step * *budget as f64)
-        );
+    if let CoreError::TooManySteps { h: step, budget, .. } = &h.error {
+        // The fastest oscillation at the start, √max|M⁻¹K|, says whether the pace is that of
+        // a stiff spring (a few steps a period of a large ω) or only of a long time.
+        let fast = (!sys.is_hamiltonian())
+            .then(|| {
+                let rest = State { qd: vec![0.0; s0.qd.len()], ..s0.clone() };
+                let k = lag::stiffness(b, &rest);
+                lag::mass_matrix(b, &rest).lu().solve(&k).map(|x| x.iter().fold(0.0f64, |a, v| a.max(v.abs())).sqrt())
+            })
+            .flatten()
+            .filter(|w| w.is_finite() && *w > 0.0)
+            .map(|w| {
+                format!(
+                    "; the fastest oscillation, ω ≈ {}, takes about {} steps a period",
+                    short(w),
+                    short((2.0 * std::f64::consts::PI / (w * step)).max(1.0).round())
+                )
+            })
+            .unwrap_or_default();
+        let fits = match front {
+            Front::Cli => format!("; about --evolve {} fits in the budget at this pace", short(*step * *budget as f64)),
+            Front::Tui => String::new(),
+        };
+        return format!("{}{fast} {of}{fits}", h.error);
     }
     format!("{} at {here} {of}", h.error)
 }

@@ -71,7 +71,7 @@ fn a_stiff_adaptive_integration_stops_by_projection_well_inside_its_budget() {
     assert_eq!(budget, DOPRI5_BUDGET);
     assert!(needed > budget as f64 && h > 0.0, "{needed} {h}");
     assert!(s.steps <= budget / 50, "{} steps", s.steps);
-    assert!(s.reason.contains("budget"), "{}", s.reason);
+    assert!(s.reason.contains("budget") && s.reason.contains("ω ≈ 95346"), "{}", s.reason);
 }
 
 #[test]
@@ -115,6 +115,22 @@ fn a_kinetic_term_that_vanishes_is_a_singular_mass_matrix_along_the_path() {
     let s = run(&req).unwrap().evolution.unwrap().unwrap_err();
     assert!(s.reason.contains("mass matrix") && s.reason.contains("singular along the path"), "{}", s.reason);
     assert!(!s.reason.contains("underflow at t = 2.468338762813311"));
+}
+
+#[test]
+fn a_motion_that_blows_up_in_finite_time_runs_off_to_infinity() {
+    // ẍ = 4x³ from x = 1 at rest: x reaches infinity at t ≈ 0.93.
+    let s = run(&typed("dx^2/2 + x^4", &[], &[("x", 1.0)], Some(20.0))).unwrap().evolution.unwrap().unwrap_err();
+    assert!(s.reason.starts_with("x runs off to infinity") && s.reason.contains("t ≈ 0.9"), "{}", s.reason);
+    let h = Request {
+        hamiltonian: Some("p_x^2/2 - 1/abs(x)".into()),
+        coords: Some(vec!["x".into()]),
+        state: vec![("x".into(), 1.0)],
+        evolve: Some(20.0),
+        ..Default::default()
+    };
+    let s = run(&h).unwrap().evolution.unwrap().unwrap_err();
+    assert!(s.reason.contains("x → 0") && s.reason.contains("where H is not finite"), "{}", s.reason);
 }
 
 #[test]

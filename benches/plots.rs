@@ -7,10 +7,10 @@ use std::hint::black_box;
 
 fn rendering(c: &mut Criterion) {
     let spec = lagrange::plots::find("pendulum").unwrap();
-    let plot = spec.build_with(&[]).unwrap();
+    let plot = spec.build_with(&[], true).unwrap();
     let mut g = c.benchmark_group("render");
     g.bench_function("baseline: build the pendulum plot (trajectory, no drawing)", |b| {
-        b.iter(|| spec.build_with(black_box(&[])).unwrap());
+        b.iter(|| spec.build_with(black_box(&[]), true).unwrap());
     });
     for (w, h) in [(80, 24), (200, 60)] {
         g.bench_function(format!("pendulum portrait {w}x{h} ascii"), |b| {

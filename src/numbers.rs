@@ -41,6 +41,27 @@ pub fn short(x: f64) -> String {
     }
 }
 
+/// Below this fraction of the scale of the values it is shown with, a value is rounding
+/// noise of the core (whose references are accurate to about 1e-12 relative), not a value.
+pub const ROUNDING_ZERO: f64 = 1e-12;
+
+/// `x`, or 0 where it is zero up to rounding against `scale`, the largest magnitude among
+/// the values it is shown with (the other components, the reference at every sample
+/// point): `cos(π/2)`'s 6.1e-17 beside a 1 is a 0. A scale of 0 changes nothing.
+pub fn denoised(x: f64, scale: f64) -> f64 {
+    if x.is_finite() && scale.is_finite() && x.abs() <= ROUNDING_ZERO * scale { 0.0 } else { x }
+}
+
+/// [`short`] of a value shown beside values of magnitude up to `scale` ([`denoised`]).
+pub fn short_at(x: f64, scale: f64) -> String {
+    short(denoised(x, scale))
+}
+
+/// The largest finite magnitude among `values` (0 for none): the scale for [`denoised`].
+pub fn scale_of(values: impl IntoIterator<Item = f64>) -> f64 {
+    values.into_iter().filter(|x| x.is_finite()).fold(0.0, |m, x| m.max(x.abs()))
+}
+
 /// A number in a report: JSON has no infinity, so non-finite values are written as strings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Num(pub f64);
@@ -131,5 +152,22 @@ mod tests {
         assert_eq!(unit_in_digit(-0.0123, 2), 0.001);
         assert!(close(4.862, 4.86237, t) && close(4.863, 4.86237, t) && close(16.03, 16.0289, t));
         assert!(!close(4.86, 4.86237 + 0.001, t) && !close(4.9, 4.86237, t) && !close(16.0, 16.0289, t));
+    }
+
+    #[test]
+    fn rounding_noise_is_shown_as_zero_against_its_scale() {
+        let m = [1.1102230246251565e-16, -1.1102230246251565e-16, 1.0, 0.9999999999999998];
+        let scale = scale_of(m);
+        assert_eq!(scale, 1.0);
+        let shown: Vec<String> = m.iter().map(|x| short_at(*x, scale)).collect();
+        assert_eq!(shown, ["0", "0", "1", "1"]);
+        assert_eq!(short_at(-7.1e-15, 69.0), "0", "no minus sign on a rounded zero");
+        // A small value that is not noise beside its scale keeps its digits.
+        assert_eq!(short_at(1e-7, 1.0), "1.000e-7");
+        assert_eq!(short_at(2.5e-16, 1e-15), "2.500e-16", "tiny everywhere is a scale of its own");
+        // Nothing to compare with: the value as it is.
+        assert_eq!(short_at(1.1e-16, 0.0), "1.100e-16");
+        assert_eq!(scale_of([f64::NAN, f64::INFINITY, -3.0]), 3.0);
+        assert_eq!(short_at(f64::INFINITY, 1.0), "inf");
     }
 }

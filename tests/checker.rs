@@ -339,3 +339,70 @@ fn solution_closed_forms_hold_over_random_parameters() {
         assert_eq!(check(ex, &draw(ex), "1, sqrt(2)").verdict, Outcome::Correct);
     }
 }
+
+/// A reference component that is zero up to rounding (cos(π/2) in a product of rotations,
+/// 1.1e-16 beside entries of 1) is shown as 0 wherever feedback shows values.
+#[test]
+fn rounding_noise_in_references_is_shown_as_zero() {
+    let c = common::bundled();
+    let ex = c.find("12.1-noncommuting-rotations").unwrap();
+    let r = lagrange::course::sampling::samples(ex, &[]).unwrap().references[0].numbers().to_vec();
+    assert!(r.iter().any(|x| *x != 0.0 && x.abs() < 1e-15), "the core's product has rounding noise: {r:?}");
+    let v = verdict(&c, "12.1-noncommuting-rotations", "[[1, 0, 0], [0, 1, 0], [0, 0, 1]]");
+    assert_eq!(v.verdict, Outcome::Incorrect);
+    assert!(v.feedback.contains("the correct one 0"), "{}", v.feedback);
+    assert!(!v.feedback.contains("e-1"), "noise shown as a value: {}", v.feedback);
+}
+
+/// Counts take the verb they agree with: "1 of 2 components is right".
+#[test]
+fn counts_agree_with_their_verb() {
+    let c = common::bundled();
+    let v = verdict(&c, "2.14-double-pendulum-momenta", "0, 0");
+    assert!(v.feedback.contains("0 of 2 components are right"), "{}", v.feedback);
+    let ex = c.find("2.14-double-pendulum-momenta").unwrap();
+    let right = &ex.spec.examples.accept[0];
+    let first = right.split(',').next().unwrap();
+    let v = verdict(&c, "2.14-double-pendulum-momenta", &format!("{first}, 0"));
+    assert!(v.feedback.contains("1 of 2 components is right"), "{right}: {}", v.feedback);
+}
+
+/// A wrong pick of a choice is told it is wrong, never what the remaining options are:
+/// on a two-way choice "not unstable" is the answer. Below the values (before the solution
+/// is unlocked) no other option is named or implied; with the values the right one is.
+#[test]
+fn choice_feedback_never_names_the_remaining_options() {
+    use lagrange::answer::Disclosure;
+    use lagrange::course::load::contains_token;
+    let c = common::bundled();
+    let mut two_way = 0;
+    for ex in c.exercises().filter(|e| e.kind().name() == "choice") {
+        let options = ex.kind().options();
+        two_way += usize::from(options.len() == 2);
+        let params = ex.default_params();
+        let right = lagrange::course::sampling::samples(ex, &params).unwrap().references[0].clone();
+        let lagrange::models::Value::Choice(right) = right else { panic!("{}: not a choice reference", ex.id()) };
+        for pick in options.iter().filter(|o| o.key != right) {
+            for d in [Disclosure::Verdict, Disclosure::Diagnosis, Disclosure::Slips] {
+                let v = lagrange::course::check_with(ex, &params, &pick.key, d);
+                assert_eq!(v.verdict, Outcome::Incorrect, "{}", ex.id());
+                let said = v.feedback.to_lowercase();
+                for other in options.iter().filter(|o| o.key != pick.key) {
+                    for word in std::iter::once(&other.key).chain([&other.label]).chain(&other.aliases) {
+                        assert!(
+                            !contains_token(&said, &word.to_lowercase()),
+                            "{} at {d:?}: picking {} names '{word}': {}",
+                            ex.id(),
+                            pick.key,
+                            v.feedback
+                        );
+                    }
+                }
+            }
+            let v = lagrange::course::check_with(ex, &params, &pick.key, Disclosure::Values);
+            let o = options.iter().find(|o| o.key == right).unwrap();
+            assert!(v.feedback.contains(&format!("{} ({})", o.key, o.label)), "{}: {}", ex.id(), v.feedback);
+        }
+    }
+    assert!(two_way >= 2, "the course has two-way choices to test");
+}

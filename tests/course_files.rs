@@ -176,3 +176,124 @@ fn the_manifest_gives_the_version_and_a_foreign_format_loads_nothing() {
     let l = load_sources(&[("c/13.json".to_string(), chapter.clone())]);
     assert_eq!((l.course.version.as_str(), l.problems.len()), ("1", 0));
 }
+
+/// Every bundled chapter lists its exercises in the notes' order: by section in natural
+/// order (2.2 < 2.4 < 2.10 < 2.16), and within a section as the file writes them.
+#[test]
+fn bundled_chapters_follow_the_sections_in_natural_order() {
+    use lagrange::course::load::section_key;
+    let course = lagrange::course::bundled().course;
+    for c in &course.chapters {
+        let keys: Vec<_> = c.exercises.iter().map(|e| section_key(e.id())).collect();
+        for (w, e) in keys.windows(2).zip(c.exercises.windows(2)) {
+            assert!(w[0] <= w[1], "chapter {}: {} comes before {}", c.number, e[0].id(), e[1].id());
+        }
+    }
+    let two: Vec<&str> = course
+        .chapters
+        .iter()
+        .find(|c| c.number == "2")
+        .unwrap()
+        .exercises
+        .iter()
+        .map(lagrange::course::Exercise::id)
+        .collect();
+    assert!(two[0].starts_with("2.2-"), "{two:?}");
+    let at = |p: &str| two.iter().position(|id| id.starts_with(p)).unwrap();
+    let last = |p: &str| two.iter().rposition(|id| id.starts_with(p)).unwrap();
+    assert!(last("2.4-") < at("2.5-") && last("2.9-") < at("2.10-") && last("2.10-") < at("2.11-"), "{two:?}");
+    let twelve = course.chapters.iter().find(|c| c.number == "12").unwrap();
+    assert!(twelve.exercises[0].id().starts_with("12.1-"), "{}", twelve.exercises[0].id());
+}
+
+#[test]
+fn exercises_are_sorted_by_section_stably() {
+    let file = exercise("")
+        .replace("9.2-test", "9.10-late")
+        .replace("}]}", r#"}, EX2, EX3]}"#)
+        .replace("EX2", &one_more("9.2-first"))
+        .replace("EX3", &one_more("9.2-second"));
+    let l = load(&file);
+    assert!(l.problems.is_empty(), "{:?}", l.problems);
+    let ids: Vec<&str> = l.course.exercises().map(lagrange::course::Exercise::id).collect();
+    assert_eq!(ids, ["9.2-first", "9.2-second", "9.10-late"]);
+}
+
+fn one_more(id: &str) -> String {
+    let e = exercise("").replace("9.2-test", id);
+    let start = e.find("[{").unwrap() + 1;
+    let end = e.rfind("}]").unwrap() + 1;
+    e[start..end].to_string()
+}
+
+/// The semantic problems of one small exercise (it must load cleanly first).
+fn semantic(json: &str) -> Vec<String> {
+    let l = load(json);
+    assert!(l.problems.is_empty(), "loads cleanly first: {:?}", l.problems);
+    check_semantics(l.course.exercises().next().unwrap(), "1")
+}
+
+/// (a) A format example the exercise's own checker accepts is the answer, not the syntax.
+#[test]
+fn a_format_example_that_is_accepted_is_refused() {
+    let p = semantic(&exercise(", \"format\": \"a formula in p, e.g. `2/3 abs(p)^(3/2)`\""));
+    assert!(
+        p.iter().any(|m| m.starts_with("format:")
+            && m.contains("`2/3 abs(p)^(3/2)`")
+            && m.contains("accepted by the exercise's own checker")),
+        "{p:?}"
+    );
+    // Another form of the same answer is the same giveaway.
+    let p = semantic(&exercise(", \"format\": \"e.g. `(2/3) abs(p)^1.5`\""));
+    assert!(p.iter().any(|m| m.contains("accepted by the exercise's own checker")), "{p:?}");
+    // An example of the syntax alone passes; one said without backticks is refused.
+    assert_eq!(semantic(&exercise(", \"format\": \"a formula in p, e.g. `sqrt(1 + abs(p))`\"")), Vec::<String>::new());
+    let p = semantic(&exercise(", \"format\": \"a formula in p, e.g. sqrt(1 + abs(p))\""));
+    assert!(p.iter().any(|m| m.contains("without marking it")), "{p:?}");
+}
+
+/// (b) A format example that is one of the exercise's known wrong answers.
+#[test]
+fn a_format_example_that_is_a_rejected_answer_is_refused() {
+    let reject = r#", "examples": {"reject": [{"answer": "abs(p)^(3/2)/3", "says": "1/2 times"}]}"#;
+    for example in ["abs(p)^(3/2)/3", "abs(p)^(3/2) / 3", "abs(p)^1.5/3"] {
+        let p = semantic(&exercise(&format!(", \"format\": \"e.g. `{example}`\"{reject}")));
+        assert!(
+            p.iter().any(|m| m.starts_with("format:") && m.contains("examples.reject") && m.contains("1/2 times")),
+            "{example}: {p:?}"
+        );
+    }
+    let p = semantic(&exercise(&format!(", \"format\": \"e.g. `abs(p)^2/5`\"{reject}")));
+    assert_eq!(p, Vec::<String>::new());
+}
+
+/// (c) A prompt or format line that states an accepted answer as a whole token.
+#[test]
+fn a_prompt_or_format_that_states_an_accepted_answer_is_refused() {
+    let accept = r#", "examples": {"accept": ["2/3 abs(p)^(3/2)", "abs(p)^(3/2)/1.5"]}"#;
+    let json = exercise(accept).replace("p at {beta}", "For beta = {beta} the transform is 2/3 abs(p)^(3/2). Give it.");
+    let p = semantic(&json);
+    assert!(p.iter().any(|m| m.starts_with("prompt:") && m.contains("accepted answer '2/3 abs(p)^(3/2)'")), "{p:?}");
+    let json = exercise(&format!(", \"format\": \"a formula such as 2/3 abs(p)^(3/2) works\"{accept}"));
+    let p = semantic(&json);
+    assert!(p.iter().any(|m| m.starts_with("format:") && m.contains("accepted answer")), "{p:?}");
+    // Inside a longer formula, or a short form, it is not the answer given away.
+    let json = exercise(accept).replace("p at {beta}", "Not 4 2/3 abs(p)^(3/2)^2 nor 2/3 abs(p)^(3/2)/p; p at {beta}.");
+    assert_eq!(semantic(&json), Vec::<String>::new());
+}
+
+#[test]
+fn tokens_are_whole_words_and_whole_formulas() {
+    use lagrange::course::load::contains_token;
+    assert!(contains_token("the energy is m g l.", "m g l"));
+    assert!(contains_token("separatrix E = m g l (at θ = 0)", "m g l"));
+    assert!(contains_token("(m g l)", "m g l"));
+    assert!(!contains_token("H = p²/(2 m l²) − m g l cos θ", "m g l"), "a term of a longer formula");
+    assert!(!contains_token("2 g/l", "2 g"));
+    assert!(!contains_token("unstable", "stable"));
+    assert!(!contains_token("1.3729", "729"));
+    assert!(!contains_token("x = 0.111", "111"));
+    assert!(contains_token("about 0.111.", "0.111"));
+    assert!(!contains_token("2 sqrt(l/g)^2", "sqrt(l/g)"));
+    assert!(!contains_token("anything", ""));
+}

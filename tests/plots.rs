@@ -14,7 +14,7 @@ fn at(lines: &[String], row: usize, col: usize) -> Option<char> {
 fn every_plot_in_both_modes_and_two_sizes() {
     snapshot_settings().bind(|| {
         for spec in all() {
-            let plot = spec.build_with(&[]).unwrap_or_else(|e| panic!("{}: {e}", spec.name));
+            let plot = spec.build_with(&[], true).unwrap_or_else(|e| panic!("{}: {e}", spec.name));
             for (w, h, mode, tag) in [
                 (80, 24, Mode::Ascii, "ascii_80x24"),
                 (120, 40, Mode::Ascii, "ascii_120x40"),
@@ -34,7 +34,7 @@ fn ascii_mode_is_seven_bit_everywhere_titles_legends_and_labels_included() {
     // The plots' texts use the course's notation (θ̇, ω, ±, √, ²); plain mode spells it out.
     let mut spelled = 0;
     for spec in all() {
-        let plot = spec.build_with(&[]).unwrap();
+        let plot = spec.build_with(&[], true).unwrap();
         for (w, h) in [(80, 24), (120, 40), (40, 12)] {
             let r = render(&plot, w, h, Mode::Ascii);
             for (k, line) in r.lines.iter().enumerate() {
@@ -50,7 +50,7 @@ fn ascii_mode_is_seven_bit_everywhere_titles_legends_and_labels_included() {
 
 #[test]
 fn plain_mode_spells_symbols_out_and_cuts_with_three_dots() {
-    let plot = find("pendulum").unwrap().build_with(&[]).unwrap();
+    let plot = find("pendulum").unwrap().build_with(&[], true).unwrap();
     let text = render(&plot, 80, 24, Mode::Ascii).lines.join("\n");
     let fancy = render(&plot, 80, 24, Mode::Unicode).lines.join("\n");
     assert!(fancy.contains('θ') && text.contains("theta"), "{text}");
@@ -61,7 +61,7 @@ fn plain_mode_spells_symbols_out_and_cuts_with_three_dots() {
 #[test]
 fn any_size_from_40x12_renders_within_bounds_and_deterministically() {
     for spec in all() {
-        let plot = spec.build_with(&[]).unwrap();
+        let plot = spec.build_with(&[], true).unwrap();
         for (w, h) in [(40, 12), (41, 13), (57, 19), (200, 60)] {
             for mode in [Mode::Ascii, Mode::Unicode] {
                 let r = render(&plot, w, h, mode);
@@ -69,7 +69,7 @@ fn any_size_from_40x12_renders_within_bounds_and_deterministically() {
                 assert!(r.lines.iter().all(|l| l.width() <= w), "{} {w}x{h}", spec.name);
             }
         }
-        let again = spec.build_with(&[]).unwrap();
+        let again = spec.build_with(&[], true).unwrap();
         assert_eq!(render(&plot, 80, 24, Mode::Ascii).lines, render(&again, 80, 24, Mode::Ascii).lines);
     }
 }
@@ -77,7 +77,8 @@ fn any_size_from_40x12_renders_within_bounds_and_deterministically() {
 #[test]
 fn the_separatrix_crosses_theta_zero_at_two_root_g_over_l() {
     for (g, l) in [(9.81f64, 1.0f64), (9.81, 0.5), (4.0, 2.0)] {
-        let plot = find("pendulum").unwrap().build_with(&[format!("g={g}"), format!("l={l}"), "t=0".into()]).unwrap();
+        let plot =
+            find("pendulum").unwrap().build_with(&[format!("g={g}"), format!("l={l}"), "t=0".into()], true).unwrap();
         for (w, h) in [(80, 24), (200, 60)] {
             let r = render(&plot, w, h, Mode::Ascii);
             let f = r.frames[0];
@@ -148,8 +149,8 @@ fn the_kapitza_criterion_separates_stable_from_unstable_runs() {
     }
     // And the plot says so in its title.
     let spec = find("kapitza").unwrap();
-    assert!(spec.build_with(&[]).unwrap().title.contains("stays up"));
-    assert!(spec.build_with(&["omega=50".into()]).unwrap().title.contains("falls"));
+    assert!(spec.build_with(&[], true).unwrap().title.contains("stays up"));
+    assert!(spec.build_with(&["omega=50".into()], true).unwrap().title.contains("falls"));
 }
 
 #[test]
@@ -165,7 +166,7 @@ fn bad_parameters_are_explained() {
         ("pendulum", "g=abc", "not a number"),
     ];
     for (name, param, want) in cases {
-        let e = find(name).unwrap().build_with(&[param.to_string()]).unwrap_err().to_string();
+        let e = find(name).unwrap().build_with(&[param.to_string()], true).unwrap_err().to_string();
         assert!(e.contains(want), "{name} {param}: '{e}'");
     }
 }
@@ -173,7 +174,7 @@ fn bad_parameters_are_explained() {
 #[test]
 fn the_levi_civita_grid_shows_the_delta_identity() {
     use lagrange::physics::tensor::{delta, for_each_assignment};
-    let plot = find("levi-civita").unwrap().build_with(&[]).unwrap();
+    let plot = find("levi-civita").unwrap().build_with(&[], true).unwrap();
     for (w, h) in [(80, 24), (120, 40)] {
         let r = render(&plot, w, h, Mode::Ascii);
         let f = r.frames[0];
@@ -199,7 +200,7 @@ fn the_levi_civita_grid_shows_the_delta_identity() {
 fn the_chain_hangs_from_its_poles_down_to_its_sag() {
     for (a, length) in [(1.0f64, 3.0f64), (0.5, 2.5), (1.5, 3.2)] {
         let c = lagrange::physics::catenary::catenary(a, length).unwrap();
-        let plot = find("catenary").unwrap().build_with(&[format!("a={a}"), format!("length={length}")]).unwrap();
+        let plot = find("catenary").unwrap().build_with(&[format!("a={a}"), format!("length={length}")], true).unwrap();
         let r = render(&plot, 80, 24, Mode::Ascii);
         let f = r.frames[0];
         assert_eq!(at(&r.lines, f.row_of(-c.sag), f.col_of(0.0)), Some('v'), "a={a} L={length}: lowest point");
@@ -214,7 +215,7 @@ fn the_kapitza_potential_names_both_verdicts_and_they_agree_away_from_the_bounda
     for (alpha, beta, word) in [(0.2, 0.01, "stable"), (0.1, 0.02, "unstable"), (0.3, 0.002, "stable")] {
         let plot = find("kapitza-potential")
             .unwrap()
-            .build_with(&[format!("a_over_l={alpha}"), format!("ratio2={beta}")])
+            .build_with(&[format!("a_over_l={alpha}"), format!("ratio2={beta}")], true)
             .unwrap();
         let legend = &plot.legend[0].1;
         assert!(legend.contains(&format!("averaged criterion says {word};")), "{legend}");
@@ -224,7 +225,7 @@ fn the_kapitza_potential_names_both_verdicts_and_they_agree_away_from_the_bounda
 
 #[test]
 fn the_cat_plot_reports_the_simulated_net_rotation() {
-    let plot = find("cat").unwrap().build_with(&[]).unwrap();
+    let plot = find("cat").unwrap().build_with(&[], true).unwrap();
     let net = lagrange::physics::shape_cycle::net_rotation([1.0, 2.0, 3.0], 1.0, 0.3, 1.0, 1.0).unwrap();
     assert!(plot.title.contains(&lagrange::numbers::short(net)), "{} vs {net}", plot.title);
 }
@@ -234,7 +235,7 @@ fn the_torus_says_whether_the_orbit_closes_and_marks_the_amplitudes() {
     for (w1, w2, verdict) in
         [(1.0, 2.0, "closes (1:2)"), (2.0, 3.0, "closes (2:3)"), (1.0, 1.618, "no ratio p:q with q <= 12")]
     {
-        let plot = find("torus").unwrap().build_with(&[format!("omega1={w1}"), format!("omega2={w2}")]).unwrap();
+        let plot = find("torus").unwrap().build_with(&[format!("omega1={w1}"), format!("omega2={w2}")], true).unwrap();
         assert!(plot.title.ends_with(verdict), "{}", plot.title);
         let r = render(&plot, 80, 24, Mode::Ascii);
         let f = r.frames[1];
@@ -257,7 +258,7 @@ fn the_nodding_top_turns_at_the_roots_of_its_energy_equation() {
             format!("omega3={w3}"),
             format!("theta0={th0}"),
         ];
-        let plot = find("nutation").unwrap().build_with(&args).unwrap();
+        let plot = find("nutation").unwrap().build_with(&args, true).unwrap();
         let (a, k, u0) = (i3 * w3 / i1, mgl / i1, f64::cos(th0));
         let d = (a * a - 4.0 * k * u0).powi(2) + 16.0 * k * k * (1.0 - u0 * u0);
         let far = ((a * a - d.sqrt()) / (4.0 * k)).acos();
@@ -266,6 +267,92 @@ fn the_nodding_top_turns_at_the_roots_of_its_energy_equation() {
         assert!((shown - far).abs() < 1e-3 * far, "{} vs {far}", plot.title);
         assert!(plot.title.contains(&format!("between {} and", lagrange::numbers::short(th0))), "{}", plot.title);
     }
-    let err = find("nutation").unwrap().build_with(&["theta0=0".into()]).unwrap_err();
+    let err = find("nutation").unwrap().build_with(&["theta0=0".into()], true).unwrap_err();
     assert!(err.to_string().contains("away from the vertical"), "{err}");
+}
+
+/// Every text of a plot: its title, the panels' titles and axis names, the legend.
+fn texts(plot: &lagrange::plot::Plot) -> String {
+    let mut out = vec![plot.title.clone()];
+    for p in plot.rows.iter().flatten() {
+        out.extend([p.title.clone(), p.x_name.clone(), p.y_name.clone()]);
+    }
+    for (g, m) in &plot.legend {
+        out.extend([g.clone(), m.clone()]);
+    }
+    out.join("\n")
+}
+
+fn exercise_plot(id: &str, results: bool) -> String {
+    let course = common::bundled();
+    let ex = course.find(id).unwrap();
+    let plot = lagrange::plots::for_exercise(ex, &ex.default_params(), results).unwrap().unwrap();
+    texts(&plot)
+}
+
+/// Before an attempt a plot shows the dynamics but states no result: the tester's three
+/// cases, whose legends gave the answer away, say it only with results.
+#[test]
+fn plots_state_results_only_when_asked() {
+    for (id, result) in [
+        ("2.10-eps-contract-two", "2 δ_km"),
+        ("2.10-eps-delta", "δ_jl δ_km"),
+        ("2.10-eps-delta", "−δ_jm δ_kl"),
+        ("2.10-eps-contract-all", "trace 6"),
+        ("2.15-kapitza-inverted", "criterion says stable"),
+        ("2.15-kapitza-inverted", "Floquet: stable"),
+        ("9.9-separatrix-energy", "E = m g l"),
+        ("8.4-double-pendulum-modes", "(1, √2)"),
+        ("13.2-unstable-axis", "middle axis"),
+        ("7.5-radial-period", "T = 13.52"),
+        ("3.4-catenary-sag", "sag = "),
+        ("5.1-cat-net-rotation", "net rotation"),
+        ("13.2-flip-interval", "flips every"),
+        ("8.6-critical-damping", "critical γ = 2ω"),
+        ("8.5-ring-of-three", "2√(k/m)"),
+    ] {
+        let before = exercise_plot(id, false);
+        assert!(!before.contains(result), "{id}: '{result}' before results:\n{before}");
+        let after = exercise_plot(id, true);
+        assert!(after.contains(result), "{id}: '{result}' with results:\n{after}");
+    }
+}
+
+/// No plot of any bundled exercise, before results, holds one of the exercise's accepted
+/// answers (as a whole token, see `course::load::contains_token`), the right option of a
+/// choice, or the value of a value answer at the exercise's numbers.
+#[test]
+fn no_exercise_plot_states_its_answer_before_results() {
+    use lagrange::course::load::contains_token;
+    use lagrange::models::Value;
+    let course = common::bundled();
+    for ex in course.exercises().filter(|e| e.spec.plot.is_some()) {
+        let params = ex.default_params();
+        let plot = lagrange::plots::for_exercise(ex, &params, false).unwrap().unwrap();
+        let text = texts(&plot);
+        for a in &ex.spec.examples.accept {
+            let a = a.trim();
+            if a.chars().filter(|c| !c.is_whitespace()).count() >= 3 && ex.kind().options().is_empty() {
+                assert!(!contains_token(&text, a), "{}: the plot shows the answer '{a}':\n{text}", ex.id());
+            }
+        }
+        if !ex.value_answer() {
+            continue;
+        }
+        let samples = lagrange::course::sampling::samples(ex, &params).unwrap();
+        match &samples.references[0] {
+            Value::Choice(k) => {
+                let o = ex.kind().options().iter().find(|o| &o.key == k).unwrap();
+                for word in std::iter::once(&o.label).chain(&o.aliases).filter(|w| w.len() >= 3) {
+                    assert!(!contains_token(&text, word), "{}: the plot says '{word}':\n{text}", ex.id());
+                }
+            }
+            Value::Numbers(v) => {
+                for x in v.iter().filter(|x| x.is_finite() && x.fract() != 0.0) {
+                    let shown = lagrange::numbers::short(*x);
+                    assert!(!contains_token(&text, &shown), "{}: the plot shows the value {shown}:\n{text}", ex.id());
+                }
+            }
+        }
+    }
 }

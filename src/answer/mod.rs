@@ -153,6 +153,20 @@ pub struct Judging<'a> {
     pub system: Option<&'a Arc<System>>,
 }
 
+impl Judging<'_> {
+    /// The scale of the reference: its largest magnitude over every component and sample
+    /// point. Values shown beside it that are zero up to rounding are shown as 0.
+    pub fn scale(&self) -> f64 {
+        crate::numbers::scale_of(self.references.iter().flat_map(|r| r.numbers().iter().copied()))
+    }
+
+    /// A value (the reference's or the answer's) as feedback shows it: four significant
+    /// digits, rounding noise against [`Judging::scale`] as 0.
+    pub fn shown(&self, x: f64) -> String {
+        crate::numbers::short_at(x, self.scale())
+    }
+}
+
 /// A kind's judgement of one answer; the course adds the exercise's id and parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Judged {
@@ -236,6 +250,11 @@ pub trait Kind {
     }
     /// How to type an answer of this kind.
     fn describe(&self) -> String;
+    /// The example answers [`Kind::describe`] shows (`validate` checks that an exercise
+    /// using this default does not accept one of them).
+    fn format_examples(&self) -> &'static [&'static str] {
+        &[]
+    }
     /// How the comparison points are chosen.
     fn plan(&self) -> Plan {
         Plan::Sample

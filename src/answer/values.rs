@@ -30,7 +30,7 @@ pub fn evaluate(exprs: &[Expr], points: &[Vec<f64>]) -> Vec<Vec<f64>> {
 /// the correct value there is a value piece.
 fn undefined_why(cx: &Judging, e: &Expr, i: usize, want: f64) -> Message {
     let at = at_point(cx, &cx.points[i]);
-    let correct = short(want);
+    let correct = cx.shown(want);
     match e.non_finite_cause(&cx.points[i]) {
         Some(NonFinite::Overflow) => Message::words(format!(
             "your answer overflows{at}: it exceeds about 1.8e308, the largest number the checker can hold; if you mean infinity, write inf"
@@ -105,8 +105,11 @@ pub fn explain(d: &Diagnosis, cx: &Judging, e: &Expr, got: &[f64], want: &[f64])
     if let Some(m) = slip_message(d) {
         // Where everything may be shown, the values too.
         let i = (0..got.len().min(want.len())).find(|&i| !close(got[i], want[i], cx.tolerance)).unwrap_or(0);
-        let (yours, correct) =
-            distinct_pair(got.get(i).copied().unwrap_or(f64::NAN), want.get(i).copied().unwrap_or(f64::NAN));
+        let (yours, correct) = distinct_pair(
+            got.get(i).copied().unwrap_or(f64::NAN),
+            want.get(i).copied().unwrap_or(f64::NAN),
+            cx.scale(),
+        );
         let at = at_point(cx, cx.points.get(i).map_or(&[][..], Vec::as_slice));
         return m.and_value(format!(
             " ({}yours is {yours}, the correct one {correct})",
@@ -123,14 +126,16 @@ pub fn explain(d: &Diagnosis, cx: &Judging, e: &Expr, got: &[f64], want: &[f64])
 
 /// "it differs from the correct value at x = 1", then the two values.
 pub fn differs(cx: &Judging, i: usize, got: f64, want: f64) -> Message {
-    let (yours, correct) = distinct_pair(got, want);
+    let (yours, correct) = distinct_pair(got, want, cx.scale());
     Message::words(format!("it differs from the correct value{}", at_point(cx, &cx.points[i])))
         .and_value(format!(": yours is {yours}, the correct one {correct}"))
 }
 
 /// Two values in the short display, with more digits when the short forms would read alike
-/// ("yours is 12.77, the correct one 12.77" tells a student nothing).
-pub(crate) fn distinct_pair(a: f64, b: f64) -> (String, String) {
+/// ("yours is 12.77, the correct one 12.77" tells a student nothing). Rounding noise
+/// against `scale` (the reference's, [`Judging::scale`]) is 0.
+pub(crate) fn distinct_pair(a: f64, b: f64, scale: f64) -> (String, String) {
+    let (a, b) = (crate::numbers::denoised(a, scale), crate::numbers::denoised(b, scale));
     let (sa, sb) = (short(a), short(b));
     if sa != sb || a == b {
         return (sa, sb);
@@ -211,8 +216,8 @@ pub use super::message::capitalize;
 mod tests {
     #[test]
     fn values_that_differ_never_read_alike() {
-        let (a, b) = super::distinct_pair(12.7701, 12.7712);
+        let (a, b) = super::distinct_pair(12.7701, 12.7712, 12.7712);
         assert_ne!(a, b, "{a} vs {b}");
-        assert_eq!(super::distinct_pair(2.0, 3.0), ("2".to_string(), "3".to_string()));
+        assert_eq!(super::distinct_pair(2.0, 3.0, 3.0), ("2".to_string(), "3".to_string()));
     }
 }

@@ -324,7 +324,7 @@ pub enum Command {
     },
     /// Draw a plot in plain characters: phase portraits, orbits, modes, transforms.
     #[command(
-        after_help = "Examples:\n  lagrange plot                                  list the plots and their parameters\n  lagrange plot pendulum\n  lagrange plot pendulum --param theta0=3 --param p0=0 --width 120 --height 40\n  lagrange plot rigid-body --unicode\n\n--width and --height bound the whole output, title and legend included."
+        after_help = "Examples:\n  lagrange plot                                  list the plots and their parameters\n  lagrange plot pendulum\n  lagrange plot pendulum --param theta0=3 --param p0=0 --width 120 --height 40\n  lagrange plot rigid-body --unicode\n  lagrange plot double-pendulum --results       the mode frequencies and shapes too\n\n--width and --height bound the whole output, title and legend included. Without --results a plot\nshows the dynamics but no title or legend that states an exercise's result (a frequency, a\nverdict, an identity), as the TUI does before a first attempt."
     )]
     Plot {
         /// Which plot; omit to list them.
@@ -341,6 +341,10 @@ pub enum Command {
         /// Braille dots and box-drawing characters instead of plain ASCII.
         #[arg(long)]
         unicode: bool,
+        /// Also state the results in titles and legends (frequencies, verdicts, identities):
+        /// what the TUI shows after a first attempt or with the solution.
+        #[arg(long)]
+        results: bool,
     },
     /// The Lagrangian lab: analyse a system at a state (accelerations, momenta, energy,
     /// cyclic coordinates, equilibrium and normal modes, Hamiltonian), optionally integrated.

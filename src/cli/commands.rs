@@ -19,8 +19,8 @@ type Out<'a> = &'a mut dyn Write;
 /// Runs a parsed command line.
 pub fn run(cli: Cli, out: Out, err: Out) -> i32 {
     let code = match &cli.command {
-        Some(Command::Plot { name, params, width, height, unicode }) => {
-            return plot(name.as_deref(), params, *width, *height, *unicode, out, err);
+        Some(Command::Plot { name, params, width, height, unicode, results }) => {
+            return plot(name.as_deref(), params, (*width, *height), (*unicode, *results), out, err);
         }
         Some(Command::Validate { dir, json, models }) => {
             let dir = dir.clone().or(cli.global.exercises.clone());
@@ -612,11 +612,20 @@ fn written(result: std::io::Result<()>, what: &str, err: Out) -> i32 {
     }
 }
 
-fn plot(name: Option<&str>, params: &[String], width: usize, height: usize, unicode: bool, out: Out, err: Out) -> i32 {
+/// `lagrange plot`: `(unicode, results)` are the flags of the same names.
+fn plot(
+    name: Option<&str>,
+    params: &[String],
+    (width, height): (usize, usize),
+    (unicode, results): (bool, bool),
+    out: Out,
+    err: Out,
+) -> i32 {
     let Some(name) = name else {
         // Plain ASCII like the plots themselves, unless --unicode.
         let text = |s: &str| if unicode { s.to_string() } else { crate::plot::ascii::to_ascii(s) };
-        let _ = writeln!(out, "Plots (lagrange plot NAME [--param k=v] [--width W --height H] [--unicode]):");
+        let _ =
+            writeln!(out, "Plots (lagrange plot NAME [--param k=v] [--width W --height H] [--unicode] [--results]):");
         for p in crate::plots::all() {
             let _ = writeln!(out, "\n  {:<16} {}", p.name, text(p.about));
             for (n, v, what) in p.params {
@@ -634,7 +643,7 @@ fn plot(name: Option<&str>, params: &[String], width: usize, height: usize, unic
         let _ = writeln!(err, "lagrange: --width must be 40..1000 and --height 12..500 (got {width}x{height})");
         return USAGE;
     }
-    match spec.build_with(params) {
+    match spec.build_with(params, results) {
         Ok(p) => {
             let mode = if unicode { crate::plot::Mode::Unicode } else { crate::plot::Mode::Ascii };
             for line in crate::plot::render(&p, width, height, mode).lines {

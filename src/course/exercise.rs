@@ -255,12 +255,22 @@ impl Exercise {
     /// How to type the answer, with the symbols it may not use and the significant figures
     /// it needs.
     pub fn format_text(&self) -> String {
-        let mut out = self.spec.format.clone().unwrap_or_else(|| self.kind().describe());
+        // Examples are marked with backticks in the file (for `validate`); shown without.
+        let mut out = self.spec.format.as_deref().map_or_else(|| self.kind().describe(), |f| f.replace('`', ""));
         if !self.forbid.is_empty() {
             let shown: Vec<String> = self.forbid.iter().map(|f| shown_symbol(f)).collect();
             out.push_str(&format!("; not allowed: {}", shown.join(", ")));
         }
         out
+    }
+
+    /// The examples the format line shows a student: the ones marked with backticks in the
+    /// exercise's `format`, or without one the answer kind's default examples.
+    pub fn format_examples(&self) -> Vec<String> {
+        match &self.spec.format {
+            Some(f) => marked_examples(f),
+            None => self.kind().format_examples().iter().map(|s| (*s).to_string()).collect(),
+        }
     }
 
     /// The built-in symbols the answer may not use.
@@ -281,6 +291,11 @@ impl Exercise {
             })
             .collect()
     }
+}
+
+/// The examples a format line marks with backticks (`` e.g. `pi sqrt(l/g)` ``), trimmed.
+pub fn marked_examples(format: &str) -> Vec<String> {
+    format.split('`').skip(1).step_by(2).map(str::trim).filter(|s| !s.is_empty()).map(str::to_string).collect()
 }
 
 /// A built-in symbol as students see it written: `ε (eps)`, `δ (delta)`, `π (pi)`, `sin`.

@@ -407,6 +407,7 @@ pub fn check_semantics(ex: &Exercise, course_version: &str) -> Vec<String> {
             }
         }
     }
+    errs.extend(check_giveaways(ex, course_version));
     let examples = &ex.spec.examples;
     for a in &examples.accept {
         let v = super::check(ex, &params, a);
@@ -428,6 +429,183 @@ pub fn check_semantics(ex: &Exercise, course_version: &str) -> Vec<String> {
             errs.push(format!("example '{}' should be {want:?} but is {:?}: {}", r.answer, v.verdict, v.feedback));
         } else if !v.feedback.contains(&r.says) {
             errs.push(format!("example '{}': the feedback should say '{}' but says: {}", r.answer, r.says, v.feedback));
+        }
+    }
+    errs
+}
+
+/// Whether `needle` occurs in `text` as a whole token: not inside a word or a number, and
+/// not as a piece of a longer formula. Next to it may be the text's end, punctuation that
+/// ends a phrase (`, ; : ( ) = .`), or a space before or after a word of prose. These
+/// continue it instead, so the occurrence does not count: a letter, digit, `_`, `^ * / · ×`
+/// or `(` right against it, a `.` that is part of a number; and across spaces an operator
+/// (`+ - − * / ^ · ×`), a number, a one-letter symbol or a function name (`m g l` is not
+/// found in `− m g l cos θ`, nor `2 g` in `2 g/l`; it is found in `E = m g l (at θ = 0)`).
+pub fn contains_token(text: &str, needle: &str) -> bool {
+    if needle.is_empty() {
+        return false;
+    }
+    text.match_indices(needle).any(|(at, _)| {
+        free_side(text[..at].chars().rev(), needle.starts_with(|c: char| c.is_ascii_digit()), false)
+            && free_side(text[at + needle.len()..].chars(), false, true)
+    })
+}
+
+/// Whether the characters on one side of a match (nearest first) leave it a whole token:
+/// see [`contains_token`]. `digit_needle`: the match starts with a digit (so a `.` before it
+/// makes it part of a number); `right`: the side after the match.
+fn free_side(mut side: impl Iterator<Item = char> + Clone, digit_needle: bool, right: bool) -> bool {
+    let joins = |c: char| c.is_alphanumeric() || matches!(c, '_' | '^' | '*' | '/' | '·' | '×');
+    let operator = |c: char| matches!(c, '+' | '-' | '−' | '*' | '/' | '^' | '·' | '×');
+    let Some(c) = side.next() else { return true };
+    match c {
+        '.' if right => !side.next().is_some_and(|d| d.is_ascii_digit()),
+        '.' => !digit_needle,
+        '(' if right => false,
+        c if joins(c) => false,
+        c if c.is_whitespace() => {
+            let mut rest = side.skip_while(|c| c.is_whitespace()).peekable();
+            let Some(&q) = rest.peek() else { return true };
+            if operator(q) || q.is_ascii_digit() || (!right && q == ')') {
+                return false;
+            }
+            let word: String = rest.take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+            let word: String = if right { word } else { word.chars().rev().collect() };
+            let symbol = word.chars().count() == 1 && word.chars().all(char::is_alphabetic);
+            !(symbol || (right && crate::expr::names::builtin(&word).is_some()))
+        }
+        _ => true,
+    }
+}
+
+/// Whitespace collapsed, for comparing texts as written.
+fn collapsed(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// The same answer written the same way, up to spaces and `*` (`pi sqrt(l/g)` and
+/// `pi*sqrt(l/g)`).
+fn same_text(a: &str, b: &str) -> bool {
+    let key = |s: &str| s.chars().filter(|c| !c.is_whitespace() && *c != '*').collect::<String>();
+    key(a) == key(b)
+}
+
+/// Two readable answers that are the same answer: the same values at every sample point
+/// (the same option, for a choice).
+fn same_answer(ex: &Exercise, a: &crate::answer::Verdict, b: &crate::answer::Verdict) -> bool {
+    use crate::answer::Outcome::Invalid;
+    if a.verdict == Invalid || b.verdict == Invalid {
+        return false;
+    }
+    if a.samples.is_empty() || b.samples.is_empty() {
+        return a.samples.is_empty() && b.samples.is_empty() && a.parsed.is_some() && a.parsed == b.parsed;
+    }
+    a.samples.len() == b.samples.len()
+        && a.samples.iter().zip(&b.samples).all(|(x, y)| {
+            x.got.len() == y.got.len()
+                && x.got.iter().zip(&y.got).all(|(u, v)| crate::numbers::close(u.0, v.0, ex.tolerance))
+        })
+}
+
+/// Texts that give the answer away before the student has earned it:
+///
+/// - (a) a format example (marked with backticks in `format`, or the answer kind's own
+///   default examples) that the exercise's checker accepts, at the default parameters or
+///   for a few sample students' variants;
+/// - (b) a format example that is one of the exercise's `examples.reject` (a known wrong
+///   answer, shown as if it were the syntax to follow);
+/// - (c) a prompt or format line that contains one of its `examples.accept` verbatim, as a
+///   whole token ([`contains_token`]), for accepted forms of at least 3 characters other than
+///   spaces; exempt are a choice's option keys, labels and aliases (they are shown anyway)
+///   and a lone name of the exercise's own symbols or of a constant (`omega`, `inf`).
+///
+/// Also: a format line that says "e.g." or "such as" must mark its examples in backticks, so
+/// that none escapes these checks.
+pub fn check_giveaways(ex: &Exercise, course_version: &str) -> Vec<String> {
+    let mut errs = Vec::new();
+    let format = ex.spec.format.as_deref().unwrap_or("");
+    if format.matches('`').count() % 2 == 1 {
+        errs.push("format: a ` opens an example that is never closed".to_string());
+    }
+    let marked = super::exercise::marked_examples(format);
+    let lower = format.to_lowercase();
+    if marked.is_empty() && ["e.g.", "such as", "for example"].iter().any(|m| lower.contains(m)) {
+        errs.push(
+            "format: it gives an example without marking it: put each example in backticks (`2 m l^2`) so validate can check it"
+                .to_string(),
+        );
+    }
+    let examples = ex.format_examples();
+    let mut param_sets = vec![ex.default_params()];
+    if !ex.spec.params.is_empty() {
+        for student in ["validate-a", "validate-b"] {
+            if let Some(p) = super::variant::try_params(ex, course_version, student)
+                && !param_sets.contains(&p)
+            {
+                param_sets.push(p);
+            }
+        }
+    }
+    for e in &examples {
+        let shown = crate::text::clean(e);
+        for params in &param_sets {
+            if super::check(ex, params, e).verdict == crate::answer::Outcome::Correct {
+                let at = if params == &param_sets[0] {
+                    "its default parameters".to_string()
+                } else {
+                    "a sample student's variant".to_string()
+                };
+                errs.push(format!(
+                    "format: the example `{shown}` is accepted by the exercise's own checker at {at}: an example must show how to write an answer, not the answer"
+                ));
+                break;
+            }
+        }
+        let shown_as = super::check(ex, &param_sets[0], e);
+        for r in &ex.spec.examples.reject {
+            let alike =
+                same_text(e, &r.answer) || same_answer(ex, &shown_as, &super::check(ex, &param_sets[0], &r.answer));
+            if alike {
+                errs.push(format!(
+                    "format: the example `{shown}` is the wrong answer '{}' of examples.reject (whose feedback says '{}'): an example must not be a known mistake",
+                    crate::text::clean(&r.answer),
+                    crate::text::clean(&r.says)
+                ));
+            }
+        }
+    }
+    let options = ex.kind().options();
+    let is_option = |a: &str| {
+        let a = a.to_lowercase();
+        options.iter().any(|o| {
+            o.key.to_lowercase() == a || o.label.to_lowercase() == a || o.aliases.iter().any(|x| x.to_lowercase() == a)
+        })
+    };
+    // A lone name of the exercise's own symbols (`omega`, `p_y`) or a constant (`inf`) is
+    // vocabulary every prompt and format line names; it is not the answer given away.
+    let is_vocabulary = |a: &str| {
+        ex.spec.params.iter().map(|p| &p.name).chain(ex.spec.variables.iter().map(|v| &v.name)).any(|n| n == a)
+            || ex.spec.variables.iter().any(|v| v.aliases.iter().any(|x| x == a))
+            || crate::expr::names::builtin(a).is_some()
+    };
+    let texts = [
+        ("prompt", collapsed(&ex.spec.prompt)),
+        ("prompt", collapsed(&ex.prompt_text(&param_sets[0]))),
+        ("format", collapsed(&ex.format_text())),
+    ];
+    let mut flagged = BTreeSet::new();
+    for a in &ex.spec.examples.accept {
+        let a = collapsed(a);
+        if a.chars().filter(|c| !c.is_whitespace()).count() < 3 || is_option(&a) || is_vocabulary(&a) {
+            continue;
+        }
+        for (field, text) in &texts {
+            if contains_token(text, &a) && flagged.insert((*field, a.clone())) {
+                errs.push(format!(
+                    "{field}: it contains the accepted answer '{}' verbatim: the {field} must not state the answer",
+                    crate::text::clean(&a)
+                ));
+            }
         }
     }
     errs
@@ -467,6 +645,24 @@ fn position(file: &str, raw: &str, e: &serde_json::Error) -> String {
 
 fn chapter_order(number: &str) -> (u32, String) {
     (number.parse().unwrap_or(u32::MAX), number.to_string())
+}
+
+/// One part of a section number: numbers in numeric order, before any letters.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+pub enum SectionPart {
+    Number(u64),
+    Text(String),
+}
+
+/// The notes' section of an exercise id, in natural order: the id's leading `N.M` (the part
+/// before the first `-`) split at the dots, so 2.2 < 2.4 < 2.10 < 2.16 and `10-…` (the
+/// chapter as a whole) comes before 10.1.
+pub fn section_key(id: &str) -> Vec<SectionPart> {
+    let section = id.split_once('-').map_or(id, |(s, _)| s);
+    section
+        .split('.')
+        .map(|p| p.parse().map_or_else(|_| SectionPart::Text(p.to_string()), SectionPart::Number))
+        .collect()
 }
 
 /// Whether a file is a systems file (`{"systems": [...]}`) rather than a chapter: read
@@ -666,6 +862,11 @@ pub fn load_layers(layers: &[&[(String, String)]]) -> Loaded {
         }
     }
     chapters.sort_by_key(|c| chapter_order(&c.number));
+    // The notes' order in every chapter: by section, then as written (a stable sort), so the
+    // TUI, `list` and everything else see one order, added layers included.
+    for c in &mut chapters {
+        c.exercises.sort_by_key(|e| section_key(e.id()));
+    }
     Loaded { course: Course { version: manifest.course_version, chapters, systems }, problems }
 }
 

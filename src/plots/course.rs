@@ -74,7 +74,7 @@ pub static PLOTS: &[PlotSpec] = &[
     },
 ];
 
-fn chain(p: &Params) -> Result<Plot, PlotError> {
+fn chain(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let (a, length) = (positive(p, "a")?, positive(p, "length")?);
     let c = catenary::catenary(a, length)?;
     let xs: Vec<f64> = (0..=400).map(|i| -a + 2.0 * a * i as f64 / 400.0).collect();
@@ -87,13 +87,18 @@ fn chain(p: &Params) -> Result<Plot, PlotError> {
         .with(Layer::Marks { points: vec![(-a, 0.0, '|'), (a, 0.0, '|'), (0.0, -c.sag, 'v')] });
     panel.equal_aspect = true;
     Ok(Plot {
-        title: format!(
-            "Hanging chain, length {} between x = ±{}: c = {}, sag = {}",
-            short(length),
-            short(a),
-            short(c.c),
-            short(c.sag)
-        ),
+        // c and the sag are 3.4's answers.
+        title: if results {
+            format!(
+                "Hanging chain, length {} between x = ±{}: c = {}, sag = {}",
+                short(length),
+                short(a),
+                short(c.c),
+                short(c.sag)
+            )
+        } else {
+            format!("Hanging chain, length {} between x = ±{}", short(length), short(a))
+        },
         rows: vec![vec![panel]],
         legend: vec![
             ("|".into(), "poles".into()),
@@ -103,7 +108,7 @@ fn chain(p: &Params) -> Result<Plot, PlotError> {
     })
 }
 
-fn cat(p: &Params) -> Result<Plot, PlotError> {
+fn cat(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let masses = [positive(p, "m1")?, positive(p, "m2")?, positive(p, "m3")?];
     let (side, amp) = (positive(p, "L")?, positive(p, "A")?);
     let cycle = shape_cycle::ShapeCycle::new(masses, side, amp, 1.0, 1.0)?;
@@ -126,13 +131,18 @@ fn cat(p: &Params) -> Result<Plot, PlotError> {
     right.equal_aspect = true;
     let net = angle.last().map_or(0.0, |&(_, a)| a);
     Ok(Plot {
-        title: format!("Zero angular momentum, one shape cycle: net rotation {} rad", short(net)),
+        // The net rotation is 5.1's answer.
+        title: if results {
+            format!("Zero angular momentum, one shape cycle: net rotation {} rad", short(net))
+        } else {
+            "Zero angular momentum, one shape cycle".to_string()
+        },
         rows: vec![vec![left, right]],
         legend: vec![("+".into(), "centre of mass (fixed)".into())],
     })
 }
 
-fn kapitza_potential(p: &Params) -> Result<Plot, PlotError> {
+fn kapitza_potential(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let (alpha, beta) = (positive(p, "a_over_l")?, positive(p, "ratio2")?);
     // Averaged over the fast drive, in units of m l² ω²: U = −β cos θ + (α²/4) sin² θ
     // (θ from the hanging position); the top θ = π is a minimum when α² > 2β.
@@ -153,14 +163,23 @@ fn kapitza_potential(p: &Params) -> Result<Plot, PlotError> {
     Ok(Plot {
         title: format!("Kapitza pendulum, a/l = {}, (omega_g/omega)^2 = {}", short(alpha), short(beta)),
         rows: vec![vec![panel]],
+        // Whether the top is stable is 2.15's answer: the curve shows it, the legend says it
+        // only with results.
         legend: vec![
-            ("T".into(), format!("inverted: averaged criterion says {averaged}; {verdict}")),
+            (
+                "T".into(),
+                if results {
+                    format!("inverted: averaged criterion says {averaged}; {verdict}")
+                } else {
+                    "inverted".into()
+                },
+            ),
             ("o".into(), "hanging".into()),
         ],
     })
 }
 
-fn flip(p: &Params) -> Result<Plot, PlotError> {
+fn flip(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let i = [positive(p, "I1")?, positive(p, "I2")?, positive(p, "I3")?];
     let (w0, eps, t) = (get(p, "omega0"), get(p, "eps0"), positive(p, "t")?.min(10_000.0));
     let m = rigid_body::Moments::distinct(i, 1e-9)?;
@@ -171,8 +190,13 @@ fn flip(p: &Params) -> Result<Plot, PlotError> {
         let pts = sol.t.iter().zip(&sol.y).map(|(&s, y)| (s, y[k])).collect();
         panel = panel.with(Layer::Curve { points: pts, style: Style::Glyph(glyph) });
     }
-    let interval = crate::physics::flip::flip_interval(i[0], i[1], i[2], w0, eps)
-        .map_or_else(|e| format!("no flip interval ({e})"), |d| format!("flips every {}", short(d)));
+    // The interval between flips is 13.2's answer.
+    let interval = if results {
+        crate::physics::flip::flip_interval(i[0], i[1], i[2], w0, eps)
+            .map_or_else(|e| format!("no flip interval ({e})"), |d| format!("flips every {}", short(d)))
+    } else {
+        format!("omega0 = {}", short(w0))
+    };
     Ok(Plot {
         title: format!(
             "Spin about the middle axis, I = ({}, {}, {}): {interval}",
@@ -194,7 +218,7 @@ fn small_ratio(w1: f64, w2: f64) -> Option<(u32, u32)> {
     })
 }
 
-fn torus(p: &Params) -> Result<Plot, PlotError> {
+fn torus(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let (w1, w2) = (positive(p, "omega1")?, positive(p, "omega2")?);
     let (j1, j2, t) = (positive(p, "J1")?, positive(p, "J2")?, positive(p, "t")?.min(10_000.0));
     // At least 200 samples per turn of the faster angle, so no wrap of the square is missed.
@@ -231,11 +255,11 @@ fn torus(p: &Params) -> Result<Plot, PlotError> {
     Ok(Plot {
         title: format!("Torus J = ({}, {}), omega = ({}, {}): {closes}", short(j1), short(j2), short(w1), short(w2)),
         rows: vec![vec![left, right]],
-        legend: vec![("| -".into(), "amplitudes sqrt(2 J/omega)".into())],
+        legend: vec![("| -".into(), if results { "amplitudes sqrt(2 J/omega)" } else { "amplitudes" }.into())],
     })
 }
 
-fn nutation(p: &Params) -> Result<Plot, PlotError> {
+fn nutation(p: &Params, _results: bool) -> Result<Plot, PlotError> {
     let (i1, i3, mgl) = (positive(p, "I1")?, positive(p, "I3")?, positive(p, "mgl")?);
     let (w3, theta0, dphi0, t) = (get(p, "omega3"), get(p, "theta0"), get(p, "dphi0"), positive(p, "t")?.min(1000.0));
     if !(0.05..=PI - 0.05).contains(&theta0) {

@@ -1,6 +1,6 @@
 //! The plots themselves, one builder each.
 
-use super::{Params, PlotError, PlotSpec, get, positive, short, solve};
+use super::{Params, PlotError, PlotSpec, get, positive, result_entry, short, solve};
 use crate::physics::ode;
 use crate::plot::{Layer, Panel, Plot, Style};
 use std::f64::consts::PI;
@@ -38,7 +38,7 @@ pub static PLOTS: &[PlotSpec] = &[
     },
     PlotSpec {
         name: "kapitza",
-        about: "the inverted pendulum on a vibrating pivot: stable when a²ω² > 2 g l",
+        about: "the inverted pendulum on a vibrating pivot, started near the top: does it stay up?",
         params: &[
             ("g", 9.81, "gravitational acceleration"),
             ("l", 0.2, "length"),
@@ -89,7 +89,7 @@ pub static PLOTS: &[PlotSpec] = &[
     },
     PlotSpec {
         name: "rigid-body",
-        about: "ω1, ω2, ω3 for a spin near each principal axis (the middle one flips), and the polhodes",
+        about: "ω1, ω2, ω3 for a spin near each principal axis, and the polhodes",
         params: &[
             ("I1", 1.0, "smallest moment"),
             ("I2", 2.0, "middle moment"),
@@ -104,7 +104,7 @@ pub static PLOTS: &[PlotSpec] = &[
 
 /// The contractions as grids of signs: where they are +1, −1 (or 2) and 0. Index pairs are
 /// numbered n = 3(a − 1) + b, so 1 = (1,1), 2 = (1,2), …, 9 = (3,3).
-fn levi_civita(_: &Params) -> Result<Plot, PlotError> {
+fn levi_civita(_: &Params, results: bool) -> Result<Plot, PlotError> {
     use crate::physics::tensor::{eps_eps_one, eps_eps_two, for_each_assignment};
     let glyph = |v: f64| {
         if v > 0.5 {
@@ -129,6 +129,14 @@ fn levi_civita(_: &Params) -> Result<Plot, PlotError> {
         .with(Layer::Marks { points: two });
     left.ticks = false;
     right.ticks = false;
+    // The grids are the values; which deltas they are (2.10's identities) is the result.
+    if !results {
+        return Ok(Plot {
+            title: "Levi-Civita contractions: + is positive, - is negative, . is 0".into(),
+            rows: vec![vec![left, right]],
+            legend: vec![("".into(), "pairs in reading order 11, 12, 13, 21, …, 33".into())],
+        });
+    }
     Ok(Plot {
         title: "Levi-Civita contractions: + is +1 (or 2), - is −1, . is 0".into(),
         rows: vec![vec![left, right]],
@@ -140,7 +148,7 @@ fn levi_civita(_: &Params) -> Result<Plot, PlotError> {
     })
 }
 
-fn oscillator(p: &Params) -> Result<Plot, PlotError> {
+fn oscillator(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let w = positive(p, "omega")?;
     let period = 2.0 * PI / w;
     let amps = [0.4, 0.8, 1.2];
@@ -162,18 +170,25 @@ fn oscillator(p: &Params) -> Result<Plot, PlotError> {
     Ok(Plot {
         title: format!("Harmonic oscillator, ω = {}: one period per orbit (Yoshida-4)", short(w)),
         rows: vec![vec![left, right]],
-        legend: vec![("o".into(), "equilibrium".into()), ("z = ω q + i p rotates at rate ω".into(), String::new())],
+        legend: std::iter::once(("o".into(), "equilibrium".into()))
+            .chain(result_entry(results, "z = ω q + i p rotates at rate ω", String::new()))
+            .collect(),
     })
 }
 
-fn damped(p: &Params) -> Result<Plot, PlotError> {
+fn damped(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let w = positive(p, "omega")?;
     let (q0, t) = (get(p, "q0"), positive(p, "t")?.min(1000.0));
-    let cases = [
-        (0.4 * w, '1', "under-damped γ = 0.4ω"),
-        (2.0 * w, '2', "critical γ = 2ω"),
-        (4.0 * w, '3', "over-damped γ = 4ω"),
-    ];
+    // Which damping is critical, and the eigenvalues, are what chapter 8 asks.
+    let cases = if results {
+        [
+            (0.4 * w, '1', "under-damped γ = 0.4ω"),
+            (2.0 * w, '2', "critical γ = 2ω"),
+            (4.0 * w, '3', "over-damped γ = 4ω"),
+        ]
+    } else {
+        [(0.4 * w, '1', "weak damping"), (2.0 * w, '2', "stronger damping"), (4.0 * w, '3', "strongest damping")]
+    };
     let span = q0.abs().max(1e-9) * 1.2;
     let mut panel = Panel::new("", (-span, span), (-span * w, span * w), "q", "q̇");
     let mut legend = Vec::new();
@@ -187,7 +202,11 @@ fn damped(p: &Params) -> Result<Plot, PlotError> {
     legend.push(("@".into(), "start".into()));
     legend.push(("o".into(), "rest".into()));
     Ok(Plot {
-        title: format!("Damped oscillator, ω = {}: λ = −γ/2 ± √(γ²/4 − ω²)", short(w)),
+        title: if results {
+            format!("Damped oscillator, ω = {}: λ = −γ/2 ± √(γ²/4 − ω²)", short(w))
+        } else {
+            format!("Damped oscillator, ω = {}", short(w))
+        },
         rows: vec![vec![panel]],
         legend,
     })
@@ -209,7 +228,7 @@ pub fn kapitza_run(
     Ok((points, stable))
 }
 
-fn kapitza(p: &Params) -> Result<Plot, PlotError> {
+fn kapitza(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let (g, l, a, w) = (positive(p, "g")?, positive(p, "l")?, positive(p, "a")?, positive(p, "omega")?);
     let (phi0, t) = (get(p, "phi0"), positive(p, "t")?.min(100.0));
     let (points, stable) = kapitza_run(g, l, a, w, phi0, t)?;
@@ -218,6 +237,14 @@ fn kapitza(p: &Params) -> Result<Plot, PlotError> {
     let ymax = points.iter().map(|(_, y)| y.abs()).fold(phi0.abs(), f64::max).clamp(0.2, PI) * 1.1;
     let panel = Panel::new("", (0.0, t), (-ymax, ymax), "t (s)", "φ (rad) from the top")
         .with(Layer::Curve { points, style: Style::Line });
+    // What the simulation did is the dynamics; the criterion that predicts it is 2.15's result.
+    if !results {
+        return Ok(Plot {
+            title: format!("Kapitza pendulum started {} rad from the top: it {verdict}", short(phi0)),
+            rows: vec![vec![panel]],
+            legend: Vec::new(),
+        });
+    }
     Ok(Plot {
         title: format!(
             "Kapitza pendulum: {verdict}; a²ω² = {} {} 2gl = {}",
@@ -233,7 +260,7 @@ fn kapitza(p: &Params) -> Result<Plot, PlotError> {
     })
 }
 
-fn kepler(p: &Params) -> Result<Plot, PlotError> {
+fn kepler(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let (k, mu, e, j) = (positive(p, "k")?, positive(p, "mu")?, get(p, "E"), positive(p, "J")?);
     if e.is_nan() || e >= 0.0 {
         return Err(PlotError::Params(format!("E = {e} must be negative for a bound orbit")));
@@ -263,8 +290,9 @@ fn kepler(p: &Params) -> Result<Plot, PlotError> {
     let sol = solve(crate::physics::systems::kepler(k, mu), [r_minus, 0.0, 0.0, v], period, period / 400.0)?;
     let orbit: Vec<(f64, f64)> = sol.y.iter().map(|s| (s[0], s[1])).collect();
     let ecc = (1.0 + 2.0 * e * j * j / (mu * k * k)).max(0.0).sqrt();
+    // a, T and e are chapter 7's answers (the period here is 7.5's at its own numbers).
     let mut right = Panel::new(
-        &format!("orbit, e = {}", short(ecc)),
+        &if results { format!("orbit, e = {}", short(ecc)) } else { "orbit".to_string() },
         (-r_plus * 1.2, r_minus * 1.5),
         (-a * 1.1, a * 1.1),
         "x",
@@ -274,7 +302,11 @@ fn kepler(p: &Params) -> Result<Plot, PlotError> {
     .with(Layer::Marks { points: vec![(0.0, 0.0, '*'), (r_minus, 0.0, 'p'), (-r_plus, 0.0, 'a')] });
     right.equal_aspect = true;
     Ok(Plot {
-        title: format!("Kepler orbit: E = {}, J = {}, a = {}, T = {}", short(e), short(j), short(a), short(period)),
+        title: if results {
+            format!("Kepler orbit: E = {}, J = {}, a = {}, T = {}", short(e), short(j), short(a), short(period))
+        } else {
+            format!("Kepler orbit: E = {}, J = {}, one period", short(e), short(j))
+        },
         rows: vec![vec![left, right]],
         legend: vec![
             ("=".into(), "energy E".into()),
@@ -285,7 +317,7 @@ fn kepler(p: &Params) -> Result<Plot, PlotError> {
     })
 }
 
-fn double_pendulum(p: &Params) -> Result<Plot, PlotError> {
+fn double_pendulum(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let (g, l, th0, t) = (positive(p, "g")?, positive(p, "l")?, get(p, "theta0"), positive(p, "t")?.min(200.0));
     let modes = crate::physics::oscillations::double_pendulum(1.0, 1.0, l, l, g)?;
     let mut sketch = Panel::new("normal modes", (-2.6 * l, 2.6 * l), (-2.2 * l, 0.3 * l), "", "");
@@ -308,6 +340,19 @@ fn double_pendulum(p: &Params) -> Result<Plot, PlotError> {
     let chaos = Panel::new(&format!("θ1, θ2 from {} rad", short(th0)), (-PI, PI), (-PI, PI), "θ1", "θ2")
         .with(Layer::Scatter { points: section, glyph: '.' });
     let w: Vec<String> = modes.omega_squared.iter().map(|x| short(x.sqrt())).collect();
+    // The frequencies and mode shapes are 8.4's answers: the sketches show them, the
+    // texts name them only with results.
+    if !results {
+        return Ok(Plot {
+            title: format!("Double pendulum (equal masses, l = {}): the two normal modes", short(l)),
+            rows: vec![vec![sketch, chaos]],
+            legend: vec![
+                ("1".into(), "slow mode".into()),
+                ("2".into(), "fast mode".into()),
+                (".".into(), "high-energy trajectory (dopri5)".into()),
+            ],
+        });
+    }
     Ok(Plot {
         title: format!("Double pendulum (equal masses, l = {}): ω = {} and {} 1/s", short(l), w[0], w[1]),
         rows: vec![vec![sketch, chaos]],
@@ -319,7 +364,7 @@ fn double_pendulum(p: &Params) -> Result<Plot, PlotError> {
     })
 }
 
-fn chain(p: &Params) -> Result<Plot, PlotError> {
+fn chain(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let n = get(p, "n").round();
     if !(2.0..=200.0).contains(&n) {
         return Err(PlotError::Params(format!("n = {n} must be between 2 and 200")));
@@ -342,14 +387,27 @@ fn chain(p: &Params) -> Result<Plot, PlotError> {
     let panel = Panel::new("", (-PI, PI), (0.0, top * 1.15), "wave number q", "ω")
         .with(Layer::Curve { points: curve, style: Style::Line })
         .with(Layer::Marks { points: marks });
+    // The dispersion formula and the zero mode are 8.5's answers.
     Ok(Plot {
-        title: format!("Ring of {n} masses: ω(q) = 2√(k/m) |sin(q/2)|"),
+        title: if results {
+            format!("Ring of {n} masses: ω(q) = 2√(k/m) |sin(q/2)|")
+        } else {
+            format!("Ring of {n} masses: frequency against wave number")
+        },
         rows: vec![vec![panel]],
-        legend: vec![("o".into(), "normal modes from K a = ω² M a (one zero mode)".into())],
+        legend: vec![(
+            "o".into(),
+            if results {
+                "normal modes from K a = ω² M a (one zero mode)"
+            } else {
+                "normal modes from K a = ω² M a"
+            }
+            .into(),
+        )],
     })
 }
 
-fn legendre(p: &Params) -> Result<Plot, PlotError> {
+fn legendre(p: &Params, results: bool) -> Result<Plot, PlotError> {
     use crate::physics::legendre as lg;
     let (beta, slope, kind) = (get(p, "beta"), get(p, "p"), get(p, "kind"));
     // The function, its name, the sampled v range and the exact transform at the slope.
@@ -402,16 +460,17 @@ fn legendre(p: &Params) -> Result<Plot, PlotError> {
     if lf.is_finite() {
         right = right.with(Layer::Marks { points: vec![(slope, lf, '@')] });
         legend.push(("@".into(), "(p, Lf(p))".into()));
-    } else {
+    } else if results {
         legend.push(("".into(), format!("at p = {} the supremum is +∞: no tangent of that slope", short(slope))));
     }
+    // Lf at the slope is chapter 9's answer (9.3's at the student's own p).
+    let shown = name.trim_start_matches("f(v) = ");
     Ok(Plot {
-        title: format!(
-            "Legendre transform of {}: at p = {}, Lf(p) = {}",
-            name.trim_start_matches("f(v) = "),
-            short(slope),
-            short(lf)
-        ),
+        title: if results {
+            format!("Legendre transform of {shown}: at p = {}, Lf(p) = {}", short(slope), short(lf))
+        } else {
+            format!("Legendre transform of {shown}, slope p = {}", short(slope))
+        },
         rows: vec![vec![left, right]],
         legend,
     })
@@ -428,7 +487,7 @@ pub fn rigid_body_run(i: [f64; 3], axis: usize, w0: f64, eps: f64, t: f64) -> Re
     Ok(ode::implicit_midpoint(|w: &[f64; 3]| euler_rhs(m, *w), start, h, n)?)
 }
 
-fn rigid_body(p: &Params) -> Result<Plot, PlotError> {
+fn rigid_body(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let i = [positive(p, "I1")?, positive(p, "I2")?, positive(p, "I3")?];
     if !(i[0] < i[1] && i[1] < i[2]) {
         return Err(PlotError::Params("give the moments in increasing order, I1 < I2 < I3".into()));
@@ -468,25 +527,23 @@ fn rigid_body(p: &Params) -> Result<Plot, PlotError> {
         });
     polhodes.equal_aspect = false;
     let bottom = vec![panels.pop().unwrap_or_else(|| Panel::new("", (0.0, 1.0), (0.0, 1.0), "", "")), polhodes];
+    let moments = format!("I = ({}, {}, {})", short(i[0]), short(i[1]), short(i[2]));
+    // Which axis is unstable, and the separatrix's energy, are chapter 13's answers.
+    let said = |with: &str, without: &str| if results { with.to_string() } else { without.to_string() };
     Ok(Plot {
-        title: format!(
-            "Free rigid body, I = ({}, {}, {}): only the middle axis flips",
-            short(i[0]),
-            short(i[1]),
-            short(i[2])
-        ),
+        title: format!("Free rigid body, {moments}: {}", said("only the middle axis flips", "a spin near each axis")),
         rows: vec![panels, bottom],
         legend: vec![
             ("1 2 3".into(), "ω1 ω2 ω3".into()),
-            ("#".into(), "separatrix |J|² = 2E I2".into()),
-            ("o".into(), "stable axes 1, 3".into()),
-            ("x".into(), "middle axis (seen end-on)".into()),
+            ("#".into(), said("separatrix |J|² = 2E I2", "separatrix")),
+            ("o".into(), said("stable axes 1, 3", "axes 1, 3")),
+            ("x".into(), said("middle axis (seen end-on)", "axis 2 (seen end-on)")),
         ],
     })
 }
 
 /// H = θ̇²/2 − ω² cos θ (energy per m l²); the separatrix is H = ω², through the saddles.
-fn pendulum(p: &Params) -> Result<Plot, PlotError> {
+fn pendulum(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let (g, l) = (positive(p, "g")?, positive(p, "l")?);
     let w2 = g / l;
     let pmax = 2.0 * w2.sqrt() * 1.4;
@@ -525,7 +582,15 @@ fn pendulum(p: &Params) -> Result<Plot, PlotError> {
         title: format!("Pendulum phase portrait, g/l = {}", crate::numbers::short(w2)),
         rows: vec![vec![panel]],
         legend: vec![
-            ("#".into(), format!("separatrix E = m g l (p = ±{} at θ = 0)", crate::numbers::short(2.0 * w2.sqrt()))),
+            // The separatrix's energy is 9.9's answer.
+            (
+                "#".into(),
+                if results {
+                    format!("separatrix E = m g l (p = ±{} at θ = 0)", crate::numbers::short(2.0 * w2.sqrt()))
+                } else {
+                    "separatrix".into()
+                },
+            ),
             ("o".into(), "centre".into()),
             ("x".into(), "saddle".into()),
             (".".into(), "trajectory".into()),

@@ -39,7 +39,10 @@ pub struct PlotSpec {
     pub about: &'static str,
     /// (name, default, meaning)
     pub params: &'static [(&'static str, f64, &'static str)],
-    pub build: fn(&Params) -> Result<Plot, PlotError>,
+    /// Builds the plot; with `results` false, the titles, panel titles and legend entries
+    /// that state a result an exercise asks for (a frequency, a verdict, an identity) are
+    /// left out or said without it, and the drawing (the dynamics) is the same.
+    pub build: fn(&Params, bool) -> Result<Plot, PlotError>,
 }
 
 /// Every plot, in the order `lagrange plot` lists them.
@@ -78,8 +81,9 @@ impl PlotSpec {
         Ok(p)
     }
 
-    pub fn build_with(&self, overrides: &[String]) -> Result<Plot, PlotError> {
-        (self.build)(&self.params(overrides)?)
+    /// The plot with defaults overridden; `results` as in [`PlotSpec::build`].
+    pub fn build_with(&self, overrides: &[String], results: bool) -> Result<Plot, PlotError> {
+        (self.build)(&self.params(overrides)?, results)
     }
 }
 
@@ -99,6 +103,11 @@ pub(crate) fn solve<const N: usize>(
     Ok(crate::physics::ode::dopri5(f, 0.0, y0, t, tol)?)
 }
 
+/// A legend entry that is kept only where results may be shown.
+pub(crate) fn result_entry(results: bool, glyph: &str, text: String) -> Option<(String, String)> {
+    results.then(|| (glyph.to_string(), text))
+}
+
 pub(crate) fn get(p: &Params, name: &str) -> f64 {
     p.get(name).copied().unwrap_or(f64::NAN)
 }
@@ -108,8 +117,10 @@ pub(crate) fn positive(p: &Params, name: &str) -> Result<f64, PlotError> {
     if v > 0.0 && v.is_finite() { Ok(v) } else { Err(PlotError::NotPositive { name: name.to_string(), value: v }) }
 }
 
-/// The plot that explains an exercise, built with the student's parameter values.
-pub fn for_exercise(ex: &Exercise, params: &[f64]) -> Option<Result<Plot, PlotError>> {
+/// The plot that explains an exercise, built with the student's parameter values. With
+/// `results` false (before a first attempt and before the solution is shown) it shows the
+/// dynamics but no text that states a result ([`PlotSpec::build`]).
+pub fn for_exercise(ex: &Exercise, params: &[f64], results: bool) -> Option<Result<Plot, PlotError>> {
     let link = ex.spec.plot.as_ref()?;
     let spec = find(&link.name)?;
     let mut overrides: Vec<String> = link.params.iter().map(|(k, v)| format!("{k}={v}")).collect();
@@ -118,7 +129,7 @@ pub fn for_exercise(ex: &Exercise, params: &[f64]) -> Option<Result<Plot, PlotEr
             overrides.push(format!("{name}={}", params[i]));
         }
     }
-    Some(spec.build_with(&overrides))
+    Some(spec.build_with(&overrides, results))
 }
 
 /// Every exercise's plot link: a known plot, known parameters, parameters of its own.

@@ -697,9 +697,10 @@ impl App {
             }
             return;
         }
+        let results = self.progress.get(ex.id()).is_some_and(|p| !p.attempts.is_empty()) || s.solution_shown;
         let built = match &s.plot {
-            Some(p) => Some(p.clone()),
-            None => crate::plots::for_exercise(ex, &s.params).map(|r| Rc::new(r.map_err(|e| e.to_string()))),
+            Some(p) if !results => Some(p.clone()),
+            _ => crate::plots::for_exercise(ex, &s.params, results).map(|r| Rc::new(r.map_err(|e| e.to_string()))),
         };
         let Some(built) = built else {
             self.status = Some("This exercise has no plot.".into());

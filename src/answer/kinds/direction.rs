@@ -22,7 +22,8 @@ fn scaled(x: &[f64]) -> Option<Vec<f64>> {
 
 /// A direction as it is written, scaled so that its largest component is ±1 (`(1, 1.414)`).
 fn direction_text(w: &[f64]) -> String {
-    format!("({})", w.iter().map(|x| short(*x)).collect::<Vec<_>>().join(", "))
+    let scale = crate::numbers::scale_of(w.iter().copied());
+    format!("({})", w.iter().map(|x| crate::numbers::short_at(*x, scale)).collect::<Vec<_>>().join(", "))
 }
 
 /// Sine and cosine of the angle between two non-zero vectors given scaled (see [`scaled`]).

@@ -18,7 +18,12 @@ impl Kind for Spec {
         Some(1)
     }
     fn describe(&self) -> String {
-        "a formula in the variables, e.g. sqrt(g/l) or 2 m l^2".into()
+        // Examples of the syntax that are no common answer (`sqrt(g/l)` was one: the
+        // pendulum's frequency).
+        "a formula in the variables, e.g. 2 x^2 - sqrt(y)/3".into()
+    }
+    fn format_examples(&self) -> &'static [&'static str] {
+        &["2 x^2 - sqrt(y)/3"]
     }
     fn judge(&self, input: &str, cx: &Judging) -> Judged {
         judge_single(input, cx)

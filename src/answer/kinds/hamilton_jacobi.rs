@@ -10,7 +10,7 @@ use crate::answer::feedback::{Diagnosis, diagnose};
 use crate::answer::values::{at_point, components};
 use crate::answer::{Judged, Judging, Kind, Message, SpecContext};
 use crate::expr::parse_formula;
-use crate::numbers::{close, short};
+use crate::numbers::close;
 use num_dual::Dual64;
 use serde::{Deserialize, Serialize};
 
@@ -92,7 +92,7 @@ impl Kind for Spec {
         done(Judged::scored(
             0.0,
             Message::words(format!("{}{}", what[c], at_point(cx, &cx.points[i])))
-                .and_value(format!(": yours gives {}, the true motion {}", short(got[c][i]), short(want[c][i])))
+                .and_value(format!(": yours gives {}, the true motion {}", cx.shown(got[c][i]), cx.shown(want[c][i])))
                 .and_words(format!("{also}.")),
         ))
     }

@@ -6,7 +6,7 @@ use crate::answer::feedback::{Diagnosis, diagnose, factor_message};
 use crate::answer::values::{at_point, capitalize, components};
 use crate::answer::{Judged, Judging, Kind, Message, SpecContext};
 use crate::expr::parse_formula;
-use crate::numbers::{close, short};
+use crate::numbers::close;
 use crate::physics::hamiltonian::{PhaseFunction, flow};
 use crate::physics::lagrangian::Scalar;
 use serde::{Deserialize, Serialize};
@@ -86,7 +86,7 @@ impl Kind for Spec {
         };
         let i = (0..cx.points.len()).find(|&i| !close(got[c][i], want[c][i], cx.tolerance)).unwrap_or(0);
         let differs = Message::words(format!("Hamilton's equation {what} differs{}", at_point(cx, &cx.points[i])))
-            .and_value(format!(": yours gives {}, the correct value is {}", short(got[c][i]), short(want[c][i])))
+            .and_value(format!(": yours gives {}, the correct value is {}", cx.shown(got[c][i]), cx.shown(want[c][i])))
             .and_words(".");
         if let Diagnosis::Factor(f) = factor {
             let named = Message::words(capitalize(&format!("the flow of your H: {}", factor_message(f))));

@@ -6,7 +6,7 @@ use crate::answer::index::IndexForm;
 use crate::answer::values::capitalize;
 use crate::answer::{Judged, Judging, Kind, Message, Plan, SpecContext};
 use crate::expr::parse_index;
-use crate::numbers::{Tolerance, close, short};
+use crate::numbers::{Tolerance, close};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
 
@@ -109,14 +109,14 @@ impl Kind for Spec {
             let at: Vec<String> =
                 declared.iter().zip(&cx.points[i]).map(|(c, x)| format!("{c}={}", *x as usize)).collect();
             let at = if at.is_empty() { String::new() } else { format!("at {}: ", at.join(", ")) };
-            format!(" ({at}yours is {}, the correct value {})", short(got[i]), short(want[i]))
+            format!(" ({at}yours is {}, the correct value {})", cx.shown(got[i]), cx.shown(want[i]))
         };
         let named = |text: String| Message::words(text).and_value(first_values());
         // Where the values differ, in words and values: also what a withheld slip says.
         let wrong_on = || {
             let bad: Vec<usize> = (0..got.len()).filter(|&i| !close(got[i], want[i], cx.tolerance)).collect();
             let i = bad.first().copied().unwrap_or(0);
-            let values = format!(": yours is {}, the correct value {}", short(got[i]), short(want[i]));
+            let values = format!(": yours is {}, the correct value {}", cx.shown(got[i]), cx.shown(want[i]));
             if declared.is_empty() {
                 // No free indices: the one value is the answer.
                 return Message::words("Not the value of this contraction").and_value(values);

@@ -192,8 +192,8 @@ impl Kind for Spec {
         let i = (0..cx.points.len()).find(|&i| !close(got[c][i], want[c][i], cx.tolerance)).unwrap_or(0);
         let differs = Message::words(at_point(cx, &cx.points[i])).and_value(format!(
             ": your L gives d²{coordinate}/dt² = {}, the correct one is {}",
-            short(got[c][i]),
-            short(want[c][i])
+            cx.shown(got[c][i]),
+            cx.shown(want[c][i])
         ));
         let detail = match diagnose(&got[c], &want[c], cx.tolerance) {
             Diagnosis::Factor(f) => Message::slip(

@@ -5,7 +5,7 @@ use crate::answer::feedback::{Diagnosis, diagnose, factor_message};
 use crate::answer::values::{at_point, capitalize, components, evaluate};
 use crate::answer::{Judged, Judging, Kind, Message, SpecContext};
 use crate::expr::{Expr, parse_list};
-use crate::numbers::{close, short};
+use crate::numbers::close;
 use serde::{Deserialize, Serialize};
 
 /// How the entries are compared.
@@ -145,7 +145,7 @@ impl Kind for Spec {
             name(first),
             at_point(cx, &cx.points[i])
         ))
-        .and_value(format!(": yours is {}, the correct one {}", short(got[first][i]), short(want[first][i])))
+        .and_value(format!(": yours is {}, the correct one {}", cx.shown(got[first][i]), cx.shown(want[first][i])))
         .and_words(".");
         if wrong.len() > 1 {
             msg = msg.and_words(format!(
@@ -158,8 +158,8 @@ impl Kind for Spec {
                 " (entry {}{}: yours is {}, the correct one {})",
                 name(first),
                 at_point(cx, &cx.points[i]),
-                short(got[first][i]),
-                short(want[first][i])
+                cx.shown(got[first][i]),
+                cx.shown(want[first][i])
             )
         };
         // Patterns over the whole matrix first: a factor, a transpose.

@@ -20,6 +20,9 @@ impl Kind for Spec {
     fn describe(&self) -> String {
         "a number or constant expression, e.g. 2.5, 3*pi/2, sqrt(3)/2, inf".into()
     }
+    fn format_examples(&self) -> &'static [&'static str] {
+        &["2.5", "3*pi/2", "sqrt(3)/2", "inf"]
+    }
     fn judge(&self, input: &str, cx: &Judging) -> Judged {
         super::formula::judge_single(input, cx)
     }

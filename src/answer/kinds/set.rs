@@ -84,7 +84,7 @@ impl Kind for Spec {
                 "; {} is listed twice, but the {n} values of the set are different: one of them is missing",
                 exprs[c]
             ));
-            let values: Vec<String> = (0..n).map(|r| crate::numbers::short(want[r][0])).collect();
+            let values: Vec<String> = (0..n).map(|r| cx.shown(want[r][0])).collect();
             let at = crate::answer::values::at_point(cx, &cx.points[0]);
             msg = msg.and_value(format!(" (the correct values{at} are {})", values.join(", ")));
         }

@@ -326,3 +326,20 @@ fn the_lab_analyses_presets_and_typed_lagrangians() {
         }
     });
 }
+
+/// The plot pane states results only once they are earned: before a first attempt the
+/// Levi-Civita legend does not say what the contraction is; after one it does.
+#[test]
+fn the_plot_pane_states_results_after_an_attempt() {
+    let mut a = app(120, 40);
+    open(&mut a, "2.10-eps-contract-two");
+    press(&mut a, &[K::Code(KeyCode::F(4))]);
+    assert!(a.study.as_ref().unwrap().plot_open);
+    let before = screen_text(&a);
+    assert!(before.contains("reading order") && !before.contains("trace 6"), "{before}");
+    press(&mut a, &[K::Code(KeyCode::F(4))]);
+    press(&mut a, &[K::Text("delta(k,m)"), K::Code(KeyCode::Enter), K::Code(KeyCode::F(4))]);
+    assert!(a.study.as_ref().unwrap().plot_open);
+    let after = screen_text(&a);
+    assert!(after.contains("2 δ_km, trace 6"), "{after}");
+}

@@ -217,8 +217,8 @@ fn plots_refuse_axes_that_are_not_finite() {
     // Every plot of the catalog at extreme parameter values: refused, or drawn without NaN.
     for spec in lagrange::plots::all() {
         for (name, _, _) in spec.params {
-            for v in ["1e300", "-1e300", "1e-300"] {
-                if let Ok(p) = spec.build_with(&[format!("{name}={v}")]) {
+            for (v, results) in [("1e300", true), ("-1e300", false), ("1e-300", true)] {
+                if let Ok(p) = spec.build_with(&[format!("{name}={v}")], results) {
                     let lines = lagrange::plot::render(&p, 80, 24, lagrange::plot::Mode::Ascii).lines;
                     let text = lines.join("\n");
                     assert!(!text.contains("NaN"), "{} {name}={v}:\n{text}", spec.name);

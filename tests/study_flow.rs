@@ -59,9 +59,13 @@ fn quitting_and_the_solution_ask_once_outside_the_field() {
     assert_eq!(a.context(), Context::Text);
     assert!(press(&mut a, &[K::Text("q")]).is_empty(), "the first q only asks");
     assert!(a.status.as_deref().unwrap().contains("Press q again"));
-    // Any other key drops the question.
+    // Any other key drops the question, bound (j) or not (x).
     press(&mut a, &[K::Text("j"), K::Text("q")]);
     assert!(a.confirm.is_some());
+    assert!(press(&mut a, &[K::Text("x"), K::Text("q")]).is_empty(), "x said no; this q asks again");
+    assert!(a.confirm.is_some());
+    press(&mut a, &[K::Text("x")]);
+    assert!(a.confirm.is_none());
     press(&mut a, &[K::Text("s")]);
     assert!(a.confirm == Some(Action::Solution) && !a.study.as_ref().unwrap().solution_shown);
     assert!(a.status.as_deref().unwrap().contains("Press s again"));
@@ -451,4 +455,52 @@ fn the_lab_works_off_the_ui_thread_keeps_the_static_analysis_and_can_be_cancelle
     assert!(!b.lab_busy() && b.screen == Screen::Lab);
     let out = b.lab.as_ref().unwrap().output.join("\n");
     assert!(out.contains("Cancelled") || out.contains("energy"), "{out}");
+}
+
+#[test]
+fn what_the_student_tester_found_stays_fixed() {
+    use lagrange::clock::Timestamp;
+    // A review session leads on through the exercises due, then says it is done.
+    let mut a = app(80, 24);
+    let long_ago = Timestamp::parse("2020-01-01T00:00:00Z").unwrap();
+    for id in ["2.2-fermat-crossing", "1.3-pendulum-small-period"] {
+        a.progress.record_at(id, "x", true, long_ago);
+    }
+    press(&mut a, &[K::Text("G"), enter(), enter()]);
+    let first = id(&a).unwrap().to_string();
+    let answer = right(&a, &first);
+    press(&mut a, &[K::Text(&answer), enter()]);
+    assert!(screen_text(&a).contains("the next exercise due for review"));
+    press(&mut a, &[enter()]);
+    let second = id(&a).unwrap().to_string();
+    assert_ne!(first, second);
+    assert!(a.progress.get(&second).unwrap().round.is_some(), "the next review is a practice round too");
+    let answer = right(&a, &second);
+    press(&mut a, &[K::Text(&answer), enter(), enter()]);
+    assert_eq!(a.screen, Screen::Review);
+    assert!(a.status.as_deref().unwrap().contains("Review done"));
+    // Equations get the live reading too.
+    let mut b = app(80, 24);
+    open(&mut b, "1.2-pendulum-equation");
+    press(&mut b, &[K::Text("ddtheta = -g/l sin(theta)")]);
+    assert!(
+        screen_text(&b).contains("read as ddtheta = -g/l*sin(theta)") || screen_text(&b).contains("read as ddtheta =")
+    );
+    // Lists and the lab's output mark what is out of sight at 60×18.
+    let c = app(60, 18);
+    assert!(screen_text(&c).contains("↓ more"), "{}", screen_text(&c));
+    let mut d = app(60, 18);
+    lab_on(&mut d, "double-pendulum");
+    press(&mut d, &[enter()]);
+    d.wait_lab();
+    assert!(screen_text(&d).contains("↓ more (PgDn)"), "{}", screen_text(&d));
+    let before = d.lab.as_ref().unwrap().max_scroll.get();
+    press(&mut d, &vec![K::Code(KeyCode::PageDown); 50]);
+    assert_eq!(d.lab.as_ref().unwrap().scroll, before, "PgDn stops at the end");
+    // The footer offers ↑↓ for a choice's options, and PgDn only for a verdict that needs it.
+    let mut e = app(200, 60);
+    open(&mut e, "2.9-foucault-modes");
+    press(&mut e, &[K::Text("sqrt(g/l), sqrt(g/l)"), enter()]);
+    let footer = screen_text(&e).lines().last().unwrap().to_string();
+    assert!(!footer.contains("PgDn"), "{footer}");
 }

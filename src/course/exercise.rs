@@ -267,7 +267,7 @@ impl Exercise {
     /// How a half-typed answer reads, for the live line under the answer field: the parsed
     /// formula (or list) as the checker will see it, or why it does not parse yet. Parse
     /// only — nothing is compared, so nothing about the reference can show. None for kinds
-    /// whose reading is not one formula or list (choices, matrices, equations) and for an
+    /// whose reading is not a formula, a list or equations (choices, matrices) and for an
     /// empty field.
     pub fn preview(&self, input: &str) -> Option<Result<String, String>> {
         use crate::expr::{parse_formula, parse_index, parse_list};
@@ -281,6 +281,7 @@ impl Exercise {
                 one(parse_formula(input, &self.scope))
             }
             "index" => one(parse_index(input)),
+            "equations" => crate::answer::kinds::equations::read_as(input, &self.scope),
             "list" | "vector" | "set" | "direction" => parse_list(input, &self.scope)
                 .map(|v| v.iter().map(ToString::to_string).collect::<Vec<_>>().join(", "))
                 .map_err(|e| e.message),

@@ -133,6 +133,8 @@ pub struct Study {
     pub plot_open: bool,
     /// The exercise's plot, built the first time it is opened.
     pub plot: Option<Rc<Result<crate::plot::Plot, String>>>,
+    /// Opened from the review list: after a correct answer, Enter leads to the next review.
+    pub from_review: bool,
 }
 
 pub struct App {
@@ -256,6 +258,8 @@ pub struct LabScreen {
     pub output: Vec<String>,
     pub error: bool,
     pub scroll: u16,
+    /// The largest useful scroll of the output, as last drawn.
+    pub max_scroll: Cell<u16>,
     pub plot: Option<Rc<crate::plot::Plot>>,
     pub plot_open: bool,
 }
@@ -625,6 +629,7 @@ impl App {
             solution_shown: seen && open,
             plot_open: false,
             plot: None,
+            from_review: false,
         });
         self.chapter_cursor = chapter;
         self.exercise_cursor = exercise;
@@ -678,6 +683,13 @@ impl App {
         Vec::new()
     }
 
+    /// A key that means nothing here still answers a pending question: no.
+    pub fn unbound_key(&mut self) {
+        if self.confirm.take().is_some() {
+            self.status = Some("Carried on (nothing was done).".into());
+        }
+    }
+
     /// The next-unsolved key: after the open exercise, or from the list cursor (which
     /// counts itself).
     fn next_unsolved_from_here(&mut self) {
@@ -702,6 +714,20 @@ impl App {
         }
     }
 
+    /// Opens a due exercise for review: a practice round, solved again without the old
+    /// hints and solution showing.
+    fn open_review(&mut self, c: usize, e: usize) -> Vec<Effect> {
+        let id = self.course.chapters[c].exercises[e].id().to_string();
+        if self.progress.get(&id).is_none_or(|p| p.round.is_none()) {
+            self.progress.start_round(&id, crate::clock::Timestamp::now());
+        }
+        self.open_exercise(c, e);
+        if let Some(s) = self.study.as_mut() {
+            s.from_review = true;
+        }
+        vec![Effect::SaveProgress]
+    }
+
     fn update_help(&mut self, action: Action) {
         match action {
             Action::Up | Action::ScrollUp => self.help_scroll = self.help_scroll.saturating_sub(1),
@@ -721,15 +747,7 @@ impl App {
             Action::First => self.review_cursor = 0,
             Action::Last => self.review_cursor = n.saturating_sub(1),
             Action::Open => match items.get(self.review_cursor) {
-                Some(&(c, e)) => {
-                    // A review is a practice round: solved again without the old solution showing.
-                    let id = self.course.chapters[c].exercises[e].id().to_string();
-                    if self.progress.get(&id).is_none_or(|p| p.round.is_none()) {
-                        self.progress.start_round(&id, crate::clock::Timestamp::now());
-                    }
-                    self.open_exercise(c, e);
-                    return vec![Effect::SaveProgress];
-                }
+                Some(&(c, e)) => return self.open_review(c, e),
                 None => self.status = Some("Nothing is due for review yet.".into()),
             },
             Action::Back => {
@@ -968,6 +986,7 @@ impl App {
             output: Vec::new(),
             error: false,
             scroll: 0,
+            max_scroll: Cell::new(0),
             plot: None,
             plot_open: false,
         };
@@ -1010,6 +1029,9 @@ impl App {
 
     fn finish_lab(&mut self, outcome: Option<LabOutcome>) {
         self.lab_job = None;
+        if self.status.as_deref().is_some_and(|s| s.starts_with("Cancelling")) {
+            self.status = None;
+        }
         let Some(lab) = self.lab.as_mut() else { return };
         let outcome = outcome.unwrap_or_else(|| LabOutcome {
             output: vec!["The analysis stopped without a result (an internal error); please report it.".into()],
@@ -1116,8 +1138,12 @@ impl App {
                 Some(_) => lab.plot_open = !lab.plot_open,
                 None => self.status = Some("Run the lab on a system first (Enter); then p shows its plot.".into()),
             },
-            Action::PageUp | Action::ScrollUp => lab.scroll = lab.scroll.saturating_sub(5),
-            Action::PageDown | Action::ScrollDown => lab.scroll = lab.scroll.saturating_add(5),
+            Action::PageUp | Action::ScrollUp => {
+                lab.scroll = lab.scroll.min(lab.max_scroll.get()).saturating_sub(5);
+            }
+            Action::PageDown | Action::ScrollDown => {
+                lab.scroll = lab.scroll.saturating_add(5).min(lab.max_scroll.get())
+            }
             Action::Insert(c) => lab.input.insert(c),
             Action::Paste(text) => {
                 lab.input.paste(&text);
@@ -1243,8 +1269,22 @@ impl App {
         if text.trim().is_empty() {
             // After a correct answer, Enter on the empty field leads on.
             if s.verdict.as_ref().is_some_and(|v| v.verdict == Outcome::Correct) {
-                let from = Some((s.chapter, s.exercise));
-                self.go_next_unsolved(from);
+                let from = (s.chapter, s.exercise);
+                if s.from_review {
+                    // In a review session, on to the next exercise due.
+                    let next = self.review_items().into_iter().find(|&p| p != from);
+                    return match next {
+                        Some((c, e)) => self.open_review(c, e),
+                        None => {
+                            self.study = None;
+                            self.review_cursor = 0;
+                            self.screen = Screen::Review;
+                            self.status = Some("Review done: nothing else is due now.".into());
+                            Vec::new()
+                        }
+                    };
+                }
+                self.go_next_unsolved(Some(from));
                 return Vec::new();
             }
             self.status = Some(format!("Type an answer first: {}", ex.format_text()));

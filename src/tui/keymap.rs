@@ -273,11 +273,18 @@ pub static BINDINGS: &[Binding] = &[
     },
     Binding { contexts: &[Text], keys: &[Char('N')], action: Action::PrevExercise, label: "", help: "" },
     Binding {
-        contexts: &[Text, Lab],
+        contexts: &[Text],
         keys: &[Code(KeyCode::Tab), Code(KeyCode::Enter), Char('i'), Char('a')],
         action: Action::FocusAnswer,
         label: "Tab i",
         help: "to the answer field",
+    },
+    Binding {
+        contexts: &[Lab],
+        keys: &[Code(KeyCode::Tab), Char('i'), Char('a')],
+        action: Action::FocusAnswer,
+        label: "Tab i",
+        help: "type your own Lagrangian",
     },
     Binding {
         contexts: &[Answer],

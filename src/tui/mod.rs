@@ -136,7 +136,13 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App, save_to: O
         let mut handled = 0;
         loop {
             let action = match event::read()? {
-                Event::Key(key) => keymap::action_for(app.context(), &key),
+                Event::Key(key) => {
+                    let action = keymap::action_for(app.context(), &key);
+                    if action.is_none() && key.kind != event::KeyEventKind::Release {
+                        app.unbound_key();
+                    }
+                    action
+                }
                 Event::Paste(text) => keymap::action_for_paste(app.context(), &text),
                 Event::Mouse(m) => keymap::action_for_mouse(app.context(), m.kind),
                 _ => None, // resizes just redraw

@@ -68,10 +68,10 @@ pub enum K<'a> {
 /// order, so tests can assert that (say) a hint requests a save.
 pub fn press(app: &mut App, keys: &[K]) -> Vec<lagrange::tui::app::Effect> {
     let mut effects = Vec::new();
-    let mut send = |ev: KeyEvent| {
-        if let Some(action) = action_for(app.context(), &ev) {
-            effects.extend(app.update(action));
-        }
+    // As the terminal loop does: a key with no action still drops a pending question.
+    let mut send = |ev: KeyEvent| match action_for(app.context(), &ev) {
+        Some(action) => effects.extend(app.update(action)),
+        None => app.unbound_key(),
     };
     for k in keys {
         match k {

@@ -14,6 +14,23 @@ pub struct Spec {
 }
 
 /// Splits at commas outside brackets.
+/// How a half-typed list of equations reads (the TUI's live line): each `lhs = rhs` with the
+/// right side as parsed, or the first part that does not parse. Nothing is compared.
+pub fn read_as(input: &str, scope: &crate::expr::Scope) -> Result<String, String> {
+    let mut out = Vec::new();
+    for (k, part) in top_level_parts(input).into_iter().enumerate() {
+        let (lhs, rhs) = match part.split_once('=') {
+            Some((l, r)) => (format!("{} = ", l.trim()), r),
+            None => (String::new(), part),
+        };
+        match parse_formula(rhs, scope) {
+            Ok(e) => out.push(format!("{lhs}{e}")),
+            Err(e) => return Err(format!("equation {}: {}", k + 1, e.message)),
+        }
+    }
+    Ok(out.join(", "))
+}
+
 fn top_level_parts(s: &str) -> Vec<&str> {
     let (mut depth, mut start, mut out) = (0i32, 0, Vec::new());
     for (i, c) in s.char_indices() {

@@ -85,6 +85,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
         };
         items.push(ListItem::new(format!(" ↻   {}", fit(&review, title_width + 19))));
     }
+    let block = super::list_block(block, items.len(), app.chapter_cursor, list_area.height);
     let list = List::new(items).block(block).highlight_style(app.theme.selected).highlight_symbol("> ");
     let mut state = ListState::default().with_selected(Some(app.chapter_cursor));
     frame.render_stateful_widget(list, list_area, &mut state);

@@ -81,7 +81,13 @@ fn text_lines(
     out
 }
 
-fn verdict_lines(v: &Verdict, disclosure: Disclosure, width: usize, theme: &Theme) -> Vec<Line<'static>> {
+fn verdict_lines(
+    v: &Verdict,
+    disclosure: Disclosure,
+    width: usize,
+    theme: &Theme,
+    from_review: bool,
+) -> Vec<Line<'static>> {
     let (head, style) = match v.verdict {
         Outcome::Correct => ("✓ Correct".to_string(), theme.correct),
         Outcome::Incorrect if v.score > 0.0 => (format!("✗ Not yet: {:.0}% right", v.score * 100.0), theme.incorrect),
@@ -121,7 +127,8 @@ fn verdict_lines(v: &Verdict, disclosure: Disclosure, width: usize, theme: &Them
         }
     }
     if v.verdict == Outcome::Correct {
-        lines.push(Line::from(Span::styled("Enter on the empty field: the next unsolved exercise.", theme.dim)));
+        let next = if from_review { "the next exercise due for review" } else { "the next unsolved exercise" };
+        lines.push(Line::from(Span::styled(format!("Enter on the empty field: {next}."), theme.dim)));
     }
     lines
 }
@@ -152,8 +159,11 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     };
     // Borders and one column of padding on each side; text wraps at a readable width.
     let inner_width = (main.width.saturating_sub(4) as usize).min(READABLE);
-    let verdict =
-        s.verdict.as_ref().map(|v| verdict_lines(v, app.disclosure(), inner_width, &app.theme)).unwrap_or_default();
+    let verdict = s
+        .verdict
+        .as_ref()
+        .map(|v| verdict_lines(v, app.disclosure(), inner_width, &app.theme, s.from_review))
+        .unwrap_or_default();
     // The verdict takes what it needs from the text pane, which keeps two lines; what still
     // does not fit scrolls (PgUp/PgDn from the field), with markers.
     let room = main.height.saturating_sub(3 + 4);

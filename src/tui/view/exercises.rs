@@ -41,10 +41,9 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
     let block =
         Block::bordered().title(format!(" {} · {} · {done}/{total} solved ", app.chapter_label(&ch.number), ch.title));
     let width = area.width.saturating_sub(4) as usize;
-    let list = List::new(items(app, app.chapter_cursor, width, true))
-        .block(block)
-        .highlight_style(app.theme.selected)
-        .highlight_symbol("> ");
+    let rows = items(app, app.chapter_cursor, width, true);
+    let block = super::list_block(block, rows.len(), app.exercise_cursor, area.height);
+    let list = List::new(rows).block(block).highlight_style(app.theme.selected).highlight_symbol("> ");
     let mut state = ListState::default().with_selected(Some(app.exercise_cursor));
     frame.render_stateful_widget(list, area, &mut state);
 }

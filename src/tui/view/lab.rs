@@ -25,10 +25,9 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
         })
         .collect();
     items.push(ListItem::new(fit("Your own Lagrangian…", inner)));
-    let list = List::new(items)
-        .block(Block::bordered().title(" Lagrangian lab "))
-        .highlight_style(app.theme.selected)
-        .highlight_symbol("> ");
+    let block =
+        super::list_block(Block::bordered().title(" Lagrangian lab "), items.len(), lab.cursor, list_area.height);
+    let list = List::new(items).block(block).highlight_style(app.theme.selected).highlight_symbol("> ");
     let mut state = ListState::default().with_selected(Some(lab.cursor));
     frame.render_stateful_widget(list, list_area, &mut state);
 
@@ -76,8 +75,16 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
         let style = if lab.error { app.theme.error } else { Style::new() };
         let max = (lines.len() as u16).saturating_sub(out_area.height.saturating_sub(2));
         let title = if lab.error { " the lab could not analyse this " } else { " analysis " };
-        let text =
-            Paragraph::new(lines).style(style).scroll((lab.scroll.min(max), 0)).block(Block::bordered().title(title));
+        lab.max_scroll.set(max);
+        let at = lab.scroll.min(max);
+        let mut block = Block::bordered().title(title);
+        if at < max {
+            block = block.title_bottom(Line::from(" ↓ more (PgDn) ").right_aligned());
+        }
+        if at > 0 {
+            block = block.title_top(Line::from(" ↑ more ").right_aligned());
+        }
+        let text = Paragraph::new(lines).style(style).scroll((at, 0)).block(block);
         frame.render_widget(text, out_area);
     }
 

@@ -29,9 +29,9 @@ pub fn draw(frame: &mut Frame, app: &App) {
         return;
     }
     // A long message takes up to three lines of footer rather than being cut off.
-    let footer_lines = footer_lines(app, area.width as usize);
-    let [body, footer] =
-        Layout::vertical([Constraint::Min(1), Constraint::Length(footer_lines.len() as u16)]).areas(area);
+    // (The key hints are built after the body: they depend on what it just laid out.)
+    let footer_height = footer_lines(app, area.width as usize).len() as u16;
+    let [body, footer] = Layout::vertical([Constraint::Min(1), Constraint::Length(footer_height)]).areas(area);
     match app.screen {
         Screen::Chapters => chapters::draw(frame, body, app),
         Screen::Exercises => exercises::draw(frame, body, app),
@@ -39,7 +39,7 @@ pub fn draw(frame: &mut Frame, app: &App) {
         Screen::Lab => lab::draw(frame, body, app),
         Screen::Review => review::draw(frame, body, app),
     }
-    frame.render_widget(Paragraph::new(footer_lines), footer);
+    frame.render_widget(Paragraph::new(footer_lines(app, area.width as usize)), footer);
     if app.search.is_some() {
         search::draw(frame, body, app);
     }
@@ -73,10 +73,9 @@ fn key_hints(app: &App) -> (&'static [&'static str], &'static [&'static str]) {
         }
         Context::Review => (&["↑↓ move", "Enter practise", "Esc back"], &["? help", "q quit"]),
         Context::Lab if app.lab_busy() => (&["analysing…", "↑↓ move"], &["Esc cancel", "? help"]),
-        Context::Lab => (
-            &["↑↓ move", "Enter analyse", "Tab type L", "p plot", "/ search", "PgUp/PgDn scroll"],
-            &["Esc back", "? help"],
-        ),
+        Context::Lab => {
+            (&["↑↓ move", "Enter analyse", "PgDn more", "Tab type L", "p plot", "/ search"], &["Esc back", "? help"])
+        }
         Context::LabInput => (&["Enter analyse", "Ctrl-U clear"], &["Tab/Esc list", "? help"]),
         Context::Lists => {
             (&["↑↓ move", "Enter open", "Esc back", "u next unsolved", "/ search"], &["? help", "q quit"])
@@ -86,7 +85,15 @@ fn key_hints(app: &App) -> (&'static [&'static str], &'static [&'static str]) {
             &["Esc back", "? help"],
         ),
         Context::Answer => {
-            (&["Enter check", "↑↓ history", "F2 hint", "F3 solution", "PgDn verdict"], &["Esc leave field", "? help"])
+            let choice = app.current_exercise().is_some_and(|e| !e.kind().options().is_empty());
+            let long = app.study.as_ref().is_some_and(|s| s.verdict_max.get() > 0);
+            let keys: &'static [&'static str] = match (choice, long) {
+                (true, true) => &["Enter check", "↑↓ options", "PgDn verdict", "F2 hint", "F3 solution"],
+                (true, false) => &["Enter check", "↑↓ options", "F2 hint", "F3 solution"],
+                (false, true) => &["Enter check", "PgDn verdict", "↑↓ history", "F2 hint", "F3 solution"],
+                (false, false) => &["Enter check", "↑↓ history", "F2 hint", "F3 solution"],
+            };
+            (keys, &["Esc leave field", "? help"])
         }
     }
 }
@@ -120,6 +127,30 @@ fn footer_lines(app: &App, width: usize) -> Vec<Line<'static>> {
             vec![Line::from(Span::styled(fit_hints(items, always, width), app.theme.dim))]
         }
     }
+}
+
+/// A list's block with `↑ more` / `↓ more` where rows are out of sight. The list state is
+/// built afresh each frame, so ratatui scrolls just enough to show the selected row: the
+/// first visible row is `selected + 1 − visible` when that is positive.
+pub fn list_block(
+    block: ratatui::widgets::Block<'static>,
+    rows: usize,
+    selected: usize,
+    height: u16,
+) -> ratatui::widgets::Block<'static> {
+    let visible = height.saturating_sub(2) as usize;
+    if visible == 0 || rows <= visible {
+        return block;
+    }
+    let first = (selected + 1).saturating_sub(visible);
+    let mut block = block;
+    if first + visible < rows {
+        block = block.title_bottom(Line::from(" ↓ more ").left_aligned());
+    }
+    if first > 0 {
+        block = block.title_bottom(Line::from(" ↑ more ").left_aligned());
+    }
+    block
 }
 
 /// A completion bar such as `████░░░░`.

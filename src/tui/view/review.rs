@@ -33,10 +33,15 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App) {
             let ex = &app.course.chapters[c].exercises[e];
             let card = app.progress.get(ex.id()).and_then(|p| p.review.as_ref());
             let when = card.map(|c| format!("came back after {} d", c.interval_days)).unwrap_or_default();
-            let mark = if app.progress.get(ex.id()).is_some_and(|p| p.round.is_some()) { "↻" } else { "·" };
+            let mark = if app.progress.get(ex.id()).is_some_and(|p| p.round.is_some()) {
+                "↻"
+            } else {
+                super::mark(app.progress.status(ex.id()))
+            };
             ListItem::new(fit(&format!("{mark} {}  {}  ({when})", ex.id(), ex.spec.title), width))
         })
         .collect();
+    let block = super::list_block(block, rows.len(), app.review_cursor.min(items.len() - 1), area.height);
     let list = List::new(rows).block(block).highlight_style(app.theme.selected).highlight_symbol("> ");
     let mut state = ListState::default().with_selected(Some(app.review_cursor.min(items.len() - 1)));
     frame.render_stateful_widget(list, area, &mut state);

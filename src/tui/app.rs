@@ -1142,7 +1142,7 @@ impl App {
                 lab.scroll = lab.scroll.min(lab.max_scroll.get()).saturating_sub(5);
             }
             Action::PageDown | Action::ScrollDown => {
-                lab.scroll = lab.scroll.saturating_add(5).min(lab.max_scroll.get())
+                lab.scroll = lab.scroll.saturating_add(5).min(lab.max_scroll.get());
             }
             Action::Insert(c) => lab.input.insert(c),
             Action::Paste(text) => {

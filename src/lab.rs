@@ -319,6 +319,9 @@ pub struct EquilibriumReport {
     pub shapes: Vec<Vec<f64>>,
     pub stable: bool,
     pub gyroscopic: bool,
+    /// The forces at rest at `q` change with time (a driven system): `q` is a point of
+    /// rest at the analysed time only.
+    pub moves: bool,
 }
 
 /// Everything the lab reports at one state.
@@ -339,6 +342,9 @@ pub struct Analysis {
     /// The integration asked for: its result, or why it stopped before the end. Either
     /// way the static analysis above stands.
     pub evolution: Option<Result<Evolution, Stopped>>,
+    /// Why E = q̇·p − L (or H) is not conserved (L or H depends on t, friction, a moving
+    /// constraint); `None` when it is, and only then is its change an integration error.
+    pub unconserved: Option<&'static str>,
 }
 
 /// An integration that stopped before the time asked for.
@@ -414,7 +420,13 @@ pub fn analyse_with(lab: Lab, req: &Request, control: &Control) -> Result<Analys
         let evolution =
             integrate(&b, &sys, &s, req, control, |watch, t| evolve_phase_watched(&b, &s.q, &s.qd, s.t, t, watch))?;
         control.report(1.0);
+        let unconserved = std::iter::once(&s).chain(&probes).any(|st| {
+            let lift = |x: &[f64]| x.iter().map(|&v| num_dual::Dual64::from_re(v)).collect::<Vec<_>>();
+            let rate = PhaseFunction::value(&b, &lift(&st.q), &lift(&st.qd), num_dual::Dual64::new(st.t, 1.0)).eps;
+            rate.abs() > 1e-12 * (1.0 + PhaseFunction::value(&b, &st.q, &st.qd, st.t).abs())
+        });
         return Ok(Analysis {
+            unconserved: unconserved.then_some("H depends on t"),
             accelerations: qd.into_iter().chain(pd).collect(),
             multipliers: Vec::new(),
             momenta: s.qd.clone(),
@@ -451,6 +463,7 @@ pub fn analyse_with(lab: Lab, req: &Request, control: &Control) -> Result<Analys
     let evolution = integrate(&b, &sys, &s, req, control, |watch, t| evolve_watched(&b, &s, t, watch))?;
     control.report(1.0);
     Ok(Analysis {
+        unconserved: unconserved(&b, &s, &probes),
         lab,
         accelerations: motion.qdd,
         multipliers: motion.multipliers,
@@ -461,6 +474,24 @@ pub fn analyse_with(lab: Lab, req: &Request, control: &Control) -> Result<Analys
         hamiltonian,
         evolution,
     })
+}
+
+/// Why the energy function E = q̇·p − L of a Lagrangian system is not conserved, tested at
+/// `s` and at `probes` (dE/dt = −∂L/∂t − q̇·∂F/∂q̇ + the work of moving constraints):
+/// `None` when it is.
+fn unconserved<B: lag::Lagrangian>(b: &B, s: &State, probes: &[State]) -> Option<&'static str> {
+    let states = || std::iter::once(s).chain(probes);
+    let size = |st: &State| 1.0 + lag::energy_and_scale(b, st).1;
+    if b.may_depend_on_time() && states().any(|st| lag::time_rate(b, st).abs() > 1e-12 * size(st)) {
+        return Some("L depends on t");
+    }
+    if states().any(|st| b.dissipation(&st.q, &st.qd, st.t).is_some_and(|f| f.abs() > 1e-12 * size(st))) {
+        return Some("friction dissipates it");
+    }
+    if states().any(|st| lag::constraint_time_rates(b, st).iter().any(|r| r.abs() > 1e-12)) {
+        return Some("a constraint moves with t");
+    }
+    None
 }
 
 /// The equilibrium near the guess (`req.equilibrium`) or the state, with its normal modes;
@@ -498,7 +529,50 @@ fn equilibrium_near(
         lag::equilibrium(b, &guess, s.t)
     };
     Ok(match equilibrium {
-        Ok(q) => match lag::oscillations(b, &q, s.t) {
+        Ok(q) if rest_point_moves(b, &q, s.t) => {
+            let mut report = modes_at(b, sys, q, s.t);
+            match &mut report {
+                Ok(r) => r.moves = true,
+                Err(e) => e.push_str(" (a point of rest at this t only: the forces change with t)"),
+            }
+            report
+        }
+        Ok(q) => modes_at(b, sys, q, s.t),
+        Err(e) if req.equilibrium.is_some() => {
+            return Err(LabError::Input(format!("no equilibrium near the guess: {e}")));
+        }
+        Err(e) if rest_point_moves(b, &guess, s.t) => Err(format!("none near the state at t = {} ({e})", short(s.t))),
+        Err(e) => Err(format!("none near the state ({e})")),
+    })
+}
+
+/// Whether the generalized force at rest at `q` changes with time (a drive `F q sin νt`):
+/// then `q` is a point of rest at `t` only. Compared at two later times, as
+/// `lag::oscillations` compares the linearization.
+fn rest_point_moves<B: lag::Lagrangian>(b: &B, q: &[f64], t: f64) -> bool {
+    if !b.may_depend_on_time() {
+        return false;
+    }
+    let n = q.len();
+    let at = |t: f64| lag::rest_force(b, &State { q: q.to_vec(), qd: vec![0.0; n], t });
+    let f0 = at(t);
+    let scale = 1.0 + lag::rest_stiffness(b, &State { q: q.to_vec(), qd: vec![0.0; n], t }).norm();
+    [0.731, 2.417].iter().any(|dt| {
+        let change = (at(t + dt) - &f0).norm();
+        change.is_nan() || change > 1e-9 * scale * (1.0 + q.iter().fold(0.0f64, |a, x| a.max(x.abs())))
+    })
+}
+
+/// The small oscillations about the equilibrium `q` at time `t`, or why there are none.
+fn modes_at(
+    b: &crate::models::system::Bound<'_>,
+    sys: &System,
+    q: Vec<f64>,
+    t: f64,
+) -> Result<EquilibriumReport, String> {
+    let s = State { q: q.clone(), qd: vec![0.0; q.len()], t };
+    {
+        match lag::oscillations(b, &q, s.t) {
             Ok(osc) => {
                 let all = [osc.m.as_slice(), osc.k.as_slice(), osc.omega_squared.as_slice()].concat();
                 let shapes: Vec<f64> = osc.shapes.iter().flatten().copied().collect();
@@ -510,6 +584,7 @@ fn equilibrium_near(
                         shapes: osc.shapes,
                         stable: osc.stable,
                         gyroscopic: osc.gyroscopic,
+                        moves: false,
                         q,
                     })
                 } else {
@@ -522,12 +597,8 @@ fn equilibrium_near(
             }
             // The equilibrium is there; only its small oscillations are not defined.
             Err(e) => Err(format!("{} at t = {}; no modes: {e}", pairs(&sys.coords, &q), short(s.t))),
-        },
-        Err(e) if req.equilibrium.is_some() => {
-            return Err(LabError::Input(format!("no equilibrium near the guess: {e}")));
         }
-        Err(e) => Err(format!("none near the state ({e})")),
-    })
+    }
 }
 
 /// The integration `req.evolve` asks for, run by `run(watch, duration)` under `control`:
@@ -686,6 +757,21 @@ impl Analysis {
         if s.is_hamiltonian() { s.momenta.clone() } else { s.velocity_names() }
     }
 
+    /// What became of the energy over the integration `ev`: an error where E is conserved,
+    /// else how it changed and why.
+    fn energy_line(&self, ev: &Evolution) -> String {
+        let e = if self.lab.system.is_hamiltonian() { "H" } else { "E" };
+        match self.unconserved {
+            None => format!("  largest relative energy error on the way: {}", short(ev.max_energy_error)),
+            Some(why) => format!(
+                "  {e} is not conserved here ({why}): from {} to {} over T = {}",
+                short(ev.energy_start),
+                short(ev.energy_end),
+                short(ev.last.t - self.lab.state.t)
+            ),
+        }
+    }
+
     /// The analysis as plain text lines.
     pub fn text(&self) -> Vec<String> {
         let sys = &self.lab.system;
@@ -747,7 +833,15 @@ impl Analysis {
             }
             match &self.equilibrium {
                 Ok(e) => {
-                    out.push(format!("equilibrium: {}", pairs(&sys.coords, &e.q)));
+                    if e.moves {
+                        out.push(format!(
+                            "equilibrium at t = {} only (the forces at rest change with t, so the point of rest moves): {}",
+                            short(s.t),
+                            pairs(&sys.coords, &e.q)
+                        ));
+                    } else {
+                        out.push(format!("equilibrium: {}", pairs(&sys.coords, &e.q)));
+                    }
                     out.push(format!("  M = {}, K = {}", matrix(&e.m), matrix(&e.k)));
                     let kind = if e.gyroscopic { ", gyroscopic" } else { "" };
                     let w: Vec<String> = e.omega2.iter().map(|x| short(*x)).collect();
@@ -777,7 +871,7 @@ impl Analysis {
                     pairs(&sys.coords, &ev.last.q),
                     pairs(&self.second_names(), &ev.last.qd)
                 ));
-                out.push(format!("  largest relative energy error on the way: {}", short(ev.max_energy_error)));
+                out.push(self.energy_line(ev));
             }
             Some(Err(stop)) => out.push(format!("the integration stopped: {}", stop.reason)),
             None => {}
@@ -823,13 +917,23 @@ impl Analysis {
             p
         };
         Some(Plot {
-            title: format!(
-                "{}: {} over t = {} (energy error {})",
-                sys.title,
-                ev.method,
-                short(ev.last.t - self.lab.state.t),
-                short(ev.max_energy_error)
-            ),
+            title: match self.unconserved {
+                None => format!(
+                    "{}: {} over t = {} (energy error {})",
+                    sys.title,
+                    ev.method,
+                    short(ev.last.t - self.lab.state.t),
+                    short(ev.max_energy_error)
+                ),
+                Some(_) => format!(
+                    "{}: {} over t = {} (energy {} → {}, not conserved)",
+                    sys.title,
+                    ev.method,
+                    short(ev.last.t - self.lab.state.t),
+                    short(ev.energy_start),
+                    short(ev.energy_end)
+                ),
+            },
             rows: vec![vec![panel]],
             legend: if sys.dof() == 1 { Vec::new() } else { vec![(String::new(), sys.coords.join(", "))] },
         })
@@ -877,6 +981,11 @@ impl Analysis {
                 }),
                 Err(why) => serde_json::json!({ "error": why }),
             };
+            if let Ok(e) = &self.equilibrium
+                && e.moves
+            {
+                out["equilibrium"]["only_at_time"] = serde_json::json!(Num(self.lab.state.t));
+            }
         }
         if let Some(Err(stop)) = &self.evolution {
             out["evolution_error"] = serde_json::json!(stop.reason);
@@ -893,7 +1002,16 @@ impl Analysis {
                 &ev.last.q.iter().chain(&ev.last.qd).copied().collect::<Vec<_>>()
             ));
             out["final_time"] = serde_json::json!(Num(ev.last.t));
-            out["max_energy_error"] = serde_json::json!(Num(ev.max_energy_error));
+            match self.unconserved {
+                None => out["max_energy_error"] = serde_json::json!(Num(ev.max_energy_error)),
+                Some(why) => {
+                    out["energy_change"] = serde_json::json!({
+                        "from": Num(ev.energy_start),
+                        "to": Num(ev.energy_end),
+                        "not_conserved": why,
+                    });
+                }
+            }
             out["integrator"] = serde_json::json!(ev.method);
         }
         out

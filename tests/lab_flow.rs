@@ -299,3 +299,63 @@ fn long_digit_run(text: &str) -> Option<String> {
     }
     None
 }
+
+#[test]
+fn an_energy_that_is_not_conserved_is_reported_as_a_change_not_an_error() {
+    // The driven oscillator from rest (m = 1, k = 4, F = 1, ν = 1):
+    // q = (sin t − ½ sin 2t)/3, and E = q̇²/2 + 2q² − q sin t goes from 0 to E(10).
+    let a =
+        run(&Request { preset: Some("driven-oscillator".into()), evolve: Some(10.0), ..Default::default() }).unwrap();
+    let ev = a.evolution.as_ref().unwrap().as_ref().unwrap();
+    let t: f64 = 10.0;
+    let (q, dq) = (((t.sin()) - 0.5 * (2.0 * t).sin()) / 3.0, (t.cos() - (2.0 * t).cos()) / 3.0);
+    assert!((ev.last.q[0] - q).abs() < 1e-8 && (ev.last.qd[0] - dq).abs() < 1e-8, "{:?}", ev.last);
+    let e = dq * dq / 2.0 + 2.0 * q * q - q * t.sin();
+    assert!(ev.energy_start == 0.0 && (ev.energy_end - e).abs() < 1e-8, "{} {}", ev.energy_end, e);
+    assert_eq!(a.unconserved, Some("L depends on t"));
+    let text = a.text().join("\n");
+    assert!(!text.contains("energy error"), "{text}");
+    assert!(
+        text.contains(&format!(
+            "E is not conserved here (L depends on t): from 0 to {} over T = 10",
+            lagrange::numbers::short(e)
+        )),
+        "{text}"
+    );
+    // Its rest point q = 0 holds at t = 0 only (the drive F sin νt pushes it later).
+    assert!(text.contains("equilibrium at t = 0 only"), "{text}");
+    let json = a.json();
+    assert!(json.get("max_energy_error").is_none() && json["energy_change"]["not_conserved"] == "L depends on t");
+    assert!(a.plot().unwrap().title.contains("not conserved"));
+    // L = ẋ²/2 + ẋxt − x²/2: ẍ = −2x, E = ẋ²/2 + x²/2 changes (dE/dt = −∂L/∂t = −xẋ).
+    let a = run(&typed("dx^2/2 + dx*x*t - x^2/2", &[], &[("x", 1.0)], Some(5.0))).unwrap();
+    let ev = a.evolution.as_ref().unwrap().as_ref().unwrap();
+    let w = 2f64.sqrt();
+    let (x, v) = ((w * 5.0).cos(), -w * (w * 5.0).sin());
+    assert!((ev.energy_end - (v * v + x * x) / 2.0).abs() < 1e-8, "{}", ev.energy_end);
+    assert!(a.text().join("\n").contains("E is not conserved here (L depends on t): from 0.5 to 0.7512 over T = 5"));
+    // A gauge term d(b t x²)/dt keeps the rest point x = 0 at every time.
+    let g = run(&Request { preset: Some("gauge-oscillator".into()), evolve: Some(1.0), ..Default::default() }).unwrap();
+    let text = g.text().join("\n");
+    assert!(text.contains("equilibrium: x = 0") && text.contains("E is not conserved"), "{text}");
+    // Friction.
+    let d =
+        run(&Request { preset: Some("damped-oscillator".into()), evolve: Some(5.0), ..Default::default() }).unwrap();
+    assert_eq!(d.unconserved, Some("friction dissipates it"));
+}
+
+#[test]
+fn a_conserved_energy_near_zero_has_a_finite_relative_error() {
+    // E = 0 exactly: ẋ²/2 − x²/2 from x = 1, ẋ = 1 (an inverted oscillator, x = eᵗ).
+    // The error is measured against the kinetic and potential scale, not against |E(0)| = 0.
+    let a = run(&typed("dx^2/2 + x^2/2", &[], &[("x", 1.0), ("dx", 1.0)], Some(3.0))).unwrap();
+    assert_eq!(a.energy, 0.0);
+    assert!(a.unconserved.is_none());
+    let ev = a.evolution.as_ref().unwrap().as_ref().unwrap();
+    assert!((ev.last.q[0] - 3f64.exp()).abs() < 1e-8 * 3f64.exp(), "{:?}", ev.last);
+    assert!(ev.max_energy_error < 1e-9, "{}", ev.max_energy_error);
+    assert!(a.text().join("\n").contains("largest relative energy error on the way"));
+    // Nothing moves at all: 0, not 0/0.
+    let rest = run(&typed("dx^2/2", &[], &[], Some(1.0))).unwrap();
+    assert_eq!(rest.evolution.unwrap().unwrap().max_energy_error, 0.0);
+}

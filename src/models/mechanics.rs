@@ -448,8 +448,13 @@ pub struct Evolution {
     /// The states along the way, `(t, q, q̇)` (at most about 2000 of them, for plots).
     pub samples: Vec<State>,
     pub last: State,
-    /// The largest `|E(t) − E(0)| / max(|E(0)|, scale)` seen.
+    /// The largest `|E(t) − E(0)|` seen over the energy scale of the motion,
+    /// `max(|E(0)|, |q̇·p|, |L|)` along the path (`|H|` and `|p·∂H/∂p|` for a Hamiltonian),
+    /// so that it stays meaningful when E(0) = 0. An error only where E is conserved.
     pub max_energy_error: f64,
+    /// `E = q̇·p − L` (or H) at the start and at the end.
+    pub energy_start: f64,
+    pub energy_end: f64,
     /// "yoshida4" (symplectic, for `L = ½ q̇ᵀMq̇ − U(q)` with constant M) or "dopri5".
     pub method: &'static str,
 }
@@ -560,7 +565,6 @@ pub fn evolve_watched(
     if !e0.is_finite() {
         return Err(Halted::at_start(CoreError::NotFinite { what: "the energy".into(), t: s0.t }, s0));
     }
-    let scale = e0.abs().max(1e-300);
     let mut probes = vec![s0.clone()];
     probes.extend(probe_states(s0));
     let samples_every = |steps: usize| (steps / 2000).max(1);
@@ -600,17 +604,17 @@ pub fn evolve_watched(
             let mut v: [f64; N] = std::array::from_fn(|i| s0.qd[i]);
             let mut samples = vec![s0.clone()];
             let mut last = s0.clone();
-            let mut worst: f64 = 0.0;
+            let mut drift = Drift::new(e0, lag::energy_and_scale(l, s0).1);
             let every = samples_every(steps);
             for k in 1..=steps {
                 ode::yoshida4_step(&accel, &mut q, &mut v, h);
                 let s = State { q: q.to_vec(), qd: v.to_vec(), t: t0 + k as f64 * h };
-                let e = lag::energy(l, &s);
+                let (e, size) = lag::energy_and_scale(l, &s);
                 if !e.is_finite() {
                     let what = if s.q.iter().chain(&s.qd).all(|x| x.is_finite()) { "the energy" } else { "the state" };
                     return Err(Halted { error: CoreError::NotFinite { what: what.into(), t: s.t }, steps: k - 1, last });
                 }
-                worst = worst.max((e - e0).abs() / scale);
+                drift.see(e, size);
                 if k % every == 0 || k == steps {
                     samples.push(s.clone());
                 }
@@ -619,7 +623,7 @@ pub fn evolve_watched(
                 }
                 last = s;
             }
-            Ok(Evolution { samples, last, max_energy_error: worst, method: "yoshida4" })
+            Ok(drift.evolution(samples, last, "yoshida4"))
         }, else Err(Halted::at_start(too_many(), s0)));
     }
     let failure = std::cell::RefCell::new(None);
@@ -647,22 +651,59 @@ pub fn evolve_watched(
         }
         let every = samples_every(traj.t.len());
         let mut samples = Vec::new();
-        let mut worst: f64 = 0.0;
+        let mut drift = Drift::new(e0, 0.0);
         for k in 0..traj.t.len() {
             let s = at(k);
-            let e = lag::energy(l, &s);
+            let (e, size) = lag::energy_and_scale(l, &s);
             if !e.is_finite() {
                 let error = CoreError::NotFinite { what: "the energy".into(), t: s.t };
                 return Err(Halted { error, steps: k, last: at(k.saturating_sub(1)) });
             }
-            worst = worst.max((e - e0).abs() / scale);
+            drift.see(e, size);
             if k % every == 0 || k + 1 == traj.t.len() {
                 samples.push(s);
             }
         }
         let last = samples.last().cloned().unwrap_or_else(|| s0.clone());
-        Ok(Evolution { samples, last, max_energy_error: worst, method: "dopri5" })
+        Ok(drift.evolution(samples, last, "dopri5"))
     }, else Err(Halted::at_start(too_many(), s0)))
+}
+
+/// The energy along an integration: its largest departure from the start and the energy
+/// scale of the motion, for [`Evolution::max_energy_error`].
+struct Drift {
+    e0: f64,
+    end: f64,
+    worst: f64,
+    scale: f64,
+}
+
+impl Drift {
+    fn new(e0: f64, size0: f64) -> Self {
+        Self { e0, end: e0, worst: 0.0, scale: e0.abs().max(size0) }
+    }
+
+    fn see(&mut self, e: f64, size: f64) {
+        self.end = e;
+        self.worst = self.worst.max((e - self.e0).abs());
+        self.scale = self.scale.max(size);
+    }
+
+    /// The relative error: 0 when nothing moved (a system at rest with E = 0 everywhere).
+    fn relative(&self) -> f64 {
+        if self.worst == 0.0 { 0.0 } else { self.worst / self.scale.max(f64::MIN_POSITIVE) }
+    }
+
+    fn evolution(&self, samples: Vec<State>, last: State, method: &'static str) -> Evolution {
+        Evolution {
+            samples,
+            last,
+            max_energy_error: self.relative(),
+            energy_start: self.e0,
+            energy_end: self.end,
+            method,
+        }
+    }
 }
 
 fn too_many() -> CoreError {
@@ -702,7 +743,6 @@ pub fn evolve_phase_watched(
     if !e0.is_finite() {
         return Err(Halted::at_start(CoreError::NotFinite { what: "H".into(), t: t0 }, &start));
     }
-    let scale = e0.abs().max(1e-300);
     with_dim!(2 * n, N => {
         let rhs = |t: f64, y: &[f64; N]| -> [f64; N] {
             let (qd, pd) = hamiltonian::flow(h, &y[..n], &y[n..], t);
@@ -717,7 +757,7 @@ pub fn evolve_phase_watched(
         }
         let every = (traj.t.len() / 2000).max(1);
         let mut samples = Vec::new();
-        let mut worst: f64 = 0.0;
+        let mut drift = Drift::new(e0, 0.0);
         for k in 0..traj.t.len() {
             let s = at(k);
             let e = h.value(&s.q, &s.qd, s.t);
@@ -725,13 +765,16 @@ pub fn evolve_phase_watched(
                 let error = CoreError::NotFinite { what: "H".into(), t: s.t };
                 return Err(Halted { error, steps: k, last: at(k.saturating_sub(1)) });
             }
-            worst = worst.max((e - e0).abs() / scale);
+            // p·∂H/∂p is twice the kinetic energy of H = p²/2m + V.
+            let (_, dp) = hamiltonian::gradient(h, &s.q, &s.qd, s.t);
+            let pv: f64 = s.qd.iter().zip(&dp).map(|(a, b)| a * b).sum();
+            drift.see(e, e.abs().max(pv.abs()));
             if k % every == 0 || k + 1 == traj.t.len() {
                 samples.push(s);
             }
         }
         let last = samples.last().cloned().unwrap_or(start.clone());
-        Ok(Evolution { samples, last, max_energy_error: worst, method: "dopri5" })
+        Ok(drift.evolution(samples, last, "dopri5"))
     }, else Err(Halted::at_start(too_many(), &start)))
 }
 

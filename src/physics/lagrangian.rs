@@ -251,9 +251,29 @@ pub fn momenta(l: &impl Lagrangian, s: &State) -> Vec<f64> {
 
 /// The energy function `E = q̇·p − L`.
 pub fn energy(l: &impl Lagrangian, s: &State) -> f64 {
+    energy_and_scale(l, s).0
+}
+
+/// `E = q̇·p − L` with the size of its parts, `max(|q̇·p|, |L|)` (twice the kinetic energy
+/// and the Lagrangian for `L = T − V`): the scale an energy error is measured against when
+/// E itself is near zero.
+pub fn energy_and_scale(l: &impl Lagrangian, s: &State) -> (f64, f64) {
     let p = momenta(l, s);
     let lv = l.value(&s.q, &s.qd, s.t);
-    s.qd.iter().zip(&p).map(|(a, b)| a * b).sum::<f64>() - lv
+    let qp = s.qd.iter().zip(&p).map(|(a, b)| a * b).sum::<f64>();
+    (qp - lv, qp.abs().max(lv.abs()))
+}
+
+/// `∂L/∂t` at `s` (zero unless L depends on the time explicitly).
+pub fn time_rate(l: &impl Lagrangian, s: &State) -> f64 {
+    let zero = vec![0.0; l.dof()];
+    first(l, s, Dir::Flow(&zero))
+}
+
+/// `∂g_k/∂t` of each constraint at `s` (a constraint that moves with time does work).
+pub fn constraint_time_rates(l: &impl Lagrangian, s: &State) -> Vec<f64> {
+    let q: Vec<Dual64> = s.q.iter().map(|&x| Dual64::from_re(x)).collect();
+    (0..l.constraint_count()).map(|c| l.constraint(c, &q, Dual64::new(s.t, 1.0)).eps).collect()
 }
 
 /// Coordinates `L` does not depend on, tested at `s` and at `probes` further states

@@ -319,6 +319,8 @@ pub struct EquilibriumReport {
     pub shapes: Vec<Vec<f64>>,
     pub stable: bool,
     pub gyroscopic: bool,
+    /// ω² that are not real (`(Re, |Im|)`, one per pair): only an indefinite M has them.
+    pub complex: Vec<(f64, f64)>,
     /// The forces at rest at `q` change with time (a driven system): `q` is a point of
     /// rest at the analysed time only.
     pub moves: bool,
@@ -457,7 +459,8 @@ pub fn analyse_with(lab: Lab, req: &Request, control: &Control) -> Result<Analys
         })
         .collect();
     let equilibrium = equilibrium_near(&b, &sys, req, &s)?;
-    let hamiltonian = lag::hamiltonian(&b, &s.q, &momenta, s.t)
+    // Inverted from the state's own velocity: the Legendre map is judged at the state.
+    let hamiltonian = lag::hamiltonian_from(&b, &s.q, &momenta, s.t, &s.qd)
         .map_err(|e| e.to_string())
         .and_then(|h| if h.is_finite() { Ok(h) } else { Err("H(q, p) is not finite at this state".to_string()) });
     let evolution = integrate(&b, &sys, &s, req, control, |watch, t| evolve_watched(&b, &s, t, watch))?;
@@ -585,6 +588,7 @@ fn modes_at(
                         stable: osc.stable,
                         gyroscopic: osc.gyroscopic,
                         moves: false,
+                        complex: osc.complex,
                         q,
                     })
                 } else {
@@ -844,7 +848,8 @@ impl Analysis {
                     }
                     out.push(format!("  M = {}, K = {}", matrix(&e.m), matrix(&e.k)));
                     let kind = if e.gyroscopic { ", gyroscopic" } else { "" };
-                    let w: Vec<String> = e.omega2.iter().map(|x| short(*x)).collect();
+                    let mut w: Vec<String> = e.omega2.iter().map(|x| short(*x)).collect();
+                    w.extend(e.complex.iter().map(|(re, im)| format!("{} ± {}i", short(*re), short(*im))));
                     out.push(format!(
                         "  ω² = {} ({}{kind})",
                         w.join(", "),
@@ -985,6 +990,16 @@ impl Analysis {
                 && e.moves
             {
                 out["equilibrium"]["only_at_time"] = serde_json::json!(Num(self.lab.state.t));
+            }
+            if let Ok(e) = &self.equilibrium
+                && !e.complex.is_empty()
+            {
+                out["equilibrium"]["complex_omega2"] = e
+                    .complex
+                    .iter()
+                    .map(|(re, im)| serde_json::json!({"re": Num(*re), "im": Num(*im)}))
+                    .collect::<Vec<_>>()
+                    .into();
             }
         }
         if let Some(Err(stop)) = &self.evolution {

@@ -146,9 +146,27 @@ fn an_indefinite_mass_matrix_is_regular() {
     let t = ev.last.t;
     assert!((ev.last.q[0] - (x * t.cos() + dx * t.sin())).abs() < 1e-8, "{:?}", ev.last);
     assert!((ev.last.q[1] - (y * t.cos() + dy * t.sin())).abs() < 1e-8, "{:?}", ev.last);
-    // Its equilibrium has no normal modes (those need a positive-definite M), and says so.
-    let why = a.equilibrium.unwrap_err();
-    assert!(why.contains("positive definite") && !why.contains("singular"), "{why}");
+    // Its small oscillations solve K a = ω² M a through M⁻¹K = I: ω² = 1 twice, stable,
+    // though M is indefinite (Cholesky would refuse it).
+    let e = a.equilibrium.as_ref().unwrap();
+    assert!(e.q.iter().all(|x| x.abs() < 1e-12) && e.stable && e.complex.is_empty(), "{e:?}");
+    assert_eq!(e.omega2.len(), 2);
+    assert!(e.omega2.iter().all(|w| (w - 1.0).abs() < 1e-12), "{:?}", e.omega2);
+    for a in &e.shapes {
+        // K a = ω² M a with ω² = 1.
+        let (ka, ma) = ([a[1], a[0]], [a[1], a[0]]);
+        assert!(
+            (ka[0] - ma[0]).abs() < 1e-12 && (ka[1] - ma[1]).abs() < 1e-12 && (a[0].hypot(a[1]) - 1.0).abs() < 1e-12
+        );
+    }
+    let text = a.text().join("\n");
+    assert!(text.contains("ω² = 1, 1 (stable)") && !text.contains("positive definite"), "{text}");
+    // L = ẋẏ − x²/2 + y²/2 − 3xy: M⁻¹K = [[3, −1], [1, 3]], ω² = 3 ± i: no real mode, unstable.
+    let c = run(&typed("dx dy - x^2/2 + y^2/2 - 3 x y", &[], &[], None)).unwrap();
+    let e = c.equilibrium.as_ref().unwrap();
+    assert!(e.omega2.is_empty() && !e.stable, "{e:?}");
+    assert!((e.complex[0].0 - 3.0).abs() < 1e-12 && (e.complex[0].1 - 1.0).abs() < 1e-12, "{:?}", e.complex);
+    assert!(c.text().join("\n").contains("ω² = 3 ± 1i (unstable)"));
     // A mass matrix that is singular in every scaling still is.
     let e = run(&typed("(dx + dy)^2/2 - x^2 - y^2", &[], &[], None)).unwrap_err();
     assert!(e.to_string().contains("singular"), "{e}");
@@ -358,4 +376,17 @@ fn a_conserved_energy_near_zero_has_a_finite_relative_error() {
     // Nothing moves at all: 0, not 0/0.
     let rest = run(&typed("dx^2/2", &[], &[], Some(1.0))).unwrap();
     assert_eq!(rest.evolution.unwrap().unwrap().max_energy_error, 0.0);
+}
+
+#[test]
+fn the_legendre_map_is_judged_at_the_state() {
+    // L = |ẋ|⁴ − x²/2 at x = 0.5, ẋ = 1: M = 12ẋ² = 12 here (singular only at ẋ = 0), p = 4ẋ³
+    // = 4 is inverted, and H(q, p) = pẋ − L = 4 − (1 − 0.125) = 3.125 = E.
+    let a = run(&Request { preset: Some("homogeneous-kinetic".into()), ..Default::default() }).unwrap();
+    assert!((a.momenta[0] - 4.0).abs() < 1e-12);
+    let h = a.hamiltonian.as_ref().unwrap();
+    assert!((h - 3.125).abs() < 1e-12 && (a.energy - 3.125).abs() < 1e-12, "{h} {}", a.energy);
+    // Its rest point has no modes, and the message says where M is singular: at rest.
+    let why = a.equilibrium.as_ref().unwrap_err();
+    assert!(why.contains("at rest (q̇ = 0)"), "{why}");
 }

@@ -444,6 +444,9 @@ pub struct Oscillations {
     /// Whether every mode oscillates (no ω² below zero, no growing gyroscopic mode).
     pub stable: bool,
     pub gyroscopic: bool,
+    /// ω² that are not real, one per conjugate pair (`(Re, |Im|)`): only an indefinite M
+    /// has them (each is a mode that grows while it oscillates).
+    pub complex: Vec<(f64, f64)>,
 }
 
 /// Linearizes about the equilibrium `q` (at rest, time `t`): `M q̈ + G q̇ + K q = 0`.
@@ -453,13 +456,18 @@ pub fn oscillations(l: &impl Lagrangian, q: &[f64], t: f64) -> Result<Oscillatio
     let m = mass_matrix(l, &s);
     let cond = condition_number(&m);
     if cond.is_nan() || cond > MAX_CONDITION {
-        return Err(CoreError::Singular { what: "the mass matrix ∂²L/∂q̇²".into(), condition: cond });
+        return Err(CoreError::Singular {
+            what: "the mass matrix ∂²L/∂q̇² at rest (q̇ = 0)".into(), condition: cond
+        });
     }
     check_autonomous(l, q, t)?;
     let k = rest_stiffness(l, &s);
     let c = coupling(l, &s);
     let g = &c - c.transpose();
     let scale = m.norm() * (1.0 + (k.norm() / m.norm()).sqrt());
+    if g.norm() <= 1e-12 * scale && m.clone().cholesky().is_none() {
+        return indefinite_modes(m, k, cond);
+    }
     if g.norm() <= 1e-12 * scale {
         let mut modes = super::oscillations::normal_modes(&m, &k)?;
         // Zero modes (a free rotation, a ring) come out at rounding level: make them exact,
@@ -480,6 +488,7 @@ pub fn oscillations(l: &impl Lagrangian, q: &[f64], t: f64) -> Result<Oscillatio
             g: DMatrix::zeros(n, n),
             stable,
             gyroscopic: false,
+            complex: Vec::new(),
         });
     }
     // First-order form x = (q, q̇): ẋ = [[0, I], [−M⁻¹K, −M⁻¹G]] x; modes e^{λt}, λ = iω.
@@ -500,7 +509,60 @@ pub fn oscillations(l: &impl Lagrangian, q: &[f64], t: f64) -> Result<Oscillatio
     let mut w2: Vec<f64> = lambdas.iter().filter(|z| z.im >= 0.0).map(|z| (-(z * z)).re).collect();
     w2.sort_by(f64::total_cmp);
     w2.truncate(n);
-    Ok(Oscillations { m, k, g, omega_squared: w2, shapes: Vec::new(), stable, gyroscopic: true })
+    Ok(Oscillations { m, k, g, omega_squared: w2, shapes: Vec::new(), stable, gyroscopic: true, complex: Vec::new() })
+}
+
+/// Small oscillations `M q̈ + K q = 0` with a regular but indefinite M (`L = ẋẏ − xy`):
+/// the modes `e^{iωt} a` solve `K a = ω² M a`, so ω² are the eigenvalues of M⁻¹K, real or
+/// in conjugate pairs. A real ω² has the shapes spanning the null space of `K − ω² M` (unit
+/// length: `aᵀMa` need not be positive); the motion is stable when every ω² is real and
+/// positive (or zero) and has as many shapes as its multiplicity (no secular growth).
+fn indefinite_modes(m: DMatrix<f64>, k: DMatrix<f64>, cond: f64) -> Result<Oscillations, CoreError> {
+    let n = m.nrows();
+    let a = m.clone().lu().solve(&k).ok_or_else(|| CoreError::Singular { what: "M".into(), condition: cond })?;
+    if a.iter().any(|x| !x.is_finite()) {
+        return Err(CoreError::Domain("M⁻¹K is not finite".into()));
+    }
+    let size = a.norm().max(f64::MIN_POSITIVE);
+    let schur = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 10_000)
+        .ok_or_else(|| CoreError::NoConvergence("eigenvalues of M⁻¹K".into()))?;
+    let eig = schur.complex_eigenvalues();
+    let tol = 1e-9 * size;
+    let mut real: Vec<f64> = eig.iter().filter(|z| z.im.abs() <= tol).map(|z| z.re).collect();
+    real.sort_by(f64::total_cmp);
+    let complex: Vec<(f64, f64)> = eig.iter().filter(|z| z.im > tol).map(|z| (z.re, z.im)).collect();
+    let mut omega_squared = Vec::new();
+    let mut shapes = Vec::new();
+    let mut stable = complex.is_empty();
+    let mut i = 0;
+    while i < real.len() {
+        // A cluster of equal ω² (within rounding): one multiple eigenvalue.
+        let mut j = i + 1;
+        while j < real.len() && real[j] - real[i] <= 1e-7 * size {
+            j += 1;
+        }
+        let w2 = real[i..j].iter().sum::<f64>() / (j - i) as f64;
+        let w2 = if w2.abs() <= 1e-12 * size { 0.0 } else { w2 };
+        let svd = (&k - &m * w2).svd(false, true);
+        let v_t = svd.v_t.ok_or_else(|| CoreError::NoConvergence("mode shapes".into()))?;
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&x, &y| svd.singular_values[x].total_cmp(&svd.singular_values[y]));
+        let top = svd.singular_values.max().max(f64::MIN_POSITIVE) + k.norm() + m.norm() * w2.abs();
+        let found = order.iter().filter(|&&x| svd.singular_values[x] <= 1e-7 * top).count();
+        if found < j - i || w2 < 0.0 {
+            stable = false;
+        }
+        for &x in order.iter().take(j - i) {
+            let mut shape: Vec<f64> = v_t.row(x).iter().copied().collect();
+            if shape.iter().find(|v| v.abs() > 1e-12).is_some_and(|v| *v < 0.0) {
+                shape.iter_mut().for_each(|v| *v = -*v);
+            }
+            omega_squared.push(w2);
+            shapes.push(shape);
+        }
+        i = j;
+    }
+    Ok(Oscillations { g: DMatrix::zeros(n, n), m, k, omega_squared, shapes, stable, gyroscopic: false, complex })
 }
 
 /// The damping matrix `C_ij = ∂²F/∂q̇_i∂q̇_j` of Rayleigh's dissipation function at `s`
@@ -677,10 +739,21 @@ pub fn path_action(
     if s.is_finite() { Ok(s) } else { Err(CoreError::Domain("the action along the path is not finite".into())) }
 }
 
-/// The velocities with momenta `p` at `(q, t)`: Newton on `∂L/∂q̇ = p`.
+/// The velocities with momenta `p` at `(q, t)`: Newton on `∂L/∂q̇ = p` from rest.
 pub fn velocities(l: &impl Lagrangian, q: &[f64], p: &[f64], t: f64) -> Result<Vec<f64>, CoreError> {
-    let n = l.dof();
-    let mut s = State { q: q.to_vec(), qd: vec![0.0; n], t };
+    velocities_from(l, q, p, t, &vec![0.0; l.dof()])
+}
+
+/// [`velocities`] with Newton started at `guess` (a state's own velocity: a kinetic term
+/// like |q̇|⁴ has a singular M at rest only, and is invertible at the state).
+pub fn velocities_from(
+    l: &impl Lagrangian,
+    q: &[f64],
+    p: &[f64],
+    t: f64,
+    guess: &[f64],
+) -> Result<Vec<f64>, CoreError> {
+    let mut s = State { q: q.to_vec(), qd: guess.to_vec(), t };
     let target = DVector::from_column_slice(p);
     let residual = |s: &State| DVector::from_vec(momenta(l, s)) - &target;
     let mut r = residual(&s);
@@ -692,8 +765,10 @@ pub fn velocities(l: &impl Lagrangian, q: &[f64], p: &[f64], t: f64) -> Result<V
             return Ok(s.qd);
         }
         let Some(dv) = solve(mass_matrix(l, &s), &(-&r)) else {
+            let at: Vec<String> = s.qd.iter().map(|v| crate::numbers::short(*v)).collect();
             return Err(CoreError::Singular {
-                what: "the mass matrix ∂²L/∂q̇²".into(), condition: f64::INFINITY
+                what: format!("the mass matrix ∂²L/∂q̇² at q̇ = ({}), on the way to inverting p = ∂L/∂q̇,", at.join(", ")),
+                condition: f64::INFINITY,
             });
         };
         // Backtracking: a full step can leave the domain of L (|v| > c for a relativistic
@@ -715,7 +790,12 @@ pub fn velocities(l: &impl Lagrangian, q: &[f64], p: &[f64], t: f64) -> Result<V
 
 /// `H(q, p, t) = p·q̇ − L` with `q̇` from [`velocities`].
 pub fn hamiltonian(l: &impl Lagrangian, q: &[f64], p: &[f64], t: f64) -> Result<f64, CoreError> {
-    let qd = velocities(l, q, p, t)?;
+    hamiltonian_from(l, q, p, t, &vec![0.0; l.dof()])
+}
+
+/// [`hamiltonian`] with the Legendre map inverted by Newton from `guess`.
+pub fn hamiltonian_from(l: &impl Lagrangian, q: &[f64], p: &[f64], t: f64, guess: &[f64]) -> Result<f64, CoreError> {
+    let qd = velocities_from(l, q, p, t, guess)?;
     let lv = l.value(q, &qd, t);
     Ok(p.iter().zip(&qd).map(|(a, b)| a * b).sum::<f64>() - lv)
 }

@@ -344,6 +344,9 @@ pub struct Analysis {
     /// The integration asked for: its result, or why it stopped before the end. Either
     /// way the static analysis above stands.
     pub evolution: Option<Result<Evolution, Stopped>>,
+    /// Why the accelerations are not determined at this state (a singular mass matrix:
+    /// `accelerations` is then empty), in physics terms.
+    pub undetermined: Option<String>,
     /// Why E = q̇·p − L (or H) is not conserved (L or H depends on t, friction, a moving
     /// constraint); `None` when it is, and only then is its change an integration error.
     pub unconserved: Option<&'static str>,
@@ -429,6 +432,7 @@ pub fn analyse_with(lab: Lab, req: &Request, control: &Control) -> Result<Analys
         });
         return Ok(Analysis {
             unconserved: unconserved.then_some("H depends on t"),
+            undetermined: None,
             accelerations: qd.into_iter().chain(pd).collect(),
             multipliers: Vec::new(),
             momenta: s.qd.clone(),
@@ -441,7 +445,15 @@ pub fn analyse_with(lab: Lab, req: &Request, control: &Control) -> Result<Analys
         });
     }
     finite("the Lagrangian L", &[lag::Lagrangian::value(&b, &s.q, &s.qd, s.t)], &sys, &s)?;
-    let motion = lag::accelerations(&b, &s)?;
+    // A singular mass matrix leaves q̈ undetermined; what does not need q̈ still stands.
+    let (motion, undetermined) = match lag::accelerations(&b, &s) {
+        Ok(m) => (m, None),
+        Err(CoreError::Singular { what, condition }) if what.starts_with("the mass matrix") => (
+            lag::Motion { qdd: Vec::new(), multipliers: Vec::new() },
+            Some(undetermined_motion(&b, &sys, &s, condition)),
+        ),
+        Err(e) => return Err(e.into()),
+    };
     finite("the accelerations", &motion.qdd, &sys, &s)?;
     finite("the constraint multipliers", &motion.multipliers, &sys, &s)?;
     let momenta = lag::momenta(&b, &s);
@@ -458,15 +470,33 @@ pub fn analyse_with(lab: Lab, req: &Request, control: &Control) -> Result<Analys
             leak: lag::momentum_leak(&b, &s, &probes, i),
         })
         .collect();
-    let equilibrium = equilibrium_near(&b, &sys, req, &s)?;
+    let homogeneous = undetermined.is_some() && homogeneous_of_degree_one(&b, &s, &probes);
+    let equilibrium = if homogeneous {
+        Ok(Err("not searched: L is homogeneous of degree 1 in the velocities, so it has no motion from rest".into()))
+    } else {
+        equilibrium_near(&b, &sys, req, &s)
+    }?;
     // Inverted from the state's own velocity: the Legendre map is judged at the state.
-    let hamiltonian = lag::hamiltonian_from(&b, &s.q, &momenta, s.t, &s.qd)
-        .map_err(|e| e.to_string())
-        .and_then(|h| if h.is_finite() { Ok(h) } else { Err("H(q, p) is not finite at this state".to_string()) });
-    let evolution = integrate(&b, &sys, &s, req, control, |watch, t| evolve_watched(&b, &s, t, watch))?;
+    let hamiltonian = if undetermined.is_some() {
+        Err("the Legendre map q̇ → p = ∂L/∂q̇ cannot be inverted at this state (M is singular): no H(q, p) here".into())
+    } else {
+        lag::hamiltonian_from(&b, &s.q, &momenta, s.t, &s.qd)
+            .map_err(|e| e.to_string())
+            .and_then(|h| if h.is_finite() { Ok(h) } else { Err("H(q, p) is not finite at this state".to_string()) })
+    };
+    let evolution = match (&undetermined, req.evolve) {
+        (Some(why), Some(_)) => Some(Err(Stopped {
+            reason: format!("not integrated: {why}"),
+            cause: CoreError::Singular { what: "the mass matrix ∂²L/∂q̇²".into(), condition: f64::INFINITY },
+            steps: 0,
+            last: s.clone(),
+        })),
+        _ => integrate(&b, &sys, &s, req, control, |watch, t| evolve_watched(&b, &s, t, watch))?,
+    };
     control.report(1.0);
     Ok(Analysis {
         unconserved: unconserved(&b, &s, &probes),
+        undetermined,
         lab,
         accelerations: motion.qdd,
         multipliers: motion.multipliers,
@@ -477,6 +507,78 @@ pub fn analyse_with(lab: Lab, req: &Request, control: &Control) -> Result<Analys
         hamiltonian,
         evolution,
     })
+}
+
+/// Whether `L(q, λq̇) = λ L(q, q̇)` (λ = 2 and ½) at `s` and at `probes`: the length of a
+/// path, the free relativistic action; then q̇·p = L and E = 0 identically.
+fn homogeneous_of_degree_one<B: lag::Lagrangian>(b: &B, s: &State, probes: &[State]) -> bool {
+    s.qd.iter().any(|v| *v != 0.0)
+        && std::iter::once(s).chain(probes).all(|st| {
+            let l = b.value(&st.q, &st.qd, st.t);
+            [2.0, 0.5].iter().all(|&k| {
+                let scaled: Vec<f64> = st.qd.iter().map(|v| k * v).collect();
+                let lk = b.value(&st.q, &scaled, st.t);
+                l.is_finite() && (lk - k * l).abs() <= 1e-12 * (1.0 + (k * l).abs())
+            })
+        })
+}
+
+/// Why q̈ is not determined at `s` (M = ∂²L/∂q̇² singular, condition `condition`): the
+/// velocity combinations along M's null vectors, what the Euler-Lagrange equations still
+/// demand along them, and reparametrisation invariance when L is homogeneous of degree 1.
+fn undetermined_motion(b: &crate::models::system::Bound<'_>, sys: &System, s: &State, condition: f64) -> String {
+    let m = lag::mass_matrix(b, s);
+    let accel: Vec<String> = sys.coords.iter().map(|c| format!("dd{c}")).collect();
+    let null: Vec<Vec<f64>> = nalgebra::linalg::SymmetricEigen::try_new(m.clone(), f64::EPSILON, 1000)
+        .map(|e| {
+            let top = e.eigenvalues.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            (0..m.nrows())
+                .filter(|&i| e.eigenvalues[i].abs() <= 1e-9 * top || top == 0.0)
+                .map(|i| {
+                    let mut v: Vec<f64> = e.eigenvectors.column(i).iter().copied().collect();
+                    if v.iter().find(|x| x.abs() > 1e-12).is_some_and(|x| *x < 0.0) {
+                        v.iter_mut().for_each(|x| *x = -*x);
+                    }
+                    v
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let along = |v: &[f64]| {
+        format!(
+            "({}) ∝ ({})",
+            accel.join(", "),
+            v.iter().map(|x| short(if x.abs() < 1e-12 { 0.0 } else { *x })).collect::<Vec<_>>().join(", ")
+        )
+    };
+    let free: Vec<String> = null.iter().map(|v| along(v)).collect();
+    let probes = probe_states(s);
+    let cond = if condition.is_finite() { format!(" (condition number {})", short(condition)) } else { String::new() };
+    if homogeneous_of_degree_one(b, s, &probes) {
+        return format!(
+            "L does not determine q̈: it is homogeneous of degree 1 in the velocities (q̇·p = L, so E = 0), so the action ∫L dt is the same for the path run through at any speed (reparametrisation invariance); the Euler-Lagrange equations fix the path but not the motion along it{}; no equations of motion to integrate",
+            if free.is_empty() { String::new() } else { format!(": q̈ along {} is free", free.join(" and ")) }
+        );
+    }
+    let f = lag::force(b, s);
+    let demands: Vec<String> = null
+        .iter()
+        .filter_map(|v| {
+            let af: f64 = v.iter().zip(f.iter()).map(|(a, b)| a * b).sum();
+            (af.abs() > 1e-9 * (1.0 + f.norm())).then(|| short(af))
+        })
+        .collect();
+    let mut why = format!("L does not determine q̈: the mass matrix ∂²L/∂q̇² is singular at this state{cond}");
+    if !free.is_empty() {
+        why.push_str(&format!("; the Euler-Lagrange equations do not fix q̈ along {}", free.join(" and ")));
+    }
+    if !demands.is_empty() {
+        why.push_str(&format!(
+            ", and along it they demand that the force vanish, which it does not here ({}): no motion passes through this state",
+            demands.join(", ")
+        ));
+    }
+    why
 }
 
 /// Why the energy function E = q̇·p − L of a Lagrangian system is not conserved, tested at
@@ -808,7 +910,10 @@ impl Analysis {
             out.push(format!("energy: H = {}", short(self.energy)));
         } else {
             let names: Vec<String> = sys.coords.iter().map(|c| format!("dd{c}")).collect();
-            out.push(format!("accelerations: {}", pairs(&names, &self.accelerations)));
+            match &self.undetermined {
+                None => out.push(format!("accelerations: {}", pairs(&names, &self.accelerations))),
+                Some(why) => out.push(format!("accelerations: {why}")),
+            }
             if !self.multipliers.is_empty() {
                 let names: Vec<String> = (1..=self.multipliers.len()).map(|k| format!("λ{k}")).collect();
                 out.push(format!("constraint multipliers: {}", pairs(&names, &self.multipliers)));
@@ -965,7 +1070,13 @@ impl Analysis {
             out["flow"] = serde_json::json!(keyed(&names, &self.accelerations));
             out["hamiltonian"] = serde_json::json!(Num(self.energy));
         } else {
-            out["accelerations"] = serde_json::json!(keyed(&sys.coords, &self.accelerations));
+            out["accelerations"] = match &self.undetermined {
+                None => serde_json::json!(keyed(&sys.coords, &self.accelerations)),
+                Some(_) => serde_json::Value::Null,
+            };
+            if let Some(why) = &self.undetermined {
+                out["undetermined"] = serde_json::json!(why);
+            }
             out["momenta"] = serde_json::json!(keyed(&sys.coords, &self.momenta));
             if !self.multipliers.is_empty() {
                 out["multipliers"] = serde_json::json!(self.multipliers.iter().map(|x| Num(*x)).collect::<Vec<_>>());
@@ -1114,8 +1225,8 @@ mod tests {
         let LabError::Formula(msg) = prepare(&p, &bad).unwrap_err() else { panic!() };
         assert!(msg.contains('^'), "{msg}");
         let singular = Request { lagrangian: Some("(dx + dy)^2/2 - x^2 - y^2".into()), ..Default::default() };
-        let e = analyse(prepare(&p, &singular).unwrap(), &singular).unwrap_err();
-        assert!(e.to_string().contains("singular"), "{e}");
+        let a = analyse(prepare(&p, &singular).unwrap(), &singular).unwrap();
+        assert!(a.undetermined.as_ref().is_some_and(|e| e.contains("singular")), "{:?}", a.undetermined);
         let hoop = Request {
             preset: Some("bead-on-hoop".into()),
             equilibrium: Some(vec![("theta".into(), 1.0)]),

@@ -144,9 +144,10 @@ fn the_lab_on_the_command_line() {
     for key in ["q", "M", "K", "omega2", "modes", "stable"] {
         assert!(p["equilibrium"].get(key).is_some(), "{key}");
     }
-    // Errors are exit 2 with a message: a singular mass matrix, no equilibrium near a guess.
+    // Errors are exit 2 with a message: an integration a singular mass matrix does not
+    // allow, no equilibrium near a guess.
     for args in [
-        vec!["lab", "--lagrangian", "(dx + dy)^2/2 - x^2 - y^2"],
+        vec!["lab", "--lagrangian", "(dx + dy)^2/2 - x^2 - y^2", "--evolve", "1"],
         vec!["lab", "central-potential", "--equilibrium", "r=1"],
         vec!["lab", "no-such-preset"],
         vec!["lab", "pendulum", "--state", "phi=1"],

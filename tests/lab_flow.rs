@@ -167,9 +167,9 @@ fn an_indefinite_mass_matrix_is_regular() {
     assert!(e.omega2.is_empty() && !e.stable, "{e:?}");
     assert!((e.complex[0].0 - 3.0).abs() < 1e-12 && (e.complex[0].1 - 1.0).abs() < 1e-12, "{:?}", e.complex);
     assert!(c.text().join("\n").contains("ω² = 3 ± 1i (unstable)"));
-    // A mass matrix that is singular in every scaling still is.
-    let e = run(&typed("(dx + dy)^2/2 - x^2 - y^2", &[], &[], None)).unwrap_err();
-    assert!(e.to_string().contains("singular"), "{e}");
+    // A mass matrix that is singular in every scaling still is: q̈ is not determined.
+    let a = run(&typed("(dx + dy)^2/2 - x^2 - y^2", &[], &[], None)).unwrap();
+    assert!(a.undetermined.as_ref().is_some_and(|e| e.contains("singular")), "{:?}", a.undetermined);
 }
 
 #[test]
@@ -389,4 +389,32 @@ fn the_legendre_map_is_judged_at_the_state() {
     // Its rest point has no modes, and the message says where M is singular: at rest.
     let why = a.equilibrium.as_ref().unwrap_err();
     assert!(why.contains("at rest (q̇ = 0)"), "{why}");
+}
+
+#[test]
+fn a_singular_mass_matrix_keeps_what_can_be_computed() {
+    // The length of a path, L = √(ẋ² + ẏ²), at ẋ = 1: p = q̇/|q̇| = (1, 0), E = q̇·p − L = 0,
+    // x and y cyclic; M = (I − q̂̇ q̂̇ᵀ)/|q̇| = [[0, 0], [0, 1]] annihilates q̇: the speed along the
+    // path is not fixed by L (reparametrisation invariance).
+    let a = run(&typed("sqrt(dx^2 + dy^2)", &[], &[("dx", 1.0)], Some(1.0))).unwrap();
+    assert!(a.accelerations.is_empty());
+    assert!((a.momenta[0] - 1.0).abs() < 1e-12 && a.momenta[1].abs() < 1e-12, "{:?}", a.momenta);
+    assert!(a.energy.abs() < 1e-12);
+    let cyclic: Vec<&str> = a.cyclic.iter().map(|c| c.coord.as_str()).collect();
+    assert_eq!(cyclic, ["x", "y"]);
+    let why = a.undetermined.as_deref().unwrap();
+    assert!(why.contains("homogeneous of degree 1") && why.contains("reparametrisation"), "{why}");
+    assert!(why.contains("(ddx, ddy) ∝ (1, 0)"), "{why}");
+    assert!(a.hamiltonian.is_err());
+    let stop = stopped(&a);
+    assert!(stop.reason.starts_with("not integrated") && stop.steps == 0, "{}", stop.reason);
+    let text = a.text().join("\n");
+    assert!(text.contains("momenta: p_x = 1, p_y = 0") && text.contains("E = q̇·p − L = 0"), "{text}");
+    assert!(a.json()["accelerations"].is_null() && a.json()["undetermined"].is_string());
+    // M = [[1, 1], [1, 1]] at x = 0.1, y = 0.3: q̈ along (1, −1)/√2 is free, and Euler-Lagrange
+    // along it demands (−2x + 2y)/√2 = 0, which fails: no motion passes through this state.
+    let a = run(&typed("(dx + dy)^2/2 - x^2 - y^2", &[], &[("x", 0.1), ("y", 0.3)], None)).unwrap();
+    let why = a.undetermined.as_deref().unwrap();
+    assert!(why.contains("(ddx, ddy) ∝ (0.7071, -0.7071)") && why.contains("(0.2828)"), "{why}");
+    assert!(why.contains("no motion passes through this state") && !why.contains("homogeneous"), "{why}");
 }

@@ -321,6 +321,9 @@ pub struct EquilibriumReport {
     pub gyroscopic: bool,
     /// ω² that are not real (`(Re, |Im|)`, one per pair): only an indefinite M has them.
     pub complex: Vec<(f64, f64)>,
+    /// Modes without a linear restoring force (a degenerate equilibrium such as the bottom
+    /// of `V = x⁴/4`): their ω² is 0 and the small oscillations along them are not harmonic.
+    pub flat: Vec<bool>,
     /// The forces at rest at `q` change with time (a driven system): `q` is a point of
     /// rest at the analysed time only.
     pub moves: bool,
@@ -631,24 +634,71 @@ fn equilibrium_near(
                 .into(),
         ))
     } else {
-        lag::equilibrium(b, &guess, s.t)
+        lag::equilibrium_search(b, &guess, s.t)
+    };
+    // The size of M⁻¹K where the search started, against which a degenerate root's modes
+    // are judged flat.
+    let start = State { q: guess.clone(), qd: vec![0.0; guess.len()], t: s.t };
+    let k0 = lag::rest_stiffness(b, &start).norm() / lag::mass_matrix(b, &start).norm().max(f64::MIN_POSITIVE);
+    let flatten = |report: &mut Result<EquilibriumReport, String>, degenerate: bool| {
+        if let (Ok(r), true) = (report, degenerate) {
+            flatten_degenerate(r, k0);
+        }
     };
     Ok(match equilibrium {
-        Ok(q) if rest_point_moves(b, &q, s.t) => {
-            let mut report = modes_at(b, sys, q, s.t);
+        Ok(found) if rest_point_moves(b, &found.q, s.t) => {
+            let mut report = modes_at(b, sys, found.q, s.t);
+            flatten(&mut report, found.degenerate);
             match &mut report {
                 Ok(r) => r.moves = true,
                 Err(e) => e.push_str(" (a point of rest at this t only: the forces change with t)"),
             }
             report
         }
-        Ok(q) => modes_at(b, sys, q, s.t),
+        Ok(found) => {
+            let mut report = modes_at(b, sys, found.q, s.t);
+            flatten(&mut report, found.degenerate);
+            report
+        }
         Err(e) if req.equilibrium.is_some() => {
             return Err(LabError::Input(format!("no equilibrium near the guess: {e}")));
         }
         Err(e) if rest_point_moves(b, &guess, s.t) => Err(format!("none near the state at t = {} ({e})", short(s.t))),
         Err(e) => Err(format!("none near the state ({e})")),
     })
+}
+
+/// Relative size, against ‖K‖/‖M‖ where the search started, below which a mode of a
+/// degenerate root (see `lag::equilibrium_search`) has no linear restoring force.
+pub const FLAT: f64 = 1e-6;
+
+/// At a degenerate root: the modes with |ω²| ≤ [`FLAT`]·`k0` get ω² = 0 and are marked
+/// flat, and K's entries below [`FLAT`]·`k0`·‖M‖ (what is left of the search's last steps)
+/// are 0. A free coordinate's exact zero mode is not degenerate (its force is 0 everywhere,
+/// Newton converges at once) and is left alone.
+fn flatten_degenerate(r: &mut EquilibriumReport, k0: f64) {
+    let tol = FLAT * k0;
+    r.flat = r.omega2.iter().map(|w| w.abs() <= tol).collect();
+    if !r.flat.iter().any(|f| *f) {
+        return;
+    }
+    for (w, f) in r.omega2.iter_mut().zip(&r.flat) {
+        if *f {
+            *w = 0.0;
+        }
+    }
+    let m = r.m.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
+    for x in r.k.iter_mut().flatten() {
+        if x.abs() <= tol * m {
+            *x = 0.0;
+        }
+    }
+    for x in &mut r.q {
+        // The root to the search's accuracy: rounding around 0 is 0.
+        if x.abs() <= 1e-12 {
+            *x = 0.0;
+        }
+    }
 }
 
 /// Whether the generalized force at rest at `q` changes with time (a drive `F q sin νt`):
@@ -685,6 +735,7 @@ fn modes_at(
                     Ok(EquilibriumReport {
                         m: rows(&osc.m),
                         k: rows(&osc.k),
+                        flat: vec![false; osc.omega_squared.len()],
                         omega2: osc.omega_squared,
                         shapes: osc.shapes,
                         stable: osc.stable,
@@ -878,6 +929,59 @@ impl Analysis {
         }
     }
 
+    /// The equilibrium and its small oscillations, for [`Analysis::text`].
+    fn equilibrium_lines(&self, out: &mut Vec<String>) {
+        let sys = &self.lab.system;
+        let s = &self.lab.state;
+        let n = sys.dof();
+        match &self.equilibrium {
+            Ok(e) => {
+                if e.moves {
+                    out.push(format!(
+                        "equilibrium at t = {} only (the forces at rest change with t, so the point of rest moves): {}",
+                        short(s.t),
+                        pairs(&sys.coords, &e.q)
+                    ));
+                } else {
+                    out.push(format!("equilibrium: {}", pairs(&sys.coords, &e.q)));
+                }
+                out.push(format!("  M = {}, K = {}", matrix(&e.m), matrix(&e.k)));
+                let kind = if e.gyroscopic { ", gyroscopic" } else { "" };
+                let mut w: Vec<String> = e.omega2.iter().map(|x| short(*x)).collect();
+                w.extend(e.complex.iter().map(|(re, im)| format!("{} ± {}i", short(*re), short(*im))));
+                if e.flat.iter().any(|f| *f) {
+                    let along: Vec<String> =
+                        e.flat.iter().enumerate().filter(|(_, f)| **f).map(|(k, _)| (k + 1).to_string()).collect();
+                    let along = if along.len() == e.flat.len() {
+                        String::new()
+                    } else {
+                        format!(" along mode {}", along.join(", "))
+                    };
+                    out.push(format!(
+                    "  ω² = {}; no linear restoring force{along} (the force grows as a higher power of the displacement): the small oscillations are not harmonic and have no frequency of their own, and stability is decided beyond this order",
+                    w.join(", ")
+                ));
+                } else {
+                    out.push(format!(
+                        "  ω² = {} ({}{kind})",
+                        w.join(", "),
+                        if e.stable { "stable" } else { "unstable" }
+                    ));
+                }
+                for (k, shape) in e.shapes.iter().enumerate().take(n) {
+                    let flat = if e.flat.get(k) == Some(&true) { " (not harmonic)" } else { "" };
+                    out.push(format!(
+                        "  mode {}: ω² = {}{flat}, shape {}",
+                        k + 1,
+                        short(e.omega2[k]),
+                        pairs(&sys.coords, shape)
+                    ));
+                }
+            }
+            Err(e) => out.push(format!("equilibrium: {e}")),
+        }
+    }
+
     /// The analysis as plain text lines.
     pub fn text(&self) -> Vec<String> {
         let sys = &self.lab.system;
@@ -898,7 +1002,6 @@ impl Analysis {
             short(s.t)
         ));
         out.push(String::new());
-        let n = sys.dof();
         if sys.is_hamiltonian() {
             let names: Vec<String> = sys
                 .coords
@@ -940,37 +1043,7 @@ impl Analysis {
                 Ok(h) => out.push(format!("Hamiltonian at this state: H(q, p) = {}", short(*h))),
                 Err(e) => out.push(format!("Hamiltonian: {e}")),
             }
-            match &self.equilibrium {
-                Ok(e) => {
-                    if e.moves {
-                        out.push(format!(
-                            "equilibrium at t = {} only (the forces at rest change with t, so the point of rest moves): {}",
-                            short(s.t),
-                            pairs(&sys.coords, &e.q)
-                        ));
-                    } else {
-                        out.push(format!("equilibrium: {}", pairs(&sys.coords, &e.q)));
-                    }
-                    out.push(format!("  M = {}, K = {}", matrix(&e.m), matrix(&e.k)));
-                    let kind = if e.gyroscopic { ", gyroscopic" } else { "" };
-                    let mut w: Vec<String> = e.omega2.iter().map(|x| short(*x)).collect();
-                    w.extend(e.complex.iter().map(|(re, im)| format!("{} ± {}i", short(*re), short(*im))));
-                    out.push(format!(
-                        "  ω² = {} ({}{kind})",
-                        w.join(", "),
-                        if e.stable { "stable" } else { "unstable" }
-                    ));
-                    for (k, shape) in e.shapes.iter().enumerate().take(n) {
-                        out.push(format!(
-                            "  mode {}: ω² = {}, shape {}",
-                            k + 1,
-                            short(e.omega2[k]),
-                            pairs(&sys.coords, shape)
-                        ));
-                    }
-                }
-                Err(e) => out.push(format!("equilibrium: {e}")),
-            }
+            self.equilibrium_lines(&mut out);
         }
         match &self.evolution {
             Some(Ok(ev)) => {
@@ -1101,6 +1174,11 @@ impl Analysis {
                 && e.moves
             {
                 out["equilibrium"]["only_at_time"] = serde_json::json!(Num(self.lab.state.t));
+            }
+            if let Ok(e) = &self.equilibrium
+                && e.flat.iter().any(|f| *f)
+            {
+                out["equilibrium"]["no_linear_restoring_force"] = serde_json::json!(e.flat);
             }
             if let Ok(e) = &self.equilibrium
                 && !e.complex.is_empty()

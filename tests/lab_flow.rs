@@ -418,3 +418,34 @@ fn a_singular_mass_matrix_keeps_what_can_be_computed() {
     assert!(why.contains("(ddx, ddy) ∝ (0.7071, -0.7071)") && why.contains("(0.2828)"), "{why}");
     assert!(why.contains("no motion passes through this state") && !why.contains("homogeneous"), "{why}");
 }
+
+#[test]
+fn a_degenerate_equilibrium_has_no_harmonic_mode() {
+    // V = k x⁴/4: the force −k x³ vanishes to third order at x = 0, K = 3k x² = 0 there.
+    for k in [1.0, 1e5] {
+        let a = run(&typed("dx^2/2 - k x^4/4", &[("k", k)], &[("x", 1.0)], None)).unwrap();
+        let e = a.equilibrium.as_ref().unwrap();
+        assert!(e.q[0].abs() < 1e-12, "k = {k}: {e:?}");
+        assert_eq!(e.k, vec![vec![0.0]], "k = {k}");
+        assert_eq!(e.omega2, vec![0.0]);
+        assert_eq!(e.flat, vec![true]);
+        let text = a.text().join("\n");
+        assert!(text.contains("equilibrium: x = 0\n") && text.contains("K = [[0]]"), "{text}");
+        assert!(text.contains("no linear restoring force") && text.contains("not harmonic"), "{text}");
+        assert!(!text.contains("(stable)") && !text.contains("e-8") && !text.contains("0.001059"), "{text}");
+    }
+    // Beside an ordinary mode: only the quartic direction is flat; ω² = 1 for y stays.
+    let a = run(&typed("dx^2/2 + dy^2/2 - x^4/4 - y^2/2", &[], &[("x", 1.0), ("y", 1.0)], None)).unwrap();
+    let e = a.equilibrium.as_ref().unwrap();
+    assert_eq!(e.flat, vec![true, false]);
+    assert!(e.omega2[0] == 0.0 && (e.omega2[1] - 1.0).abs() < 1e-12, "{:?}", e.omega2);
+    assert!(a.text().join("\n").contains("no linear restoring force along mode 1"));
+    // A free coordinate keeps its exact zero mode, reported as stable, not flat.
+    let f = run(&Request { preset: Some("free-polar".into()), ..Default::default() }).unwrap();
+    let e = f.equilibrium.as_ref().unwrap();
+    assert!(e.flat.iter().all(|f| !f) && e.stable && e.omega2 == vec![0.0, 0.0], "{e:?}");
+    // An ordinary pendulum is untouched: ω² = g/l.
+    let p = run(&Request { preset: Some("pendulum".into()), ..Default::default() }).unwrap();
+    let e = p.equilibrium.as_ref().unwrap();
+    assert!(e.flat == vec![false] && (e.omega2[0] - 9.81).abs() < 1e-9, "{e:?}");
+}

@@ -307,7 +307,32 @@ fn solve(a: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
 /// An equilibrium near `guess` at time `t`: `∂L/∂q (q, 0, t) = 0` by Newton's method with
 /// the exact Hessian and a backtracking line search.
 pub fn equilibrium(l: &impl Lagrangian, guess: &[f64], t: f64) -> Result<Vec<f64>, CoreError> {
+    equilibrium_search(l, guess, t).map(|s| s.q)
+}
+
+/// An equilibrium found by [`equilibrium_search`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Search {
+    pub q: Vec<f64>,
+    /// Newton converged linearly: the root is degenerate (the force vanishes to a higher
+    /// order than the displacement, as `x³` at a quartic well), and K is singular there.
+    pub degenerate: bool,
+}
+
+/// Newton's steps shrinking by a steady ratio ρ in this range, three times running
+/// (within [`STEADY`]), mark a degenerate root: at a simple root they shrink quadratically.
+pub const LINEAR_RATIO: (f64, f64) = (0.3, 0.99);
+pub const STEADY: f64 = 0.02;
+
+/// [`equilibrium`], telling whether the root is degenerate. At a root of multiplicity m,
+/// Newton's steps shrink by ρ = (m − 1)/m each time (2/3 for the force `x³`) and would stop
+/// short, at the residual tolerance, with a spurious `K ≈ 3x²`; once the ratio is steady
+/// (see [`LINEAR_RATIO`]) the steps are multiplied by m = 1/(1 − ρ) (Schröder's modified
+/// Newton), which lands the root to rounding.
+pub fn equilibrium_search(l: &impl Lagrangian, guess: &[f64], t: f64) -> Result<Search, CoreError> {
     let n = l.dof();
+    let mut sizes: Vec<f64> = Vec::new();
+    let mut multiplicity: Option<f64> = None;
     let state = |q: &[f64]| State { q: q.to_vec(), qd: vec![0.0; n], t };
     let residual = |q: &[f64]| rest_force(l, &state(q));
     let mut q = guess.to_vec();
@@ -318,12 +343,26 @@ pub fn equilibrium(l: &impl Lagrangian, guess: &[f64], t: f64) -> Result<Vec<f64
             return Err(CoreError::Domain("the forces are not finite near the guess".into()));
         }
         if r.norm() <= 1e-13 * scale * (1.0 + q.iter().map(|x| x.abs()).fold(0.0, f64::max)) {
-            return Ok(q);
+            return Ok(Search { q, degenerate: multiplicity.is_some() });
         }
         let h = -rest_stiffness(l, &state(&q));
         let Some(dq) = solve(h, &(-&r)) else {
+            if multiplicity.is_some() {
+                // Landed on the degenerate root itself, where K is singular.
+                return Ok(Search { q, degenerate: true });
+            }
             return Err(CoreError::NoConvergence("the Hessian of L is singular near the guess".into()));
         };
+        sizes.push(dq.norm());
+        if multiplicity.is_none() && sizes.len() >= 4 {
+            let k = sizes.len();
+            let ratios: Vec<f64> = (k - 3..k).map(|i| sizes[i] / sizes[i - 1]).collect();
+            let (lo, hi) = ratios.iter().fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(*x), b.max(*x)));
+            if lo >= LINEAR_RATIO.0 && hi <= LINEAR_RATIO.1 && hi - lo <= STEADY {
+                multiplicity = Some((1.0 / (1.0 - ratios[2])).round().max(2.0));
+            }
+        }
+        let dq = dq * multiplicity.unwrap_or(1.0);
         let mut step = 1.0;
         loop {
             let trial: Vec<f64> = q.iter().zip(dq.iter()).map(|(a, d)| a + step * d).collect();

@@ -319,6 +319,14 @@ pub struct EquilibriumReport {
     pub shapes: Vec<Vec<f64>>,
     pub stable: bool,
     pub gyroscopic: bool,
+    /// ω² that are not real (`(Re, |Im|)`, one per pair): only an indefinite M has them.
+    pub complex: Vec<(f64, f64)>,
+    /// Modes without a linear restoring force (a degenerate equilibrium such as the bottom
+    /// of `V = x⁴/4`): their ω² is 0 and the small oscillations along them are not harmonic.
+    pub flat: Vec<bool>,
+    /// The forces at rest at `q` change with time (a driven system): `q` is a point of
+    /// rest at the analysed time only.
+    pub moves: bool,
 }
 
 /// Everything the lab reports at one state.
@@ -339,6 +347,12 @@ pub struct Analysis {
     /// The integration asked for: its result, or why it stopped before the end. Either
     /// way the static analysis above stands.
     pub evolution: Option<Result<Evolution, Stopped>>,
+    /// Why the accelerations are not determined at this state (a singular mass matrix:
+    /// `accelerations` is then empty), in physics terms.
+    pub undetermined: Option<String>,
+    /// Why E = q̇·p − L (or H) is not conserved (L or H depends on t, friction, a moving
+    /// constraint); `None` when it is, and only then is its change an integration error.
+    pub unconserved: Option<&'static str>,
 }
 
 /// An integration that stopped before the time asked for.
@@ -414,7 +428,14 @@ pub fn analyse_with(lab: Lab, req: &Request, control: &Control) -> Result<Analys
         let evolution =
             integrate(&b, &sys, &s, req, control, |watch, t| evolve_phase_watched(&b, &s.q, &s.qd, s.t, t, watch))?;
         control.report(1.0);
+        let unconserved = std::iter::once(&s).chain(&probes).any(|st| {
+            let lift = |x: &[f64]| x.iter().map(|&v| num_dual::Dual64::from_re(v)).collect::<Vec<_>>();
+            let rate = PhaseFunction::value(&b, &lift(&st.q), &lift(&st.qd), num_dual::Dual64::new(st.t, 1.0)).eps;
+            rate.abs() > 1e-12 * (1.0 + PhaseFunction::value(&b, &st.q, &st.qd, st.t).abs())
+        });
         return Ok(Analysis {
+            unconserved: unconserved.then_some("H depends on t"),
+            undetermined: None,
             accelerations: qd.into_iter().chain(pd).collect(),
             multipliers: Vec::new(),
             momenta: s.qd.clone(),
@@ -427,7 +448,15 @@ pub fn analyse_with(lab: Lab, req: &Request, control: &Control) -> Result<Analys
         });
     }
     finite("the Lagrangian L", &[lag::Lagrangian::value(&b, &s.q, &s.qd, s.t)], &sys, &s)?;
-    let motion = lag::accelerations(&b, &s)?;
+    // A singular mass matrix leaves q̈ undetermined; what does not need q̈ still stands.
+    let (motion, undetermined) = match lag::accelerations(&b, &s) {
+        Ok(m) => (m, None),
+        Err(CoreError::Singular { what, condition }) if what.starts_with("the mass matrix") => (
+            lag::Motion { qdd: Vec::new(), multipliers: Vec::new() },
+            Some(undetermined_motion(&b, &sys, &s, condition)),
+        ),
+        Err(e) => return Err(e.into()),
+    };
     finite("the accelerations", &motion.qdd, &sys, &s)?;
     finite("the constraint multipliers", &motion.multipliers, &sys, &s)?;
     let momenta = lag::momenta(&b, &s);
@@ -444,13 +473,33 @@ pub fn analyse_with(lab: Lab, req: &Request, control: &Control) -> Result<Analys
             leak: lag::momentum_leak(&b, &s, &probes, i),
         })
         .collect();
-    let equilibrium = equilibrium_near(&b, &sys, req, &s)?;
-    let hamiltonian = lag::hamiltonian(&b, &s.q, &momenta, s.t)
-        .map_err(|e| e.to_string())
-        .and_then(|h| if h.is_finite() { Ok(h) } else { Err("H(q, p) is not finite at this state".to_string()) });
-    let evolution = integrate(&b, &sys, &s, req, control, |watch, t| evolve_watched(&b, &s, t, watch))?;
+    let homogeneous = undetermined.is_some() && homogeneous_of_degree_one(&b, &s, &probes);
+    let equilibrium = if homogeneous {
+        Ok(Err("not searched: L is homogeneous of degree 1 in the velocities, so it has no motion from rest".into()))
+    } else {
+        equilibrium_near(&b, &sys, req, &s)
+    }?;
+    // Inverted from the state's own velocity: the Legendre map is judged at the state.
+    let hamiltonian = if undetermined.is_some() {
+        Err("the Legendre map q̇ → p = ∂L/∂q̇ cannot be inverted at this state (M is singular): no H(q, p) here".into())
+    } else {
+        lag::hamiltonian_from(&b, &s.q, &momenta, s.t, &s.qd)
+            .map_err(|e| e.to_string())
+            .and_then(|h| if h.is_finite() { Ok(h) } else { Err("H(q, p) is not finite at this state".to_string()) })
+    };
+    let evolution = match (&undetermined, req.evolve) {
+        (Some(why), Some(_)) => Some(Err(Stopped {
+            reason: format!("not integrated: {why}"),
+            cause: CoreError::Singular { what: "the mass matrix ∂²L/∂q̇²".into(), condition: f64::INFINITY },
+            steps: 0,
+            last: s.clone(),
+        })),
+        _ => integrate(&b, &sys, &s, req, control, |watch, t| evolve_watched(&b, &s, t, watch))?,
+    };
     control.report(1.0);
     Ok(Analysis {
+        unconserved: unconserved(&b, &s, &probes),
+        undetermined,
         lab,
         accelerations: motion.qdd,
         multipliers: motion.multipliers,
@@ -461,6 +510,96 @@ pub fn analyse_with(lab: Lab, req: &Request, control: &Control) -> Result<Analys
         hamiltonian,
         evolution,
     })
+}
+
+/// Whether `L(q, λq̇) = λ L(q, q̇)` (λ = 2 and ½) at `s` and at `probes`: the length of a
+/// path, the free relativistic action; then q̇·p = L and E = 0 identically.
+fn homogeneous_of_degree_one<B: lag::Lagrangian>(b: &B, s: &State, probes: &[State]) -> bool {
+    s.qd.iter().any(|v| *v != 0.0)
+        && std::iter::once(s).chain(probes).all(|st| {
+            let l = b.value(&st.q, &st.qd, st.t);
+            [2.0, 0.5].iter().all(|&k| {
+                let scaled: Vec<f64> = st.qd.iter().map(|v| k * v).collect();
+                let lk = b.value(&st.q, &scaled, st.t);
+                l.is_finite() && (lk - k * l).abs() <= 1e-12 * (1.0 + (k * l).abs())
+            })
+        })
+}
+
+/// Why q̈ is not determined at `s` (M = ∂²L/∂q̇² singular, condition `condition`): the
+/// velocity combinations along M's null vectors, what the Euler-Lagrange equations still
+/// demand along them, and reparametrisation invariance when L is homogeneous of degree 1.
+fn undetermined_motion(b: &crate::models::system::Bound<'_>, sys: &System, s: &State, condition: f64) -> String {
+    let m = lag::mass_matrix(b, s);
+    let accel: Vec<String> = sys.coords.iter().map(|c| format!("dd{c}")).collect();
+    let null: Vec<Vec<f64>> = nalgebra::linalg::SymmetricEigen::try_new(m.clone(), f64::EPSILON, 1000)
+        .map(|e| {
+            let top = e.eigenvalues.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            (0..m.nrows())
+                .filter(|&i| e.eigenvalues[i].abs() <= 1e-9 * top || top == 0.0)
+                .map(|i| {
+                    let mut v: Vec<f64> = e.eigenvectors.column(i).iter().copied().collect();
+                    if v.iter().find(|x| x.abs() > 1e-12).is_some_and(|x| *x < 0.0) {
+                        v.iter_mut().for_each(|x| *x = -*x);
+                    }
+                    v
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let along = |v: &[f64]| {
+        format!(
+            "({}) ∝ ({})",
+            accel.join(", "),
+            v.iter().map(|x| short(if x.abs() < 1e-12 { 0.0 } else { *x })).collect::<Vec<_>>().join(", ")
+        )
+    };
+    let free: Vec<String> = null.iter().map(|v| along(v)).collect();
+    let probes = probe_states(s);
+    let cond = if condition.is_finite() { format!(" (condition number {})", short(condition)) } else { String::new() };
+    if homogeneous_of_degree_one(b, s, &probes) {
+        return format!(
+            "L does not determine q̈: it is homogeneous of degree 1 in the velocities (q̇·p = L, so E = 0), so the action ∫L dt is the same for the path run through at any speed (reparametrisation invariance); the Euler-Lagrange equations fix the path but not the motion along it{}; no equations of motion to integrate",
+            if free.is_empty() { String::new() } else { format!(": q̈ along {} is free", free.join(" and ")) }
+        );
+    }
+    let f = lag::force(b, s);
+    let demands: Vec<String> = null
+        .iter()
+        .filter_map(|v| {
+            let af: f64 = v.iter().zip(f.iter()).map(|(a, b)| a * b).sum();
+            (af.abs() > 1e-9 * (1.0 + f.norm())).then(|| short(af))
+        })
+        .collect();
+    let mut why = format!("L does not determine q̈: the mass matrix ∂²L/∂q̇² is singular at this state{cond}");
+    if !free.is_empty() {
+        why.push_str(&format!("; the Euler-Lagrange equations do not fix q̈ along {}", free.join(" and ")));
+    }
+    if !demands.is_empty() {
+        why.push_str(&format!(
+            ", and along it they demand that the force vanish, which it does not here ({}): no motion passes through this state",
+            demands.join(", ")
+        ));
+    }
+    why
+}
+
+/// Why the energy function E = q̇·p − L of a Lagrangian system is not conserved, tested at
+/// `s` and at `probes` (dE/dt = −∂L/∂t − q̇·∂F/∂q̇ + the work of moving constraints):
+/// `None` when it is.
+fn unconserved<B: lag::Lagrangian>(b: &B, s: &State, probes: &[State]) -> Option<&'static str> {
+    let states = || std::iter::once(s).chain(probes);
+    let size = |st: &State| 1.0 + lag::energy_and_scale(b, st).1;
+    if b.may_depend_on_time() && states().any(|st| lag::time_rate(b, st).abs() > 1e-12 * size(st)) {
+        return Some("L depends on t");
+    }
+    if states().any(|st| b.dissipation(&st.q, &st.qd, st.t).is_some_and(|f| f.abs() > 1e-12 * size(st))) {
+        return Some("friction dissipates it");
+    }
+    if states().any(|st| lag::constraint_time_rates(b, st).iter().any(|r| r.abs() > 1e-12)) {
+        return Some("a constraint moves with t");
+    }
+    None
 }
 
 /// The equilibrium near the guess (`req.equilibrium`) or the state, with its normal modes;
@@ -495,10 +634,100 @@ fn equilibrium_near(
                 .into(),
         ))
     } else {
-        lag::equilibrium(b, &guess, s.t)
+        lag::equilibrium_search(b, &guess, s.t)
+    };
+    // The size of M⁻¹K where the search started, against which a degenerate root's modes
+    // are judged flat.
+    let start = State { q: guess.clone(), qd: vec![0.0; guess.len()], t: s.t };
+    let k0 = lag::rest_stiffness(b, &start).norm() / lag::mass_matrix(b, &start).norm().max(f64::MIN_POSITIVE);
+    let flatten = |report: &mut Result<EquilibriumReport, String>, degenerate: bool| {
+        if let (Ok(r), true) = (report, degenerate) {
+            flatten_degenerate(r, k0);
+        }
     };
     Ok(match equilibrium {
-        Ok(q) => match lag::oscillations(b, &q, s.t) {
+        Ok(found) if rest_point_moves(b, &found.q, s.t) => {
+            let mut report = modes_at(b, sys, found.q, s.t);
+            flatten(&mut report, found.degenerate);
+            match &mut report {
+                Ok(r) => r.moves = true,
+                Err(e) => e.push_str(" (a point of rest at this t only: the forces change with t)"),
+            }
+            report
+        }
+        Ok(found) => {
+            let mut report = modes_at(b, sys, found.q, s.t);
+            flatten(&mut report, found.degenerate);
+            report
+        }
+        Err(e) if req.equilibrium.is_some() => {
+            return Err(LabError::Input(format!("no equilibrium near the guess: {e}")));
+        }
+        Err(e) if rest_point_moves(b, &guess, s.t) => Err(format!("none near the state at t = {} ({e})", short(s.t))),
+        Err(e) => Err(format!("none near the state ({e})")),
+    })
+}
+
+/// Relative size, against ‖K‖/‖M‖ where the search started, below which a mode of a
+/// degenerate root (see `lag::equilibrium_search`) has no linear restoring force.
+pub const FLAT: f64 = 1e-6;
+
+/// At a degenerate root: the modes with |ω²| ≤ [`FLAT`]·`k0` get ω² = 0 and are marked
+/// flat, and K's entries below [`FLAT`]·`k0`·‖M‖ (what is left of the search's last steps)
+/// are 0. A free coordinate's exact zero mode is not degenerate (its force is 0 everywhere,
+/// Newton converges at once) and is left alone.
+fn flatten_degenerate(r: &mut EquilibriumReport, k0: f64) {
+    let tol = FLAT * k0;
+    r.flat = r.omega2.iter().map(|w| w.abs() <= tol).collect();
+    if !r.flat.iter().any(|f| *f) {
+        return;
+    }
+    for (w, f) in r.omega2.iter_mut().zip(&r.flat) {
+        if *f {
+            *w = 0.0;
+        }
+    }
+    let m = r.m.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
+    for x in r.k.iter_mut().flatten() {
+        if x.abs() <= tol * m {
+            *x = 0.0;
+        }
+    }
+    for x in &mut r.q {
+        // The root to the search's accuracy: rounding around 0 is 0.
+        if x.abs() <= 1e-12 {
+            *x = 0.0;
+        }
+    }
+}
+
+/// Whether the generalized force at rest at `q` changes with time (a drive `F q sin νt`):
+/// then `q` is a point of rest at `t` only. Compared at two later times, as
+/// `lag::oscillations` compares the linearization.
+fn rest_point_moves<B: lag::Lagrangian>(b: &B, q: &[f64], t: f64) -> bool {
+    if !b.may_depend_on_time() {
+        return false;
+    }
+    let n = q.len();
+    let at = |t: f64| lag::rest_force(b, &State { q: q.to_vec(), qd: vec![0.0; n], t });
+    let f0 = at(t);
+    let scale = 1.0 + lag::rest_stiffness(b, &State { q: q.to_vec(), qd: vec![0.0; n], t }).norm();
+    [0.731, 2.417].iter().any(|dt| {
+        let change = (at(t + dt) - &f0).norm();
+        change.is_nan() || change > 1e-9 * scale * (1.0 + q.iter().fold(0.0f64, |a, x| a.max(x.abs())))
+    })
+}
+
+/// The small oscillations about the equilibrium `q` at time `t`, or why there are none.
+fn modes_at(
+    b: &crate::models::system::Bound<'_>,
+    sys: &System,
+    q: Vec<f64>,
+    t: f64,
+) -> Result<EquilibriumReport, String> {
+    let s = State { q: q.clone(), qd: vec![0.0; q.len()], t };
+    {
+        match lag::oscillations(b, &q, s.t) {
             Ok(osc) => {
                 let all = [osc.m.as_slice(), osc.k.as_slice(), osc.omega_squared.as_slice()].concat();
                 let shapes: Vec<f64> = osc.shapes.iter().flatten().copied().collect();
@@ -506,10 +735,13 @@ fn equilibrium_near(
                     Ok(EquilibriumReport {
                         m: rows(&osc.m),
                         k: rows(&osc.k),
+                        flat: vec![false; osc.omega_squared.len()],
                         omega2: osc.omega_squared,
                         shapes: osc.shapes,
                         stable: osc.stable,
                         gyroscopic: osc.gyroscopic,
+                        moves: false,
+                        complex: osc.complex,
                         q,
                     })
                 } else {
@@ -522,12 +754,8 @@ fn equilibrium_near(
             }
             // The equilibrium is there; only its small oscillations are not defined.
             Err(e) => Err(format!("{} at t = {}; no modes: {e}", pairs(&sys.coords, &q), short(s.t))),
-        },
-        Err(e) if req.equilibrium.is_some() => {
-            return Err(LabError::Input(format!("no equilibrium near the guess: {e}")));
         }
-        Err(e) => Err(format!("none near the state ({e})")),
-    })
+    }
 }
 
 /// The integration `req.evolve` asks for, run by `run(watch, duration)` under `control`:
@@ -686,6 +914,74 @@ impl Analysis {
         if s.is_hamiltonian() { s.momenta.clone() } else { s.velocity_names() }
     }
 
+    /// What became of the energy over the integration `ev`: an error where E is conserved,
+    /// else how it changed and why.
+    fn energy_line(&self, ev: &Evolution) -> String {
+        let e = if self.lab.system.is_hamiltonian() { "H" } else { "E" };
+        match self.unconserved {
+            None => format!("  largest relative energy error on the way: {}", short(ev.max_energy_error)),
+            Some(why) => format!(
+                "  {e} is not conserved here ({why}): from {} to {} over T = {}",
+                short(ev.energy_start),
+                short(ev.energy_end),
+                short(ev.last.t - self.lab.state.t)
+            ),
+        }
+    }
+
+    /// The equilibrium and its small oscillations, for [`Analysis::text`].
+    fn equilibrium_lines(&self, out: &mut Vec<String>) {
+        let sys = &self.lab.system;
+        let s = &self.lab.state;
+        let n = sys.dof();
+        match &self.equilibrium {
+            Ok(e) => {
+                if e.moves {
+                    out.push(format!(
+                        "equilibrium at t = {} only (the forces at rest change with t, so the point of rest moves): {}",
+                        short(s.t),
+                        pairs(&sys.coords, &e.q)
+                    ));
+                } else {
+                    out.push(format!("equilibrium: {}", pairs(&sys.coords, &e.q)));
+                }
+                out.push(format!("  M = {}, K = {}", matrix(&e.m), matrix(&e.k)));
+                let kind = if e.gyroscopic { ", gyroscopic" } else { "" };
+                let mut w: Vec<String> = e.omega2.iter().map(|x| short(*x)).collect();
+                w.extend(e.complex.iter().map(|(re, im)| format!("{} ± {}i", short(*re), short(*im))));
+                if e.flat.iter().any(|f| *f) {
+                    let along: Vec<String> =
+                        e.flat.iter().enumerate().filter(|(_, f)| **f).map(|(k, _)| (k + 1).to_string()).collect();
+                    let along = if along.len() == e.flat.len() {
+                        String::new()
+                    } else {
+                        format!(" along mode {}", along.join(", "))
+                    };
+                    out.push(format!(
+                    "  ω² = {}; no linear restoring force{along} (the force grows as a higher power of the displacement): the small oscillations are not harmonic and have no frequency of their own, and stability is decided beyond this order",
+                    w.join(", ")
+                ));
+                } else {
+                    out.push(format!(
+                        "  ω² = {} ({}{kind})",
+                        w.join(", "),
+                        if e.stable { "stable" } else { "unstable" }
+                    ));
+                }
+                for (k, shape) in e.shapes.iter().enumerate().take(n) {
+                    let flat = if e.flat.get(k) == Some(&true) { " (not harmonic)" } else { "" };
+                    out.push(format!(
+                        "  mode {}: ω² = {}{flat}, shape {}",
+                        k + 1,
+                        short(e.omega2[k]),
+                        pairs(&sys.coords, shape)
+                    ));
+                }
+            }
+            Err(e) => out.push(format!("equilibrium: {e}")),
+        }
+    }
+
     /// The analysis as plain text lines.
     pub fn text(&self) -> Vec<String> {
         let sys = &self.lab.system;
@@ -706,7 +1002,6 @@ impl Analysis {
             short(s.t)
         ));
         out.push(String::new());
-        let n = sys.dof();
         if sys.is_hamiltonian() {
             let names: Vec<String> = sys
                 .coords
@@ -718,7 +1013,10 @@ impl Analysis {
             out.push(format!("energy: H = {}", short(self.energy)));
         } else {
             let names: Vec<String> = sys.coords.iter().map(|c| format!("dd{c}")).collect();
-            out.push(format!("accelerations: {}", pairs(&names, &self.accelerations)));
+            match &self.undetermined {
+                None => out.push(format!("accelerations: {}", pairs(&names, &self.accelerations))),
+                Some(why) => out.push(format!("accelerations: {why}")),
+            }
             if !self.multipliers.is_empty() {
                 let names: Vec<String> = (1..=self.multipliers.len()).map(|k| format!("λ{k}")).collect();
                 out.push(format!("constraint multipliers: {}", pairs(&names, &self.multipliers)));
@@ -745,28 +1043,7 @@ impl Analysis {
                 Ok(h) => out.push(format!("Hamiltonian at this state: H(q, p) = {}", short(*h))),
                 Err(e) => out.push(format!("Hamiltonian: {e}")),
             }
-            match &self.equilibrium {
-                Ok(e) => {
-                    out.push(format!("equilibrium: {}", pairs(&sys.coords, &e.q)));
-                    out.push(format!("  M = {}, K = {}", matrix(&e.m), matrix(&e.k)));
-                    let kind = if e.gyroscopic { ", gyroscopic" } else { "" };
-                    let w: Vec<String> = e.omega2.iter().map(|x| short(*x)).collect();
-                    out.push(format!(
-                        "  ω² = {} ({}{kind})",
-                        w.join(", "),
-                        if e.stable { "stable" } else { "unstable" }
-                    ));
-                    for (k, shape) in e.shapes.iter().enumerate().take(n) {
-                        out.push(format!(
-                            "  mode {}: ω² = {}, shape {}",
-                            k + 1,
-                            short(e.omega2[k]),
-                            pairs(&sys.coords, shape)
-                        ));
-                    }
-                }
-                Err(e) => out.push(format!("equilibrium: {e}")),
-            }
+            self.equilibrium_lines(&mut out);
         }
         match &self.evolution {
             Some(Ok(ev)) => {
@@ -777,7 +1054,7 @@ impl Analysis {
                     pairs(&sys.coords, &ev.last.q),
                     pairs(&self.second_names(), &ev.last.qd)
                 ));
-                out.push(format!("  largest relative energy error on the way: {}", short(ev.max_energy_error)));
+                out.push(self.energy_line(ev));
             }
             Some(Err(stop)) => out.push(format!("the integration stopped: {}", stop.reason)),
             None => {}
@@ -823,13 +1100,23 @@ impl Analysis {
             p
         };
         Some(Plot {
-            title: format!(
-                "{}: {} over t = {} (energy error {})",
-                sys.title,
-                ev.method,
-                short(ev.last.t - self.lab.state.t),
-                short(ev.max_energy_error)
-            ),
+            title: match self.unconserved {
+                None => format!(
+                    "{}: {} over t = {} (energy error {})",
+                    sys.title,
+                    ev.method,
+                    short(ev.last.t - self.lab.state.t),
+                    short(ev.max_energy_error)
+                ),
+                Some(_) => format!(
+                    "{}: {} over t = {} (energy {} → {}, not conserved)",
+                    sys.title,
+                    ev.method,
+                    short(ev.last.t - self.lab.state.t),
+                    short(ev.energy_start),
+                    short(ev.energy_end)
+                ),
+            },
             rows: vec![vec![panel]],
             legend: if sys.dof() == 1 { Vec::new() } else { vec![(String::new(), sys.coords.join(", "))] },
         })
@@ -856,7 +1143,13 @@ impl Analysis {
             out["flow"] = serde_json::json!(keyed(&names, &self.accelerations));
             out["hamiltonian"] = serde_json::json!(Num(self.energy));
         } else {
-            out["accelerations"] = serde_json::json!(keyed(&sys.coords, &self.accelerations));
+            out["accelerations"] = match &self.undetermined {
+                None => serde_json::json!(keyed(&sys.coords, &self.accelerations)),
+                Some(_) => serde_json::Value::Null,
+            };
+            if let Some(why) = &self.undetermined {
+                out["undetermined"] = serde_json::json!(why);
+            }
             out["momenta"] = serde_json::json!(keyed(&sys.coords, &self.momenta));
             if !self.multipliers.is_empty() {
                 out["multipliers"] = serde_json::json!(self.multipliers.iter().map(|x| Num(*x)).collect::<Vec<_>>());
@@ -877,6 +1170,26 @@ impl Analysis {
                 }),
                 Err(why) => serde_json::json!({ "error": why }),
             };
+            if let Ok(e) = &self.equilibrium
+                && e.moves
+            {
+                out["equilibrium"]["only_at_time"] = serde_json::json!(Num(self.lab.state.t));
+            }
+            if let Ok(e) = &self.equilibrium
+                && e.flat.iter().any(|f| *f)
+            {
+                out["equilibrium"]["no_linear_restoring_force"] = serde_json::json!(e.flat);
+            }
+            if let Ok(e) = &self.equilibrium
+                && !e.complex.is_empty()
+            {
+                out["equilibrium"]["complex_omega2"] = e
+                    .complex
+                    .iter()
+                    .map(|(re, im)| serde_json::json!({"re": Num(*re), "im": Num(*im)}))
+                    .collect::<Vec<_>>()
+                    .into();
+            }
         }
         if let Some(Err(stop)) = &self.evolution {
             out["evolution_error"] = serde_json::json!(stop.reason);
@@ -893,7 +1206,16 @@ impl Analysis {
                 &ev.last.q.iter().chain(&ev.last.qd).copied().collect::<Vec<_>>()
             ));
             out["final_time"] = serde_json::json!(Num(ev.last.t));
-            out["max_energy_error"] = serde_json::json!(Num(ev.max_energy_error));
+            match self.unconserved {
+                None => out["max_energy_error"] = serde_json::json!(Num(ev.max_energy_error)),
+                Some(why) => {
+                    out["energy_change"] = serde_json::json!({
+                        "from": Num(ev.energy_start),
+                        "to": Num(ev.energy_end),
+                        "not_conserved": why,
+                    });
+                }
+            }
             out["integrator"] = serde_json::json!(ev.method);
         }
         out
@@ -981,8 +1303,8 @@ mod tests {
         let LabError::Formula(msg) = prepare(&p, &bad).unwrap_err() else { panic!() };
         assert!(msg.contains('^'), "{msg}");
         let singular = Request { lagrangian: Some("(dx + dy)^2/2 - x^2 - y^2".into()), ..Default::default() };
-        let e = analyse(prepare(&p, &singular).unwrap(), &singular).unwrap_err();
-        assert!(e.to_string().contains("singular"), "{e}");
+        let a = analyse(prepare(&p, &singular).unwrap(), &singular).unwrap();
+        assert!(a.undetermined.as_ref().is_some_and(|e| e.contains("singular")), "{:?}", a.undetermined);
         let hoop = Request {
             preset: Some("bead-on-hoop".into()),
             equilibrium: Some(vec![("theta".into(), 1.0)]),

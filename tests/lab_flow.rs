@@ -146,12 +146,30 @@ fn an_indefinite_mass_matrix_is_regular() {
     let t = ev.last.t;
     assert!((ev.last.q[0] - (x * t.cos() + dx * t.sin())).abs() < 1e-8, "{:?}", ev.last);
     assert!((ev.last.q[1] - (y * t.cos() + dy * t.sin())).abs() < 1e-8, "{:?}", ev.last);
-    // Its equilibrium has no normal modes (those need a positive-definite M), and says so.
-    let why = a.equilibrium.unwrap_err();
-    assert!(why.contains("positive definite") && !why.contains("singular"), "{why}");
-    // A mass matrix that is singular in every scaling still is.
-    let e = run(&typed("(dx + dy)^2/2 - x^2 - y^2", &[], &[], None)).unwrap_err();
-    assert!(e.to_string().contains("singular"), "{e}");
+    // Its small oscillations solve K a = ω² M a through M⁻¹K = I: ω² = 1 twice, stable,
+    // though M is indefinite (Cholesky would refuse it).
+    let e = a.equilibrium.as_ref().unwrap();
+    assert!(e.q.iter().all(|x| x.abs() < 1e-12) && e.stable && e.complex.is_empty(), "{e:?}");
+    assert_eq!(e.omega2.len(), 2);
+    assert!(e.omega2.iter().all(|w| (w - 1.0).abs() < 1e-12), "{:?}", e.omega2);
+    for a in &e.shapes {
+        // K a = ω² M a with ω² = 1.
+        let (ka, ma) = ([a[1], a[0]], [a[1], a[0]]);
+        assert!(
+            (ka[0] - ma[0]).abs() < 1e-12 && (ka[1] - ma[1]).abs() < 1e-12 && (a[0].hypot(a[1]) - 1.0).abs() < 1e-12
+        );
+    }
+    let text = a.text().join("\n");
+    assert!(text.contains("ω² = 1, 1 (stable)") && !text.contains("positive definite"), "{text}");
+    // L = ẋẏ − x²/2 + y²/2 − 3xy: M⁻¹K = [[3, −1], [1, 3]], ω² = 3 ± i: no real mode, unstable.
+    let c = run(&typed("dx dy - x^2/2 + y^2/2 - 3 x y", &[], &[], None)).unwrap();
+    let e = c.equilibrium.as_ref().unwrap();
+    assert!(e.omega2.is_empty() && !e.stable, "{e:?}");
+    assert!((e.complex[0].0 - 3.0).abs() < 1e-12 && (e.complex[0].1 - 1.0).abs() < 1e-12, "{:?}", e.complex);
+    assert!(c.text().join("\n").contains("ω² = 3 ± 1i (unstable)"));
+    // A mass matrix that is singular in every scaling still is: q̈ is not determined.
+    let a = run(&typed("(dx + dy)^2/2 - x^2 - y^2", &[], &[], None)).unwrap();
+    assert!(a.undetermined.as_ref().is_some_and(|e| e.contains("singular")), "{:?}", a.undetermined);
 }
 
 #[test]
@@ -298,4 +316,136 @@ fn long_digit_run(text: &str) -> Option<String> {
         }
     }
     None
+}
+
+#[test]
+fn an_energy_that_is_not_conserved_is_reported_as_a_change_not_an_error() {
+    // The driven oscillator from rest (m = 1, k = 4, F = 1, ν = 1):
+    // q = (sin t − ½ sin 2t)/3, and E = q̇²/2 + 2q² − q sin t goes from 0 to E(10).
+    let a =
+        run(&Request { preset: Some("driven-oscillator".into()), evolve: Some(10.0), ..Default::default() }).unwrap();
+    let ev = a.evolution.as_ref().unwrap().as_ref().unwrap();
+    let t: f64 = 10.0;
+    let (q, dq) = (((t.sin()) - 0.5 * (2.0 * t).sin()) / 3.0, (t.cos() - (2.0 * t).cos()) / 3.0);
+    assert!((ev.last.q[0] - q).abs() < 1e-8 && (ev.last.qd[0] - dq).abs() < 1e-8, "{:?}", ev.last);
+    let e = dq * dq / 2.0 + 2.0 * q * q - q * t.sin();
+    assert!(ev.energy_start == 0.0 && (ev.energy_end - e).abs() < 1e-8, "{} {}", ev.energy_end, e);
+    assert_eq!(a.unconserved, Some("L depends on t"));
+    let text = a.text().join("\n");
+    assert!(!text.contains("energy error"), "{text}");
+    assert!(
+        text.contains(&format!(
+            "E is not conserved here (L depends on t): from 0 to {} over T = 10",
+            lagrange::numbers::short(e)
+        )),
+        "{text}"
+    );
+    // Its rest point q = 0 holds at t = 0 only (the drive F sin νt pushes it later).
+    assert!(text.contains("equilibrium at t = 0 only"), "{text}");
+    let json = a.json();
+    assert!(json.get("max_energy_error").is_none() && json["energy_change"]["not_conserved"] == "L depends on t");
+    assert!(a.plot().unwrap().title.contains("not conserved"));
+    // L = ẋ²/2 + ẋxt − x²/2: ẍ = −2x, E = ẋ²/2 + x²/2 changes (dE/dt = −∂L/∂t = −xẋ).
+    let a = run(&typed("dx^2/2 + dx*x*t - x^2/2", &[], &[("x", 1.0)], Some(5.0))).unwrap();
+    let ev = a.evolution.as_ref().unwrap().as_ref().unwrap();
+    let w = 2f64.sqrt();
+    let (x, v) = ((w * 5.0).cos(), -w * (w * 5.0).sin());
+    assert!((ev.energy_end - (v * v + x * x) / 2.0).abs() < 1e-8, "{}", ev.energy_end);
+    assert!(a.text().join("\n").contains("E is not conserved here (L depends on t): from 0.5 to 0.7512 over T = 5"));
+    // A gauge term d(b t x²)/dt keeps the rest point x = 0 at every time.
+    let g = run(&Request { preset: Some("gauge-oscillator".into()), evolve: Some(1.0), ..Default::default() }).unwrap();
+    let text = g.text().join("\n");
+    assert!(text.contains("equilibrium: x = 0") && text.contains("E is not conserved"), "{text}");
+    // Friction.
+    let d =
+        run(&Request { preset: Some("damped-oscillator".into()), evolve: Some(5.0), ..Default::default() }).unwrap();
+    assert_eq!(d.unconserved, Some("friction dissipates it"));
+}
+
+#[test]
+fn a_conserved_energy_near_zero_has_a_finite_relative_error() {
+    // E = 0 exactly: ẋ²/2 − x²/2 from x = 1, ẋ = 1 (an inverted oscillator, x = eᵗ).
+    // The error is measured against the kinetic and potential scale, not against |E(0)| = 0.
+    let a = run(&typed("dx^2/2 + x^2/2", &[], &[("x", 1.0), ("dx", 1.0)], Some(3.0))).unwrap();
+    assert_eq!(a.energy, 0.0);
+    assert!(a.unconserved.is_none());
+    let ev = a.evolution.as_ref().unwrap().as_ref().unwrap();
+    assert!((ev.last.q[0] - 3f64.exp()).abs() < 1e-8 * 3f64.exp(), "{:?}", ev.last);
+    assert!(ev.max_energy_error < 1e-9, "{}", ev.max_energy_error);
+    assert!(a.text().join("\n").contains("largest relative energy error on the way"));
+    // Nothing moves at all: 0, not 0/0.
+    let rest = run(&typed("dx^2/2", &[], &[], Some(1.0))).unwrap();
+    assert_eq!(rest.evolution.unwrap().unwrap().max_energy_error, 0.0);
+}
+
+#[test]
+fn the_legendre_map_is_judged_at_the_state() {
+    // L = |ẋ|⁴ − x²/2 at x = 0.5, ẋ = 1: M = 12ẋ² = 12 here (singular only at ẋ = 0), p = 4ẋ³
+    // = 4 is inverted, and H(q, p) = pẋ − L = 4 − (1 − 0.125) = 3.125 = E.
+    let a = run(&Request { preset: Some("homogeneous-kinetic".into()), ..Default::default() }).unwrap();
+    assert!((a.momenta[0] - 4.0).abs() < 1e-12);
+    let h = a.hamiltonian.as_ref().unwrap();
+    assert!((h - 3.125).abs() < 1e-12 && (a.energy - 3.125).abs() < 1e-12, "{h} {}", a.energy);
+    // Its rest point has no modes, and the message says where M is singular: at rest.
+    let why = a.equilibrium.as_ref().unwrap_err();
+    assert!(why.contains("at rest (q̇ = 0)"), "{why}");
+}
+
+#[test]
+fn a_singular_mass_matrix_keeps_what_can_be_computed() {
+    // The length of a path, L = √(ẋ² + ẏ²), at ẋ = 1: p = q̇/|q̇| = (1, 0), E = q̇·p − L = 0,
+    // x and y cyclic; M = (I − q̂̇ q̂̇ᵀ)/|q̇| = [[0, 0], [0, 1]] annihilates q̇: the speed along the
+    // path is not fixed by L (reparametrisation invariance).
+    let a = run(&typed("sqrt(dx^2 + dy^2)", &[], &[("dx", 1.0)], Some(1.0))).unwrap();
+    assert!(a.accelerations.is_empty());
+    assert!((a.momenta[0] - 1.0).abs() < 1e-12 && a.momenta[1].abs() < 1e-12, "{:?}", a.momenta);
+    assert!(a.energy.abs() < 1e-12);
+    let cyclic: Vec<&str> = a.cyclic.iter().map(|c| c.coord.as_str()).collect();
+    assert_eq!(cyclic, ["x", "y"]);
+    let why = a.undetermined.as_deref().unwrap();
+    assert!(why.contains("homogeneous of degree 1") && why.contains("reparametrisation"), "{why}");
+    assert!(why.contains("(ddx, ddy) ∝ (1, 0)"), "{why}");
+    assert!(a.hamiltonian.is_err());
+    let stop = stopped(&a);
+    assert!(stop.reason.starts_with("not integrated") && stop.steps == 0, "{}", stop.reason);
+    let text = a.text().join("\n");
+    assert!(text.contains("momenta: p_x = 1, p_y = 0") && text.contains("E = q̇·p − L = 0"), "{text}");
+    assert!(a.json()["accelerations"].is_null() && a.json()["undetermined"].is_string());
+    // M = [[1, 1], [1, 1]] at x = 0.1, y = 0.3: q̈ along (1, −1)/√2 is free, and Euler-Lagrange
+    // along it demands (−2x + 2y)/√2 = 0, which fails: no motion passes through this state.
+    let a = run(&typed("(dx + dy)^2/2 - x^2 - y^2", &[], &[("x", 0.1), ("y", 0.3)], None)).unwrap();
+    let why = a.undetermined.as_deref().unwrap();
+    assert!(why.contains("(ddx, ddy) ∝ (0.7071, -0.7071)") && why.contains("(0.2828)"), "{why}");
+    assert!(why.contains("no motion passes through this state") && !why.contains("homogeneous"), "{why}");
+}
+
+#[test]
+fn a_degenerate_equilibrium_has_no_harmonic_mode() {
+    // V = k x⁴/4: the force −k x³ vanishes to third order at x = 0, K = 3k x² = 0 there.
+    for k in [1.0, 1e5] {
+        let a = run(&typed("dx^2/2 - k x^4/4", &[("k", k)], &[("x", 1.0)], None)).unwrap();
+        let e = a.equilibrium.as_ref().unwrap();
+        assert!(e.q[0].abs() < 1e-12, "k = {k}: {e:?}");
+        assert_eq!(e.k, vec![vec![0.0]], "k = {k}");
+        assert_eq!(e.omega2, vec![0.0]);
+        assert_eq!(e.flat, vec![true]);
+        let text = a.text().join("\n");
+        assert!(text.contains("equilibrium: x = 0\n") && text.contains("K = [[0]]"), "{text}");
+        assert!(text.contains("no linear restoring force") && text.contains("not harmonic"), "{text}");
+        assert!(!text.contains("(stable)") && !text.contains("e-8") && !text.contains("0.001059"), "{text}");
+    }
+    // Beside an ordinary mode: only the quartic direction is flat; ω² = 1 for y stays.
+    let a = run(&typed("dx^2/2 + dy^2/2 - x^4/4 - y^2/2", &[], &[("x", 1.0), ("y", 1.0)], None)).unwrap();
+    let e = a.equilibrium.as_ref().unwrap();
+    assert_eq!(e.flat, vec![true, false]);
+    assert!(e.omega2[0] == 0.0 && (e.omega2[1] - 1.0).abs() < 1e-12, "{:?}", e.omega2);
+    assert!(a.text().join("\n").contains("no linear restoring force along mode 1"));
+    // A free coordinate keeps its exact zero mode, reported as stable, not flat.
+    let f = run(&Request { preset: Some("free-polar".into()), ..Default::default() }).unwrap();
+    let e = f.equilibrium.as_ref().unwrap();
+    assert!(e.flat.iter().all(|f| !f) && e.stable && e.omega2 == vec![0.0, 0.0], "{e:?}");
+    // An ordinary pendulum is untouched: ω² = g/l.
+    let p = run(&Request { preset: Some("pendulum".into()), ..Default::default() }).unwrap();
+    let e = p.equilibrium.as_ref().unwrap();
+    assert!(e.flat == vec![false] && (e.omega2[0] - 9.81).abs() < 1e-9, "{e:?}");
 }

@@ -251,9 +251,29 @@ pub fn momenta(l: &impl Lagrangian, s: &State) -> Vec<f64> {
 
 /// The energy function `E = q̇·p − L`.
 pub fn energy(l: &impl Lagrangian, s: &State) -> f64 {
+    energy_and_scale(l, s).0
+}
+
+/// `E = q̇·p − L` with the size of its parts, `max(|q̇·p|, |L|)` (twice the kinetic energy
+/// and the Lagrangian for `L = T − V`): the scale an energy error is measured against when
+/// E itself is near zero.
+pub fn energy_and_scale(l: &impl Lagrangian, s: &State) -> (f64, f64) {
     let p = momenta(l, s);
     let lv = l.value(&s.q, &s.qd, s.t);
-    s.qd.iter().zip(&p).map(|(a, b)| a * b).sum::<f64>() - lv
+    let qp = s.qd.iter().zip(&p).map(|(a, b)| a * b).sum::<f64>();
+    (qp - lv, qp.abs().max(lv.abs()))
+}
+
+/// `∂L/∂t` at `s` (zero unless L depends on the time explicitly).
+pub fn time_rate(l: &impl Lagrangian, s: &State) -> f64 {
+    let zero = vec![0.0; l.dof()];
+    first(l, s, Dir::Flow(&zero))
+}
+
+/// `∂g_k/∂t` of each constraint at `s` (a constraint that moves with time does work).
+pub fn constraint_time_rates(l: &impl Lagrangian, s: &State) -> Vec<f64> {
+    let q: Vec<Dual64> = s.q.iter().map(|&x| Dual64::from_re(x)).collect();
+    (0..l.constraint_count()).map(|c| l.constraint(c, &q, Dual64::new(s.t, 1.0)).eps).collect()
 }
 
 /// Coordinates `L` does not depend on, tested at `s` and at `probes` further states
@@ -287,7 +307,32 @@ fn solve(a: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
 /// An equilibrium near `guess` at time `t`: `∂L/∂q (q, 0, t) = 0` by Newton's method with
 /// the exact Hessian and a backtracking line search.
 pub fn equilibrium(l: &impl Lagrangian, guess: &[f64], t: f64) -> Result<Vec<f64>, CoreError> {
+    equilibrium_search(l, guess, t).map(|s| s.q)
+}
+
+/// An equilibrium found by [`equilibrium_search`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Search {
+    pub q: Vec<f64>,
+    /// Newton converged linearly: the root is degenerate (the force vanishes to a higher
+    /// order than the displacement, as `x³` at a quartic well), and K is singular there.
+    pub degenerate: bool,
+}
+
+/// Newton's steps shrinking by a steady ratio ρ in this range, three times running
+/// (within [`STEADY`]), mark a degenerate root: at a simple root they shrink quadratically.
+pub const LINEAR_RATIO: (f64, f64) = (0.3, 0.99);
+pub const STEADY: f64 = 0.02;
+
+/// [`equilibrium`], telling whether the root is degenerate. At a root of multiplicity m,
+/// Newton's steps shrink by ρ = (m − 1)/m each time (2/3 for the force `x³`) and would stop
+/// short, at the residual tolerance, with a spurious `K ≈ 3x²`; once the ratio is steady
+/// (see [`LINEAR_RATIO`]) the steps are multiplied by m = 1/(1 − ρ) (Schröder's modified
+/// Newton), which lands the root to rounding.
+pub fn equilibrium_search(l: &impl Lagrangian, guess: &[f64], t: f64) -> Result<Search, CoreError> {
     let n = l.dof();
+    let mut sizes: Vec<f64> = Vec::new();
+    let mut multiplicity: Option<f64> = None;
     let state = |q: &[f64]| State { q: q.to_vec(), qd: vec![0.0; n], t };
     let residual = |q: &[f64]| rest_force(l, &state(q));
     let mut q = guess.to_vec();
@@ -298,12 +343,26 @@ pub fn equilibrium(l: &impl Lagrangian, guess: &[f64], t: f64) -> Result<Vec<f64
             return Err(CoreError::Domain("the forces are not finite near the guess".into()));
         }
         if r.norm() <= 1e-13 * scale * (1.0 + q.iter().map(|x| x.abs()).fold(0.0, f64::max)) {
-            return Ok(q);
+            return Ok(Search { q, degenerate: multiplicity.is_some() });
         }
         let h = -rest_stiffness(l, &state(&q));
         let Some(dq) = solve(h, &(-&r)) else {
+            if multiplicity.is_some() {
+                // Landed on the degenerate root itself, where K is singular.
+                return Ok(Search { q, degenerate: true });
+            }
             return Err(CoreError::NoConvergence("the Hessian of L is singular near the guess".into()));
         };
+        sizes.push(dq.norm());
+        if multiplicity.is_none() && sizes.len() >= 4 {
+            let k = sizes.len();
+            let ratios: Vec<f64> = (k - 3..k).map(|i| sizes[i] / sizes[i - 1]).collect();
+            let (lo, hi) = ratios.iter().fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(*x), b.max(*x)));
+            if lo >= LINEAR_RATIO.0 && hi <= LINEAR_RATIO.1 && hi - lo <= STEADY {
+                multiplicity = Some((1.0 / (1.0 - ratios[2])).round().max(2.0));
+            }
+        }
+        let dq = dq * multiplicity.unwrap_or(1.0);
         let mut step = 1.0;
         loop {
             let trial: Vec<f64> = q.iter().zip(dq.iter()).map(|(a, d)| a + step * d).collect();
@@ -424,6 +483,9 @@ pub struct Oscillations {
     /// Whether every mode oscillates (no ω² below zero, no growing gyroscopic mode).
     pub stable: bool,
     pub gyroscopic: bool,
+    /// ω² that are not real, one per conjugate pair (`(Re, |Im|)`): only an indefinite M
+    /// has them (each is a mode that grows while it oscillates).
+    pub complex: Vec<(f64, f64)>,
 }
 
 /// Linearizes about the equilibrium `q` (at rest, time `t`): `M q̈ + G q̇ + K q = 0`.
@@ -433,13 +495,18 @@ pub fn oscillations(l: &impl Lagrangian, q: &[f64], t: f64) -> Result<Oscillatio
     let m = mass_matrix(l, &s);
     let cond = condition_number(&m);
     if cond.is_nan() || cond > MAX_CONDITION {
-        return Err(CoreError::Singular { what: "the mass matrix ∂²L/∂q̇²".into(), condition: cond });
+        return Err(CoreError::Singular {
+            what: "the mass matrix ∂²L/∂q̇² at rest (q̇ = 0)".into(), condition: cond
+        });
     }
     check_autonomous(l, q, t)?;
     let k = rest_stiffness(l, &s);
     let c = coupling(l, &s);
     let g = &c - c.transpose();
     let scale = m.norm() * (1.0 + (k.norm() / m.norm()).sqrt());
+    if g.norm() <= 1e-12 * scale && m.clone().cholesky().is_none() {
+        return indefinite_modes(m, k, cond);
+    }
     if g.norm() <= 1e-12 * scale {
         let mut modes = super::oscillations::normal_modes(&m, &k)?;
         // Zero modes (a free rotation, a ring) come out at rounding level: make them exact,
@@ -460,6 +527,7 @@ pub fn oscillations(l: &impl Lagrangian, q: &[f64], t: f64) -> Result<Oscillatio
             g: DMatrix::zeros(n, n),
             stable,
             gyroscopic: false,
+            complex: Vec::new(),
         });
     }
     // First-order form x = (q, q̇): ẋ = [[0, I], [−M⁻¹K, −M⁻¹G]] x; modes e^{λt}, λ = iω.
@@ -480,7 +548,60 @@ pub fn oscillations(l: &impl Lagrangian, q: &[f64], t: f64) -> Result<Oscillatio
     let mut w2: Vec<f64> = lambdas.iter().filter(|z| z.im >= 0.0).map(|z| (-(z * z)).re).collect();
     w2.sort_by(f64::total_cmp);
     w2.truncate(n);
-    Ok(Oscillations { m, k, g, omega_squared: w2, shapes: Vec::new(), stable, gyroscopic: true })
+    Ok(Oscillations { m, k, g, omega_squared: w2, shapes: Vec::new(), stable, gyroscopic: true, complex: Vec::new() })
+}
+
+/// Small oscillations `M q̈ + K q = 0` with a regular but indefinite M (`L = ẋẏ − xy`):
+/// the modes `e^{iωt} a` solve `K a = ω² M a`, so ω² are the eigenvalues of M⁻¹K, real or
+/// in conjugate pairs. A real ω² has the shapes spanning the null space of `K − ω² M` (unit
+/// length: `aᵀMa` need not be positive); the motion is stable when every ω² is real and
+/// positive (or zero) and has as many shapes as its multiplicity (no secular growth).
+fn indefinite_modes(m: DMatrix<f64>, k: DMatrix<f64>, cond: f64) -> Result<Oscillations, CoreError> {
+    let n = m.nrows();
+    let a = m.clone().lu().solve(&k).ok_or_else(|| CoreError::Singular { what: "M".into(), condition: cond })?;
+    if a.iter().any(|x| !x.is_finite()) {
+        return Err(CoreError::Domain("M⁻¹K is not finite".into()));
+    }
+    let size = a.norm().max(f64::MIN_POSITIVE);
+    let schur = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 10_000)
+        .ok_or_else(|| CoreError::NoConvergence("eigenvalues of M⁻¹K".into()))?;
+    let eig = schur.complex_eigenvalues();
+    let tol = 1e-9 * size;
+    let mut real: Vec<f64> = eig.iter().filter(|z| z.im.abs() <= tol).map(|z| z.re).collect();
+    real.sort_by(f64::total_cmp);
+    let complex: Vec<(f64, f64)> = eig.iter().filter(|z| z.im > tol).map(|z| (z.re, z.im)).collect();
+    let mut omega_squared = Vec::new();
+    let mut shapes = Vec::new();
+    let mut stable = complex.is_empty();
+    let mut i = 0;
+    while i < real.len() {
+        // A cluster of equal ω² (within rounding): one multiple eigenvalue.
+        let mut j = i + 1;
+        while j < real.len() && real[j] - real[i] <= 1e-7 * size {
+            j += 1;
+        }
+        let w2 = real[i..j].iter().sum::<f64>() / (j - i) as f64;
+        let w2 = if w2.abs() <= 1e-12 * size { 0.0 } else { w2 };
+        let svd = (&k - &m * w2).svd(false, true);
+        let v_t = svd.v_t.ok_or_else(|| CoreError::NoConvergence("mode shapes".into()))?;
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&x, &y| svd.singular_values[x].total_cmp(&svd.singular_values[y]));
+        let top = svd.singular_values.max().max(f64::MIN_POSITIVE) + k.norm() + m.norm() * w2.abs();
+        let found = order.iter().filter(|&&x| svd.singular_values[x] <= 1e-7 * top).count();
+        if found < j - i || w2 < 0.0 {
+            stable = false;
+        }
+        for &x in order.iter().take(j - i) {
+            let mut shape: Vec<f64> = v_t.row(x).iter().copied().collect();
+            if shape.iter().find(|v| v.abs() > 1e-12).is_some_and(|v| *v < 0.0) {
+                shape.iter_mut().for_each(|v| *v = -*v);
+            }
+            omega_squared.push(w2);
+            shapes.push(shape);
+        }
+        i = j;
+    }
+    Ok(Oscillations { g: DMatrix::zeros(n, n), m, k, omega_squared, shapes, stable, gyroscopic: false, complex })
 }
 
 /// The damping matrix `C_ij = ∂²F/∂q̇_i∂q̇_j` of Rayleigh's dissipation function at `s`
@@ -657,10 +778,21 @@ pub fn path_action(
     if s.is_finite() { Ok(s) } else { Err(CoreError::Domain("the action along the path is not finite".into())) }
 }
 
-/// The velocities with momenta `p` at `(q, t)`: Newton on `∂L/∂q̇ = p`.
+/// The velocities with momenta `p` at `(q, t)`: Newton on `∂L/∂q̇ = p` from rest.
 pub fn velocities(l: &impl Lagrangian, q: &[f64], p: &[f64], t: f64) -> Result<Vec<f64>, CoreError> {
-    let n = l.dof();
-    let mut s = State { q: q.to_vec(), qd: vec![0.0; n], t };
+    velocities_from(l, q, p, t, &vec![0.0; l.dof()])
+}
+
+/// [`velocities`] with Newton started at `guess` (a state's own velocity: a kinetic term
+/// like |q̇|⁴ has a singular M at rest only, and is invertible at the state).
+pub fn velocities_from(
+    l: &impl Lagrangian,
+    q: &[f64],
+    p: &[f64],
+    t: f64,
+    guess: &[f64],
+) -> Result<Vec<f64>, CoreError> {
+    let mut s = State { q: q.to_vec(), qd: guess.to_vec(), t };
     let target = DVector::from_column_slice(p);
     let residual = |s: &State| DVector::from_vec(momenta(l, s)) - &target;
     let mut r = residual(&s);
@@ -672,8 +804,10 @@ pub fn velocities(l: &impl Lagrangian, q: &[f64], p: &[f64], t: f64) -> Result<V
             return Ok(s.qd);
         }
         let Some(dv) = solve(mass_matrix(l, &s), &(-&r)) else {
+            let at: Vec<String> = s.qd.iter().map(|v| crate::numbers::short(*v)).collect();
             return Err(CoreError::Singular {
-                what: "the mass matrix ∂²L/∂q̇²".into(), condition: f64::INFINITY
+                what: format!("the mass matrix ∂²L/∂q̇² at q̇ = ({}), on the way to inverting p = ∂L/∂q̇,", at.join(", ")),
+                condition: f64::INFINITY,
             });
         };
         // Backtracking: a full step can leave the domain of L (|v| > c for a relativistic
@@ -695,7 +829,12 @@ pub fn velocities(l: &impl Lagrangian, q: &[f64], p: &[f64], t: f64) -> Result<V
 
 /// `H(q, p, t) = p·q̇ − L` with `q̇` from [`velocities`].
 pub fn hamiltonian(l: &impl Lagrangian, q: &[f64], p: &[f64], t: f64) -> Result<f64, CoreError> {
-    let qd = velocities(l, q, p, t)?;
+    hamiltonian_from(l, q, p, t, &vec![0.0; l.dof()])
+}
+
+/// [`hamiltonian`] with the Legendre map inverted by Newton from `guess`.
+pub fn hamiltonian_from(l: &impl Lagrangian, q: &[f64], p: &[f64], t: f64, guess: &[f64]) -> Result<f64, CoreError> {
+    let qd = velocities_from(l, q, p, t, guess)?;
     let lv = l.value(q, &qd, t);
     Ok(p.iter().zip(&qd).map(|(a, b)| a * b).sum::<f64>() - lv)
 }

@@ -215,6 +215,11 @@ impl LabOutcome {
     }
 }
 
+/// Every exercise as (chapter, index), in course order.
+fn positions(course: &Course) -> Vec<(usize, usize)> {
+    course.chapters.iter().enumerate().flat_map(|(c, ch)| (0..ch.exercises.len()).map(move |e| (c, e))).collect()
+}
+
 /// What the search looks through for one exercise, lowercased once.
 #[derive(Debug)]
 struct SearchEntry {
@@ -319,6 +324,7 @@ impl App {
         let exercises: Vec<Exercise> = a.items.iter().filter_map(|i| self.course.find(&i.id).cloned()).collect();
         self.course.chapters = vec![crate::course::Chapter { number: a.id.clone(), title: a.title.clone(), exercises }];
         self.submission_path = submission.unwrap_or_else(|| format!("{}-submission.json", a.id).into());
+        self.search_index = std::cell::OnceCell::new(); // it indexed the whole course
         self.assignment = Some(a);
         // The assignment is the one chapter: open straight on its exercises.
         self.chapter_cursor = 0;
@@ -454,19 +460,16 @@ impl App {
     /// The exercise after `from` (or the first from the start, with None) that is not solved,
     /// or is in a practice round; through the chapters in order, wrapping round once.
     pub fn next_unsolved(&self, from: Option<(usize, usize)>) -> Option<(usize, usize)> {
-        let all: Vec<(usize, usize)> = self
-            .course
-            .chapters
-            .iter()
-            .enumerate()
-            .flat_map(|(c, ch)| (0..ch.exercises.len()).map(move |e| (c, e)))
-            .collect();
+        let all = positions(&self.course);
         let start = from.and_then(|f| all.iter().position(|&p| p == f)).map_or(0, |i| i + 1);
-        let open = |&(c, e): &(usize, usize)| {
-            let id = self.course.chapters[c].exercises[e].id();
-            self.progress.status(id) != Status::Solved || self.progress.get(id).is_some_and(|p| p.round.is_some())
-        };
+        let open = |&(c, e): &(usize, usize)| self.still_to_solve(self.course.chapters[c].exercises[e].id());
         all[start..].iter().chain(&all[..start]).find(|p| Some(**p) != from && open(p)).copied()
+    }
+
+    /// Whether an exercise counts as unsolved for leading on: never solved, or in a
+    /// practice round.
+    fn still_to_solve(&self, id: &str) -> bool {
+        self.progress.status(id) != Status::Solved || self.progress.get(id).is_some_and(|p| p.round.is_some())
     }
 
     /// Opens the next unsolved exercise; says so when that leaves a finished chapter, and
@@ -703,10 +706,11 @@ impl App {
             _ => None,
         };
         let cursor_open = cursor.filter(|&(c, e)| {
-            self.course.chapters.get(c).and_then(|ch| ch.exercises.get(e)).is_some_and(|ex| {
-                self.progress.status(ex.id()) != Status::Solved
-                    || self.progress.get(ex.id()).is_some_and(|p| p.round.is_some())
-            })
+            self.course
+                .chapters
+                .get(c)
+                .and_then(|ch| ch.exercises.get(e))
+                .is_some_and(|ex| self.still_to_solve(ex.id()))
         });
         match cursor_open {
             Some((c, e)) => self.open_exercise(c, e),
@@ -940,13 +944,7 @@ impl App {
             Action::HistoryNext => s.input.history_next(&history),
             Action::NextExercise | Action::PrevExercise => {
                 // On through the chapters: past a chapter's end to the next one's start.
-                let all: Vec<(usize, usize)> = self
-                    .course
-                    .chapters
-                    .iter()
-                    .enumerate()
-                    .flat_map(|(c, ch)| (0..ch.exercises.len()).map(move |e| (c, e)))
-                    .collect();
+                let all = positions(&self.course);
                 let here = all.iter().position(|&p| p == (s.chapter, s.exercise)).unwrap_or(0);
                 let target = if action == Action::NextExercise { here.checked_add(1) } else { here.checked_sub(1) };
                 match target.and_then(|i| all.get(i)) {

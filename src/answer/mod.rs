@@ -8,6 +8,7 @@
 //! other points) and gets a [`Judged`] back. Adding a kind means a module in `kinds/`, its
 //! variant in [`AnswerSpec`] and its line in [`AnswerSpec::kind`].
 
+pub mod dimensions;
 pub mod feedback;
 pub mod index;
 pub mod kinds;
@@ -100,6 +101,10 @@ pub struct Verdict {
     pub tolerance: Tolerance,
     /// Parameter values the reference was computed with.
     pub params: Named,
+    /// What is wrong with the answer's dimension, when the exercise declares dimensions
+    /// (the same words lead `message`); `validate` holds accepted examples to it.
+    #[serde(skip)]
+    pub dimension_problem: Option<String>,
     pub samples: Vec<SamplePoint>,
 }
 
@@ -177,6 +182,9 @@ pub struct Judged {
     pub score: f64,
     /// The answer's values at each point (empty when it was not evaluated).
     pub got: Vec<Vec<f64>>,
+    /// The formulas read, one per reference component, for the dimension check the
+    /// course runs on every judged answer (empty when the kind reads no formula).
+    pub formulas: Vec<crate::expr::Expr>,
 }
 
 impl Judged {
@@ -190,6 +198,7 @@ impl Judged {
             error: None,
             score: 0.0,
             got: Vec::new(),
+            formulas: Vec::new(),
         }
     }
 
@@ -228,6 +237,12 @@ impl Judged {
 
     pub fn with_got(mut self, got: Vec<Vec<f64>>) -> Self {
         self.got = got;
+        self
+    }
+
+    /// The formulas the answer was read as, in component order.
+    pub fn with_formulas(mut self, formulas: Vec<crate::expr::Expr>) -> Self {
+        self.formulas = formulas;
         self
     }
 }
@@ -309,7 +324,27 @@ pub enum AnswerSpec {
     HamiltonJacobi(kinds::hamilton_jacobi::Spec),
 }
 
+/// A declared answer dimension: one for every component, or one per component (a list of
+/// a position and a momentum).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum DimSpec {
+    One(String),
+    Each(Vec<String>),
+}
+
 impl AnswerSpec {
+    /// The dimension the exercise declares for its answer, where the kind takes one.
+    pub fn declared_dimension(&self) -> Option<&DimSpec> {
+        match self {
+            AnswerSpec::Formula(k) => k.dimension.as_ref(),
+            AnswerSpec::List(k) => k.dimension.as_ref(),
+            AnswerSpec::Set(k) => k.dimension.as_ref(),
+            AnswerSpec::Matrix(k) => k.dimension.as_ref(),
+            _ => None,
+        }
+    }
+
     /// The kind's behaviour: the one dispatch on the kind.
     pub fn kind(&self) -> &dyn Kind {
         match self {

@@ -60,6 +60,7 @@ fn judge(
         score: 0.0,
         tolerance: ex.tolerance,
         params: Named { names: ex.param_names(), values: params.to_vec() },
+        dimension_problem: None,
         samples: Vec::new(),
     };
     let samples = match prepared.map_or_else(|| sampling::samples_cached(ex, params), Ok) {
@@ -123,6 +124,14 @@ fn judge(
         Some(note) if j.outcome == Outcome::Incorrect => j.feedback.prefixed(format!("{note} ")),
         _ => j.feedback,
     };
+    // The dimension comes first; the verdict stays the value's.
+    if j.outcome != Outcome::Invalid
+        && let Some(dims) = ex.dimensions.as_deref()
+        && let Some(note) = dims.note(&j.formulas)
+    {
+        v.dimension_problem = Some(note.render(Disclosure::Values).trim_end().to_string());
+        v.message = note.and(v.message);
+    }
     v.disclose(disclosure);
     v.parsed = j.parsed;
     v.error = j.error;

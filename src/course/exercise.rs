@@ -46,6 +46,8 @@ pub struct Exercise {
     pub(super) point_rules: Vec<Expr>,
     /// Built-in symbols the answer may not use (canonical names).
     pub(super) forbid: Vec<&'static str>,
+    /// The dimensions answers are checked against (None: none declared, or exempt).
+    pub dimensions: Option<Arc<crate::answer::dimensions::Dimensions>>,
     pub tolerance: Tolerance,
     pub samples: usize,
     /// The sample points and references for the last parameter values checked: the same

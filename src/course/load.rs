@@ -344,6 +344,7 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str, systems: &Systems) -> R
     check_numbers(spec, &mut errs);
     let constraints = parse_constraints(spec, &mut errs);
     let forbid = forbidden_symbols(spec, &mut errs);
+    let dimensions = super::dimensions::resolve(spec, &mut errs).map(Arc::new);
     let variables: Vec<String> = spec.variables.iter().map(|v| v.name.clone()).collect();
     errs.extend(spec.answer.kind().check_spec(&SpecContext { variables: &variables }));
     let bound = bind_model(spec, systems, &mut errs);
@@ -371,6 +372,7 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str, systems: &Systems) -> R
             .filter(|c| c.used_vars().iter().any(|&v| v >= spec.params.len()))
             .collect(),
         forbid,
+        dimensions,
         tolerance: match spec.significant_figures {
             Some(d) => Tolerance::digits(d),
             None => spec.tolerance.unwrap_or_else(|| kind.default_tolerance()),

@@ -6,6 +6,7 @@
 
 pub mod assignment;
 mod check;
+pub mod dimensions;
 pub mod exercise;
 pub mod load;
 pub mod sampling;

@@ -108,6 +108,10 @@ pub struct ExerciseSpec {
     pub plot: Option<PlotLink>,
     #[serde(default)]
     pub examples: Examples,
+    /// Units in which a combination of the symbols is 1 (`"m = l = 1"`), so that
+    /// dimensions cannot be checked: the exercise is exempt from dimensional analysis.
+    #[serde(default)]
+    pub natural_units: Option<String>,
 }
 
 /// Which plot an exercise shows, with which parameters.
@@ -142,6 +146,9 @@ pub struct ParamSpec {
     /// Variants pick from these values instead of the range.
     #[serde(default)]
     pub values: Option<Vec<f64>>,
+    /// Its physical dimension, as for a variable.
+    #[serde(default)]
+    pub dimension: Option<String>,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
@@ -169,4 +176,7 @@ pub struct VariableSpec {
     /// What the symbol means, shown with the prompt.
     #[serde(default)]
     pub meaning: Option<String>,
+    /// Its physical dimension over M, L, T (Q, Θ): `"L T^-2"` for g, `"1"` for an angle.
+    #[serde(default)]
+    pub dimension: Option<String>,
 }

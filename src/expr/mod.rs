@@ -6,11 +6,13 @@
 //! `2^−1 = 0.5`); then factors: numbers, names, `f(x)`, `√x`, `( … )`. Limits keep untrusted
 //! input bounded: [`MAX_INPUT_BYTES`], [`MAX_DEPTH`], [`MAX_NODES`].
 
+pub mod dimension;
 mod eval;
 mod lexer;
 pub mod names;
 mod parser;
 
+pub use dimension::{Dim, DimError};
 pub use eval::NonFinite;
 pub use lexer::Span;
 pub use names::{Constant, Func};

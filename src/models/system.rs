@@ -30,6 +30,9 @@ pub enum CoordinateSpec {
         name: String,
         #[serde(default)]
         aliases: Vec<String>,
+        /// Its dimension (`"1"` for an angle, `"L"` for a length).
+        #[serde(default)]
+        dimension: Option<String>,
     },
 }
 
@@ -37,6 +40,13 @@ impl CoordinateSpec {
     fn name(&self) -> &str {
         match self {
             CoordinateSpec::Name(n) | CoordinateSpec::Full { name: n, .. } => n,
+        }
+    }
+    /// The declared dimension, if any.
+    pub fn dimension(&self) -> Option<&str> {
+        match self {
+            CoordinateSpec::Name(_) => None,
+            CoordinateSpec::Full { dimension, .. } => dimension.as_deref(),
         }
     }
     fn aliases(&self) -> &[String] {
@@ -59,6 +69,9 @@ pub struct SystemParamSpec {
     pub positive: bool,
     #[serde(default)]
     pub meaning: Option<String>,
+    /// Its physical dimension (`"L T^-2"` for g).
+    #[serde(default)]
+    pub dimension: Option<String>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

@@ -118,6 +118,6 @@ impl Kind for Spec {
                 )
             }
         };
-        j.with_parsed(parsed).with_got(per_point)
+        j.with_parsed(parsed).with_got(per_point).with_formulas(exprs)
     }
 }

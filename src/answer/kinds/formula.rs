@@ -8,7 +8,11 @@ use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct Spec {}
+pub struct Spec {
+    /// The answer's physical dimension (one for every component, or one each).
+    #[serde(default)]
+    pub dimension: Option<crate::answer::DimSpec>,
+}
 
 impl Kind for Spec {
     fn name(&self) -> &'static str {
@@ -44,5 +48,5 @@ pub(crate) fn judge_single(input: &str, cx: &Judging) -> Judged {
     } else {
         Judged::scored(0.0, explain_component(cx, &e, 0, &got[0], &want[0]).capitalized())
     };
-    judged.with_parsed(e.to_string()).with_got(per_point)
+    judged.with_parsed(e.to_string()).with_got(per_point).with_formulas(vec![e])
 }

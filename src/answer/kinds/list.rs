@@ -11,6 +11,9 @@ use serde::{Deserialize, Serialize};
 #[serde(deny_unknown_fields)]
 pub struct Spec {
     pub length: usize,
+    /// The answer's physical dimension (one for every component, or one each).
+    #[serde(default)]
+    pub dimension: Option<crate::answer::DimSpec>,
 }
 
 impl Kind for Spec {
@@ -102,5 +105,5 @@ pub(crate) fn judge_components(exprs: &[Expr], cx: &Judging) -> Judged {
             Judged::scored(right as f64 / n as f64, msg)
         }
     };
-    judged.with_parsed(printed_list(exprs)).with_got(per_point)
+    judged.with_parsed(printed_list(exprs)).with_got(per_point).with_formulas(exprs.to_vec())
 }

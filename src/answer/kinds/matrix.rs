@@ -25,6 +25,9 @@ pub struct Spec {
     pub cols: usize,
     #[serde(default)]
     pub compare: Compare,
+    /// The answer's physical dimension (one for every component, or one each).
+    #[serde(default)]
+    pub dimension: Option<crate::answer::DimSpec>,
 }
 
 /// The rows of a typed matrix: `[[a, b], [c, d]]`, `[a, b; c, d]` or `a, b; c, d`.

@@ -13,6 +13,9 @@ use serde::{Deserialize, Serialize};
 #[serde(deny_unknown_fields)]
 pub struct Spec {
     pub length: usize,
+    /// The answer's physical dimension (one for every component, or one each).
+    #[serde(default)]
+    pub dimension: Option<crate::answer::DimSpec>,
 }
 
 impl Kind for Spec {
@@ -66,7 +69,7 @@ impl Kind for Spec {
             matched_answer[*o] = true;
         }
         let per_point = (0..points).map(|i| (0..n).map(|c| got[c][i]).collect()).collect();
-        let done = |j: Judged| j.with_parsed(printed_list(&exprs)).with_got(per_point);
+        let done = |j: Judged| j.with_parsed(printed_list(&exprs)).with_got(per_point).with_formulas(exprs.clone());
         if right == n {
             return done(Judged::scored(1.0, Message::words("Correct.")));
         }

@@ -58,7 +58,8 @@ impl Dimensions {
         let (c, e, p) = formulas.iter().enumerate().find_map(|(c, e)| self.problem(e, c).map(|p| (c, e, p)))?;
         let text = self.explain(e, &p);
         let text = if formulas.len() > 1 { format!("component {}: {text}", c + 1) } else { text };
-        Some(Message::words(format!("{}. ", super::message::capitalize(&text))))
+        let stop = if text.ends_with('?') { "" } else { "." };
+        Some(Message::words(format!("{}{stop} ", super::message::capitalize(&text))))
     }
 
     /// A problem in words, naming the subformulas it concerns.
@@ -86,7 +87,7 @@ impl Dimensions {
             Problem::Inconsistent(DimError::Argument { func, arg, dim }) => {
                 let arg_text = text(arg);
                 let mut s = format!(
-                    "{} takes a dimensionless argument, but {arg_text} is {} here",
+                    "the argument of {} must be a pure number, but {arg_text} is {} here",
                     func.name(),
                     dim.describe()
                 );
@@ -153,10 +154,10 @@ mod tests {
         let n = note("l + 2 pi sqrt(l/g)").unwrap();
         assert!(n.contains("adds a length (l) to a time (2*pi*sqrt(l/g))"), "{n}");
         let n = note("t sin(w)").unwrap();
-        assert!(n.contains("sin takes a dimensionless argument, but w is 1/time (a frequency) here"), "{n}");
+        assert!(n.contains("The argument of sin must be a pure number, but w is 1/time (a frequency) here"), "{n}");
         assert!(n.contains("did you mean sin(w t)?"), "{n}");
         let n = note("t exp(l)").unwrap();
-        assert!(n.contains("exp takes a dimensionless argument, but l is a length"), "{n}");
+        assert!(n.contains("The argument of exp must be a pure number, but l is a length"), "{n}");
         assert!(!n.contains("did you mean"), "{n}");
     }
 }

@@ -6,8 +6,8 @@
 //! The verdict stays the value's: a dimension message is words put in front of it.
 
 use super::Message;
-use crate::expr::dimension::{Dim, DimError, analyse};
-use crate::expr::{Expr, Node};
+use crate::expr::Expr;
+use crate::expr::dimension::{Dim, Problem, check, explain};
 
 /// The declared dimensions an exercise's answers are checked against.
 #[derive(Debug, Clone, PartialEq)]
@@ -16,15 +16,6 @@ pub struct Dimensions {
     pub vars: Vec<Option<Dim>>,
     /// Per answer component; one entry stands for every component.
     pub answer: Vec<Dim>,
-}
-
-/// What is wrong with one formula's dimension.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Problem {
-    /// The formula itself is inconsistent (a sum of unlike terms, …).
-    Inconsistent(DimError),
-    /// Consistent, but not the dimension asked.
-    Mismatch { got: Dim, want: Dim },
 }
 
 impl Dimensions {
@@ -39,84 +30,17 @@ impl Dimensions {
     /// What is wrong with component `c`'s dimension, if anything. A formula whose dimension
     /// is left open by an undeclared symbol passes.
     pub fn problem(&self, e: &Expr, c: usize) -> Option<Problem> {
-        if e.nodes.is_empty() {
-            return None;
-        }
-        match analyse(e, &self.vars) {
-            Err(err) => Some(Problem::Inconsistent(err)),
-            Ok(Some(got)) => match self.expected(c) {
-                Some(want) if want != got => Some(Problem::Mismatch { got, want }),
-                _ => None,
-            },
-            Ok(None) => None,
-        }
+        check(e, &self.vars, self.expected(c))
     }
 
     /// The words for the first component with a dimension problem ("component 2: …" when
     /// there are several), or None when every component is consistent.
     pub fn note(&self, formulas: &[Expr]) -> Option<Message> {
         let (c, e, p) = formulas.iter().enumerate().find_map(|(c, e)| self.problem(e, c).map(|p| (c, e, p)))?;
-        let text = self.explain(e, &p);
+        let text = explain(e, &self.vars, &p);
         let text = if formulas.len() > 1 { format!("component {}: {text}", c + 1) } else { text };
         let stop = if text.ends_with('?') { "" } else { "." };
         Some(Message::words(format!("{}{stop} ", super::message::capitalize(&text))))
-    }
-
-    /// A problem in words, naming the subformulas it concerns.
-    pub fn explain(&self, e: &Expr, p: &Problem) -> String {
-        let text = |id: usize| e.subtree(id).to_string();
-        match *p {
-            Problem::Mismatch { got, want } => {
-                let mut s = format!("your answer is {}, but {} is asked", got.describe(), want.describe());
-                if got == want.inverse() && !got.is_none() {
-                    if want == Dim::of([0, 0, 1, 0, 0]) {
-                        s.push_str(": did you give a frequency ω where a time such as the period 2π/ω is meant?");
-                    } else {
-                        s.push_str(": is it upside down?");
-                    }
-                }
-                s
-            }
-            Problem::Inconsistent(DimError::Sum { left, right, left_dim, right_dim }) => format!(
-                "this adds {} ({}) to {} ({}); only like quantities can be added",
-                left_dim.describe(),
-                text(left),
-                right_dim.describe(),
-                text(right)
-            ),
-            Problem::Inconsistent(DimError::Argument { func, arg, dim }) => {
-                let arg_text = text(arg);
-                let mut s = format!(
-                    "the argument of {} must be a pure number, but {arg_text} is {} here",
-                    func.name(),
-                    dim.describe()
-                );
-                // A symbol whose dimension cancels the argument's: ω and t, k and x.
-                if let Some(name) = self.cancelling(e, dim) {
-                    let grouped = if matches!(e.nodes[arg], Node::Add(..) | Node::Sub(..)) {
-                        format!("({arg_text})")
-                    } else {
-                        arg_text
-                    };
-                    s.push_str(&format!(": did you mean {}({grouped} {name})?", func.name()));
-                }
-                s
-            }
-            Problem::Inconsistent(DimError::Exponent { exponent, dim }) => {
-                format!("an exponent must be a pure number, but {} is {}", text(exponent), dim.describe())
-            }
-            Problem::Inconsistent(DimError::Power { base, dim }) => format!(
-                "{} is {} and can be raised only to a fixed number, such as 2 or 1/2",
-                text(base),
-                dim.describe()
-            ),
-        }
-    }
-
-    /// A variable of the formula's scope whose dimension is the inverse of `dim`.
-    fn cancelling(&self, e: &Expr, dim: Dim) -> Option<String> {
-        let want = dim.inverse();
-        self.vars.iter().position(|d| *d == Some(want)).and_then(|slot| e.var_names.get(slot).cloned())
     }
 }
 

@@ -520,8 +520,13 @@ fn variant(course: &Course, id: &str, student: &str, version: &str, json: bool, 
 pub fn validated(dir: Option<&Path>, no_bundled: bool) -> Result<Loaded, String> {
     let mut loaded = load_course(dir, no_bundled)?;
     let own = |ex: &Exercise| !adds_to_bundled(dir, no_bundled) || ex.layer > 0;
+    // A shared system's dimension problem is reported once, at the first exercise using it.
+    let mut seen_system_problems = std::collections::HashSet::new();
     for ex in loaded.course.exercises().filter(|e| own(e)) {
         for message in course::load::check_semantics(ex, &loaded.course.version) {
+            if message.starts_with("system ") && !seen_system_problems.insert(message.clone()) {
+                continue;
+            }
             loaded.problems.push(course::Problem {
                 file: ex.source.clone(),
                 exercise: Some(ex.id().to_string()),
@@ -569,6 +574,17 @@ fn validate(dir: Option<&Path>, no_bundled: bool, json: bool, models: bool, out:
             let _ = writeln!(out, "{}", clean(&p.to_string()));
         }
         let where_ = dir.map_or_else(|| "bundled exercises".into(), |d| d.display().to_string());
+        let d = course::dimensions::coverage(loaded.course.exercises());
+        if d.formula_exercises > 0 {
+            let _ = writeln!(
+                out,
+                "dimensions: {} of {} formula exercises declare every symbol's and the answer's ({:.0} %); {} in natural units",
+                d.declared,
+                d.formula_exercises,
+                100.0 * d.declared as f64 / d.formula_exercises as f64,
+                d.natural_units
+            );
+        }
         if loaded.problems.is_empty() {
             let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
             let _ = writeln!(

@@ -98,3 +98,42 @@ pub fn fully_declared(spec: &ExerciseSpec) -> bool {
         && spec.params.iter().all(|p| p.dimension.is_some())
         && !answer_dimensions(spec, &vars, &mut ignore).is_empty()
 }
+
+/// How many exercises with formula answers declare their dimensions (`validate` prints it).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Coverage {
+    /// Exercises whose answer is read as formulas in variables.
+    pub formula_exercises: usize,
+    /// Of those, the ones declaring every symbol's dimension and the answer's.
+    pub declared: usize,
+    /// Of those, the ones exempt as written in natural units.
+    pub natural_units: usize,
+}
+
+/// The dimension coverage of a set of exercises.
+pub fn coverage<'a>(exercises: impl Iterator<Item = &'a super::Exercise>) -> Coverage {
+    let mut c = Coverage::default();
+    for ex in exercises {
+        let formulas = matches!(
+            ex.spec.answer,
+            AnswerSpec::Formula(_)
+                | AnswerSpec::List(_)
+                | AnswerSpec::Set(_)
+                | AnswerSpec::Matrix(_)
+                | AnswerSpec::Equations(_)
+                | AnswerSpec::Lagrangian(_)
+                | AnswerSpec::Hamiltonian(_)
+                | AnswerSpec::HamiltonJacobi(_)
+        );
+        if !formulas || ex.spec.variables.is_empty() {
+            continue;
+        }
+        c.formula_exercises += 1;
+        if ex.spec.natural_units.is_some() {
+            c.natural_units += 1;
+        } else if fully_declared(&ex.spec) {
+            c.declared += 1;
+        }
+    }
+    c
+}

@@ -384,6 +384,32 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str, systems: &Systems) -> R
     })
 }
 
+/// Where the exercise's declared dimensions disagree with its model: the system's own
+/// formulas, and each formula the exercise binds to a system's slot (a length bound to a
+/// length). Exercises in natural units are exempt.
+fn dimension_problems(ex: &Exercise) -> Vec<String> {
+    let Some(system) = ex.model().system() else { return Vec::new() };
+    let mut out = system.dimension_problems();
+    if ex.spec.natural_units.is_some() {
+        return out;
+    }
+    let mut ignore = Vec::new();
+    let symbols: Vec<Option<crate::expr::Dim>> = super::dimensions::param_dimensions(&ex.spec, &mut ignore)
+        .into_iter()
+        .chain(super::dimensions::variable_dimensions(&ex.spec, &mut ignore))
+        .collect();
+    for (slot, binding) in ex.model().slots().iter().zip(&ex.bindings) {
+        let (Binding::Formula { expr, text }, Some(want)) = (binding, system.slot_dimension(&slot.name)) else {
+            continue;
+        };
+        if let Some(p) = crate::expr::dimension::check(expr, &symbols, Some(want)) {
+            let why = crate::expr::dimension::explain(expr, &symbols, &p).replacen("your answer is", "it is", 1);
+            out.push(format!("bind {} = '{text}': {why}", slot.name));
+        }
+    }
+    out
+}
+
 /// The checks that compute: the reference at the default parameters and at the sample
 /// points, choice keys, variants for a few students, and the exercise's own examples.
 pub fn check_semantics(ex: &Exercise, course_version: &str) -> Vec<String> {
@@ -415,8 +441,11 @@ pub fn check_semantics(ex: &Exercise, course_version: &str) -> Vec<String> {
         let v = super::check(ex, &params, a);
         if v.verdict != crate::answer::Outcome::Correct {
             errs.push(format!("example '{a}' should be accepted but is {:?}: {}", v.verdict, v.feedback));
+        } else if let Some(p) = &v.dimension_problem {
+            errs.push(format!("example '{a}' is accepted but dimensionally wrong: {p}"));
         }
     }
+    errs.extend(dimension_problems(ex));
     for r in &examples.reject {
         let v = super::check(ex, &params, &r.answer);
         let want = match r.verdict.as_deref() {

@@ -378,6 +378,86 @@ pub fn analyse(e: &Expr, vars: &[Option<Dim>]) -> Result<Option<Dim>, DimError> 
     Ok(dims.last().copied().flatten())
 }
 
+/// What is wrong with one formula's dimension.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Problem {
+    /// The formula itself is inconsistent (a sum of unlike terms, …).
+    Inconsistent(DimError),
+    /// Consistent, but not the dimension asked.
+    Mismatch { got: Dim, want: Dim },
+}
+
+/// What is wrong with `e`'s dimension given its variables', when `want` is asked (None:
+/// anything consistent). A formula left open by an undeclared symbol passes.
+pub fn check(e: &Expr, vars: &[Option<Dim>], want: Option<Dim>) -> Option<Problem> {
+    if e.nodes.is_empty() {
+        return None;
+    }
+    match analyse(e, vars) {
+        Err(err) => Some(Problem::Inconsistent(err)),
+        Ok(Some(got)) => match want {
+            Some(want) if want != got => Some(Problem::Mismatch { got, want }),
+            _ => None,
+        },
+        Ok(None) => None,
+    }
+}
+
+/// A problem in words, naming the subformulas it concerns.
+pub fn explain(e: &Expr, vars: &[Option<Dim>], p: &Problem) -> String {
+    let text = |id: usize| e.subtree(id).to_string();
+    match *p {
+        Problem::Mismatch { got, want } => {
+            let mut s = format!("your answer is {}, but {} is asked", got.describe(), want.describe());
+            if got == want.inverse() && !got.is_none() {
+                if want == Dim::of([0, 0, 1, 0, 0]) {
+                    s.push_str(": did you give a frequency ω where a time such as the period 2π/ω is meant?");
+                } else {
+                    s.push_str(": is it upside down?");
+                }
+            }
+            s
+        }
+        Problem::Inconsistent(DimError::Sum { left, right, left_dim, right_dim }) => format!(
+            "this adds {} ({}) to {} ({}); only like quantities can be added",
+            left_dim.describe(),
+            text(left),
+            right_dim.describe(),
+            text(right)
+        ),
+        Problem::Inconsistent(DimError::Argument { func, arg, dim }) => {
+            let arg_text = text(arg);
+            let mut s = format!(
+                "the argument of {} must be a pure number, but {arg_text} is {} here",
+                func.name(),
+                dim.describe()
+            );
+            // A symbol whose dimension cancels the argument's: ω and t, k and x.
+            if let Some(name) = cancelling(e, vars, dim) {
+                let grouped = if matches!(e.nodes[arg], Node::Add(..) | Node::Sub(..)) {
+                    format!("({arg_text})")
+                } else {
+                    arg_text
+                };
+                s.push_str(&format!(": did you mean {}({grouped} {name})?", func.name()));
+            }
+            s
+        }
+        Problem::Inconsistent(DimError::Exponent { exponent, dim }) => {
+            format!("an exponent must be a pure number, but {} is {}", text(exponent), dim.describe())
+        }
+        Problem::Inconsistent(DimError::Power { base, dim }) => {
+            format!("{} is {} and can be raised only to a fixed number, such as 2 or 1/2", text(base), dim.describe())
+        }
+    }
+}
+
+/// A variable of the formula's scope whose dimension is the inverse of `dim`.
+fn cancelling(e: &Expr, vars: &[Option<Dim>], dim: Dim) -> Option<String> {
+    let want = dim.inverse();
+    vars.iter().position(|d| *d == Some(want)).and_then(|slot| e.var_names.get(slot).cloned())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -10,7 +10,7 @@
 //! coordinates, write the positions, differentiate.
 
 use super::BuildError;
-use crate::expr::{Expr, Scope, names, parse_formula};
+use crate::expr::{Dim, Expr, Scope, names, parse_formula};
 use crate::physics::hamiltonian::PhaseFunction;
 use crate::physics::lagrangian::{Lagrangian, Scalar};
 use num_dual::Dual;
@@ -137,6 +137,8 @@ pub struct Param {
     pub default: Option<f64>,
     pub positive: bool,
     pub meaning: Option<String>,
+    /// Its declared dimension.
+    pub dimension: Option<Dim>,
 }
 
 #[derive(Debug, Clone)]
@@ -163,6 +165,8 @@ pub struct System {
     pub coords: Vec<String>,
     /// Spellings accepted for each coordinate (folded to the ASCII name).
     pub coord_aliases: Vec<Vec<String>>,
+    /// Each coordinate's declared dimension.
+    pub coord_dims: Vec<Option<Dim>>,
     pub momenta: Vec<String>,
     pub params: Vec<Param>,
     form: Form,
@@ -172,6 +176,93 @@ pub struct System {
     pub state: BTreeMap<String, f64>,
     /// The source formulas, for display.
     pub source: String,
+}
+
+impl System {
+    /// The declared dimensions of the layout `[q, q̇, t, parameters]` (`phase`: `[q, p, t,
+    /// parameters]`, a momentum being energy × time per coordinate), None where undeclared.
+    fn layout_dims(&self, phase: bool) -> Vec<Option<Dim>> {
+        let time = Dim::of([0, 0, 1, 0, 0]);
+        let second = self
+            .coord_dims
+            .iter()
+            .map(|d| d.and_then(|d| if phase { Dim::of(Dim::ACTION).div(d) } else { d.div(time) }));
+        self.coord_dims
+            .iter()
+            .copied()
+            .chain(second)
+            .chain(std::iter::once(Some(time)))
+            .chain(self.params.iter().map(|p| p.dimension))
+            .collect()
+    }
+
+    /// The declared dimension of a model slot of this system: a coordinate, a velocity
+    /// `dq`, `t`, or a parameter.
+    pub fn slot_dimension(&self, slot: &str) -> Option<Dim> {
+        let dims = self.layout_dims(false);
+        let velocities = self.coords.iter().map(|c| format!("d{c}"));
+        let names: Vec<String> = self
+            .coords
+            .iter()
+            .cloned()
+            .chain(velocities)
+            .chain(std::iter::once("t".to_string()))
+            .chain(self.params.iter().map(|p| p.name.clone()))
+            .collect();
+        names.iter().position(|n| n == slot).and_then(|i| dims[i])
+    }
+
+    /// Whether any coordinate or parameter declares a dimension.
+    pub fn declares_dimensions(&self) -> bool {
+        self.coord_dims.iter().chain(self.params.iter().map(|p| &p.dimension)).any(Option::is_some)
+    }
+
+    /// Where the system's formulas are not dimensionally what they must be: a Lagrangian or
+    /// Hamiltonian an energy, a particle's mass a mass and its position a length, the
+    /// dissipation function an energy per time, an equilibrium a coordinate's value.
+    pub fn dimension_problems(&self) -> Vec<String> {
+        use crate::expr::dimension::{check, explain};
+        if !self.declares_dimensions() {
+            return Vec::new();
+        }
+        let energy = Dim::of(Dim::ENERGY);
+        let state = self.layout_dims(false);
+        let mut out = Vec::new();
+        let mut test = |what: &str, e: &Expr, vars: &[Option<Dim>], want: Option<Dim>| {
+            if let Some(p) = check(e, vars, want) {
+                let why = explain(e, vars, &p).replacen("your answer is", "it is", 1);
+                out.push(format!("system {}: {what} '{e}': {why}", self.name));
+            }
+        };
+        match &self.form {
+            Form::Lagrangian(l) => test("the Lagrangian", l, &state, Some(energy)),
+            Form::Hamiltonian(h) => test("the Hamiltonian", h, &self.layout_dims(true), Some(energy)),
+            Form::Particles { particles, potential } => {
+                for (k, (mass, position)) in particles.iter().enumerate() {
+                    test(&format!("particle {} mass", k + 1), mass, &state, Some(Dim::of([1, 0, 0, 0, 0])));
+                    for x in position {
+                        test(&format!("particle {} position", k + 1), x, &state, Some(Dim::of([0, 1, 0, 0, 0])));
+                    }
+                }
+                if let Some(u) = potential {
+                    test("the potential", u, &state, Some(energy));
+                }
+            }
+        }
+        if let Some(f) = &self.dissipation {
+            test("the dissipation function", f, &state, energy.div(Dim::of([0, 0, 1, 0, 0])));
+        }
+        for g in &self.constraints {
+            test("a constraint", g, &state, None);
+        }
+        let params: Vec<Option<Dim>> = self.params.iter().map(|p| p.dimension).collect();
+        for eq in &self.equilibria {
+            for (q, want) in eq.q.iter().zip(&self.coord_dims) {
+                test(&format!("equilibrium {}", eq.name), q, &params, *want);
+            }
+        }
+        out
+    }
 }
 
 fn err(system: &str, message: impl Into<String>) -> BuildError {
@@ -202,16 +293,27 @@ impl System {
             None => coords.iter().map(|c| format!("p_{c}")).collect(),
         };
         let velocities: Vec<String> = coords.iter().map(|c| format!("d{c}")).collect();
+        let dim = |what: String, text: Option<&str>| -> Result<Option<Dim>, BuildError> {
+            text.map(|t| Dim::parse(t).map_err(|e| err(name, format!("{what}: dimension \"{t}\": {e}")))).transpose()
+        };
         let params: Vec<Param> = spec
             .params
             .iter()
-            .map(|p| Param {
-                name: p.name.clone(),
-                default: p.default,
-                positive: p.positive,
-                meaning: p.meaning.clone(),
+            .map(|p| {
+                Ok(Param {
+                    name: p.name.clone(),
+                    default: p.default,
+                    positive: p.positive,
+                    meaning: p.meaning.clone(),
+                    dimension: dim(format!("parameter {}", p.name), p.dimension.as_deref())?,
+                })
             })
-            .collect();
+            .collect::<Result<_, BuildError>>()?;
+        let coord_dims: Vec<Option<Dim>> = spec
+            .coordinates
+            .iter()
+            .map(|c| dim(format!("coordinate {}", c.name()), c.dimension()))
+            .collect::<Result<_, _>>()?;
         let mut seen = std::collections::BTreeSet::new();
         for s in coords.iter().chain(&velocities).chain(&momenta).chain(params.iter().map(|p| &p.name)) {
             if !valid_name(s) || !seen.insert(names::fold(s)) {
@@ -317,6 +419,7 @@ impl System {
             about: spec.about.clone().unwrap_or_default(),
             coords,
             coord_aliases: aliases,
+            coord_dims,
             momenta,
             params,
             form,

@@ -118,3 +118,12 @@ fn good_json() -> String {
             "hints": ["h"], "solution": "s"}}]}}"#
     )
 }
+
+#[test]
+fn show_prints_each_symbols_dimension_and_the_answers() {
+    let l = good();
+    let ex = l.course.exercises().next().unwrap();
+    let text = lagrange::cli::show_text(&l.course, ex);
+    assert!(text.contains("  g [L T^-2]\n"), "{text}");
+    assert!(text.contains("Answer (formula, a time [T]): "), "{text}");
+}

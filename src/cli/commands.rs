@@ -273,6 +273,13 @@ struct ShowJson<'a> {
     format: String,
     params: Vec<(String, f64)>,
     variables: Vec<String>,
+    /// Declared dimensions of the variables (`"L T^-2"`), by name.
+    variable_dimensions: std::collections::BTreeMap<String, String>,
+    /// The answer's dimension, one per component when they differ; null when none is
+    /// declared.
+    answer_dimension: Option<Vec<crate::expr::Dim>>,
+    /// Set when the exercise is written in units where a combination is 1.
+    natural_units: Option<&'a str>,
     hints: usize,
 }
 
@@ -289,6 +296,14 @@ fn show(course: &Course, id: &str, json: bool, out: Out, err: Out) -> i32 {
             format: ex.format_text(),
             params: ex.spec.params.iter().map(|p| (p.name.clone(), p.default)).collect(),
             variables: ex.spec.variables.iter().map(|v| v.name.clone()).collect(),
+            variable_dimensions: ex
+                .spec
+                .variables
+                .iter()
+                .filter_map(|v| Some((v.name.clone(), crate::expr::Dim::parse(v.dimension.as_deref()?).ok()?.to_string())))
+                .collect(),
+            answer_dimension: ex.dimensions.as_ref().map(|d| d.answer.clone()).filter(|a| !a.is_empty()),
+            natural_units: ex.spec.natural_units.as_deref(),
             hints: ex.spec.hints.len(),
         };
         let _ = writeln!(out, "{}", crate::json::to_string(&j));
@@ -333,7 +348,17 @@ pub fn show_text_with(course: &Course, ex: &Exercise, params: &[f64]) -> String 
             s.push_str(&format!("  {}  {}\n", o.key, o.label));
         }
     }
-    s.push_str(&format!("Answer ({}): ", ex.kind().name()));
+    if let Some(units) = &ex.spec.natural_units {
+        s.push_str(&format!("Units: {units} (dimensions are not checked)\n"));
+    }
+    match ex.dimensions.as_ref().map(|d| d.answer.as_slice()) {
+        Some([one]) => s.push_str(&format!("Answer ({}, {} [{one}]): ", ex.kind().name(), one.describe())),
+        Some(each) if !each.is_empty() => {
+            let dims: Vec<String> = each.iter().map(ToString::to_string).collect();
+            s.push_str(&format!("Answer ({}, dimensions [{}]): ", ex.kind().name(), dims.join("], [")));
+        }
+        _ => s.push_str(&format!("Answer ({}): ", ex.kind().name())),
+    }
     let fmt = wrap(&ex.format_text(), 60);
     s.push_str(&fmt.join("\n    "));
     s.push('\n');

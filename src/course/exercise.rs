@@ -314,7 +314,13 @@ impl Exercise {
                 let mut spell = vec![v.name.clone()];
                 spell.extend(v.aliases.iter().cloned());
                 let meaning = v.meaning.as_deref().map(|m| format!(": {m}")).unwrap_or_default();
-                format!("{}{meaning}", spell.join(" or "))
+                let dim = v
+                    .dimension
+                    .as_deref()
+                    .and_then(|d| crate::expr::Dim::parse(d).ok())
+                    .map(|d| format!(" [{d}]"))
+                    .unwrap_or_default();
+                format!("{}{meaning}{dim}", spell.join(" or "))
             })
             .collect()
     }

@@ -106,6 +106,8 @@ pub struct Request {
     pub evolve: Option<f64>,
     /// Who asks, for the wording of messages.
     pub front: Front,
+    /// Declared dimensions of a typed formula's parameters and coordinates (name, `"L T^-2"`).
+    pub dims: Vec<(String, String)>,
 }
 
 /// Why the lab cannot analyse the request.
@@ -136,6 +138,9 @@ pub struct Lab {
     /// Parameters that got the value 1 because none was given.
     pub defaulted: Vec<String>,
     pub state: State,
+    /// Where the system's formulas are not dimensionally right (a Lagrangian that is no
+    /// energy), when its parameters and coordinates declare dimensions.
+    pub dimension_problems: Vec<String>,
 }
 
 fn formula_error(text: &str, scope: &Scope, what: &str) -> Option<LabError> {
@@ -144,13 +149,8 @@ fn formula_error(text: &str, scope: &Scope, what: &str) -> Option<LabError> {
 
 /// The system a typed formula describes: coordinates given or read off the velocities it
 /// mentions (`x` for `dx`), every other name a parameter.
-fn typed_system(
-    formula: &str,
-    hamiltonian: bool,
-    coords: Option<&[String]>,
-    given: &[(String, f64)],
-    front: Front,
-) -> Result<SystemSpec, LabError> {
+fn typed_system(formula: &str, hamiltonian: bool, req: &Request, front: Front) -> Result<SystemSpec, LabError> {
+    let (coords, given) = (req.coords.as_deref(), &req.params);
     let names = identifiers(formula).map_err(|e| LabError::Formula(format!("the formula:\n{}", e.render(formula))))?;
     let coords: Vec<String> = match coords {
         Some(c) => c.to_vec(),
@@ -201,11 +201,17 @@ fn typed_system(
     if let Some(e) = formula_error(formula, &scope, if hamiltonian { "the Hamiltonian" } else { "the Lagrangian" }) {
         return Err(e);
     }
+    let dim_of = |name: &str| req.dims.iter().rev().find(|(n, _)| n == name).map(|(_, d)| d.clone());
+    if let Some((n, _)) = req.dims.iter().find(|(n, _)| !coords.contains(n) && !params.contains(n)) {
+        return Err(LabError::Input(format!(
+            "--dim {n}: '{n}' is not a coordinate or parameter of the formula (velocities and momenta follow from the coordinates, t is a time)"
+        )));
+    }
     let spec = serde_json::json!({
         "name": "typed",
         "title": if hamiltonian { "Your Hamiltonian" } else { "Your Lagrangian" },
-        "coordinates": coords,
-        "params": params.iter().map(|p| SystemParamSpecJson { name: p.clone() }).collect::<Vec<_>>(),
+        "coordinates": coords.iter().map(|c| serde_json::json!({"name": c, "dimension": dim_of(c)})).collect::<Vec<_>>(),
+        "params": params.iter().map(|p| SystemParamSpecJson { name: p.clone(), dimension: dim_of(p) }).collect::<Vec<_>>(),
     });
     let mut spec: SystemSpec = serde_json::from_value(spec).map_err(|e| LabError::Input(e.to_string()))?;
     if hamiltonian {
@@ -219,6 +225,7 @@ fn typed_system(
 #[derive(Serialize)]
 struct SystemParamSpecJson {
     name: String,
+    dimension: Option<String>,
 }
 
 /// Resolves the request to a system, parameter values and a state.
@@ -235,12 +242,10 @@ pub fn prepare(presets: &Systems, req: &Request) -> Result<Lab, LabError> {
             Err(e) => return Err(LabError::Input(e.to_string())),
         },
         (None, Some(l), None) => Arc::new(
-            System::compile(&typed_system(l, false, req.coords.as_deref(), &req.params, req.front)?)
-                .map_err(|e| LabError::Input(e.to_string()))?,
+            System::compile(&typed_system(l, false, req, req.front)?).map_err(|e| LabError::Input(e.to_string()))?,
         ),
         (None, None, Some(h)) => Arc::new(
-            System::compile(&typed_system(h, true, req.coords.as_deref(), &req.params, req.front)?)
-                .map_err(|e| LabError::Input(e.to_string()))?,
+            System::compile(&typed_system(h, true, req, req.front)?).map_err(|e| LabError::Input(e.to_string()))?,
         ),
         (None, None, None) => {
             return Err(LabError::Input(
@@ -306,7 +311,8 @@ pub fn prepare(presets: &Systems, req: &Request) -> Result<Lab, LabError> {
         return Err(LabError::Input("the state must be finite".into()));
     }
     debug_assert_eq!(q.len(), n);
-    Ok(Lab { system, params, defaulted, state: State { q, qd, t } })
+    let dimension_problems = system.dimension_problems();
+    Ok(Lab { system, params, defaulted, state: State { q, qd, t }, dimension_problems })
 }
 
 /// Small oscillations about an equilibrium, for output.
@@ -994,6 +1000,9 @@ impl Analysis {
             }
             out.push(line);
         }
+        for p in &self.lab.dimension_problems {
+            out.push(format!("dimensions: {p}"));
+        }
         let s = &self.lab.state;
         out.push(format!(
             "state: {}, {}, t = {}",
@@ -1135,6 +1144,8 @@ impl Analysis {
             "params": keyed(&sys.params.iter().map(|p| p.name.clone()).collect::<Vec<_>>(), &self.lab.params),
             "state": keyed(&sys.coords.iter().chain(&second).cloned().collect::<Vec<_>>(), &self.lab.state.q.iter().chain(&self.lab.state.qd).copied().collect::<Vec<_>>()),
             "energy": Num(self.energy),
+            "dimension_problems": self.lab.dimension_problems,
+            "dimension_problems": self.lab.dimension_problems,
             "cyclic": self.cyclic.iter().map(|c| (c.coord.clone(), serde_json::json!({"momentum": Num(c.momentum), "conserved": c.leak.is_none(), "why_not": c.leak}))).collect::<BTreeMap<_, _>>(),
         });
         if sys.is_hamiltonian() {

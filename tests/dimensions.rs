@@ -127,3 +127,23 @@ fn show_prints_each_symbols_dimension_and_the_answers() {
     assert!(text.contains("  g [L T^-2]\n"), "{text}");
     assert!(text.contains("Answer (formula, a time [T]): "), "{text}");
 }
+
+#[test]
+fn the_lab_checks_a_typed_lagrangian_whose_symbols_declare_dimensions() {
+    use lagrange::lab::{Request, prepare};
+    let systems = lagrange::models::Systems::default();
+    let dims = |list: &[(&str, &str)]| list.iter().map(|(n, d)| (n.to_string(), d.to_string())).collect();
+    let pendulum = [("m", "M"), ("l", "L"), ("g", "L T^-2"), ("theta", "1")];
+    let lab = |l: &str, d: &[(&str, &str)]| {
+        prepare(&systems, &Request { lagrangian: Some(l.into()), dims: dims(d), ..Default::default() })
+    };
+    assert_eq!(lab("m l^2 dtheta^2/2 + m g l cos(theta)", &pendulum).unwrap().dimension_problems, Vec::<String>::new());
+    let p = lab("m l^2 dtheta^2/2 + m g cos(theta)", &pendulum).unwrap().dimension_problems;
+    assert!(p.len() == 1 && p[0].contains("adds an energy (m*l^2*dtheta^2/2) to a force"), "{p:?}");
+    let p = lab("m l dtheta^2/2", &[("m", "M"), ("l", "L"), ("theta", "1")]).unwrap().dimension_problems;
+    assert!(p[0].contains("it is a quantity of dimension M L T^-2, but an energy is asked"), "{p:?}");
+    // Without declarations nothing is checked; a name that is not in the formula is an error.
+    assert!(lab("m l dtheta^2/2", &[]).unwrap().dimension_problems.is_empty());
+    let e = lab("m l dtheta^2/2", &[("q", "L")]).unwrap_err().to_string();
+    assert!(e.contains("'q' is not a coordinate or parameter"), "{e}");
+}

@@ -126,6 +126,10 @@ pub struct LabArgs {
     /// Set a parameter, e.g. --param g=9.81 (repeatable; unset ones are 1 for typed formulas).
     #[arg(long = "param", value_name = "NAME=VALUE")]
     pub params: Vec<String>,
+    /// Declare the dimension of a typed formula's parameter or coordinate, e.g.
+    /// --dim 'g=L T^-2' --dim theta=1 (repeatable): the lab then checks that L is an energy.
+    #[arg(long = "dim", value_name = "NAME=DIM")]
+    pub dims: Vec<String>,
     /// The state to analyse: coordinates and velocities (or momenta), e.g. theta=1,dtheta=0.
     #[arg(long, value_name = "q=…,dq=…", allow_hyphen_values = true)]
     pub state: Option<String>,

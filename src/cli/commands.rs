@@ -300,7 +300,9 @@ fn show(course: &Course, id: &str, json: bool, out: Out, err: Out) -> i32 {
                 .spec
                 .variables
                 .iter()
-                .filter_map(|v| Some((v.name.clone(), crate::expr::Dim::parse(v.dimension.as_deref()?).ok()?.to_string())))
+                .filter_map(|v| {
+                    Some((v.name.clone(), crate::expr::Dim::parse(v.dimension.as_deref()?).ok()?.to_string()))
+                })
                 .collect(),
             answer_dimension: ex.dimensions.as_ref().map(|d| d.answer.clone()).filter(|a| !a.is_empty()),
             natural_units: ex.spec.natural_units.as_deref(),
@@ -763,6 +765,19 @@ fn lab(course: &Course, a: &LabArgs, out: Out, err: Out) -> i32 {
         equilibrium,
         evolve: a.evolve,
         front: lab::Front::Cli,
+        dims: match a
+            .dims
+            .iter()
+            .map(|d| {
+                d.split_once('=')
+                    .map(|(n, v)| (n.trim().to_string(), v.trim().to_string()))
+                    .ok_or_else(|| format!("--dim {}: write NAME=DIMENSION, e.g. --dim 'g=L T^-2'", clean(d)))
+            })
+            .collect::<Result<Vec<_>, _>>()
+        {
+            Ok(d) => d,
+            Err(e) => return fail(err, &e),
+        },
     };
     let analysis = match lab::prepare(&course.systems, &req).and_then(|l| analyse_showing_progress(l, &req)) {
         Ok(x) => x,

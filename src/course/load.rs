@@ -389,7 +389,8 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str, systems: &Systems) -> R
 /// length). Exercises in natural units are exempt.
 fn dimension_problems(ex: &Exercise) -> Vec<String> {
     let Some(system) = ex.model().system() else { return Vec::new() };
-    let mut out = system.dimension_problems();
+    let mut out: Vec<String> =
+        system.dimension_problems().into_iter().map(|p| format!("system {}: {p}", system.name)).collect();
     if ex.spec.natural_units.is_some() {
         return out;
     }

@@ -193,15 +193,15 @@ impl Dim {
         Ok(dim)
     }
 
-    /// How a message names it: "a time", "1/time (a frequency)", else the formula
-    /// "the dimension M L T^-3".
+    /// How a message names it: "a time", "1/time (a frequency)", else by its formula:
+    /// "a quantity of dimension M L T^-3".
     pub fn describe(self) -> String {
         for (exps, name) in NAMED {
             if Dim::of(*exps) == self {
                 return (*name).to_string();
             }
         }
-        format!("the dimension {self}")
+        format!("a quantity of dimension {self}")
     }
 }
 
@@ -494,7 +494,7 @@ mod tests {
         assert_eq!(dim("L^(1/2)").to_string(), "L^(1/2)");
         assert_eq!(dim("T^-1 L").to_string(), "L T^-1");
         assert_eq!(dim("T^-1").describe(), "1/time (a frequency)");
-        assert_eq!(dim("M L T^-3").describe(), "the dimension M L T^-3");
+        assert_eq!(dim("M L T^-3").describe(), "a quantity of dimension M L T^-3");
         for bad in ["", "X", "L^", "L^a", "L/T/M", "/T", "L^99999"] {
             assert!(Dim::parse(bad).is_err(), "{bad}");
         }

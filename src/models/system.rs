@@ -219,7 +219,8 @@ impl System {
 
     /// Where the system's formulas are not dimensionally what they must be: a Lagrangian or
     /// Hamiltonian an energy, a particle's mass a mass and its position a length, the
-    /// dissipation function an energy per time, an equilibrium a coordinate's value.
+    /// dissipation function an energy per time, an equilibrium a coordinate's value. Each
+    /// problem names the formula (`the Lagrangian '…': …`).
     pub fn dimension_problems(&self) -> Vec<String> {
         use crate::expr::dimension::{check, explain};
         if !self.declares_dimensions() {
@@ -231,7 +232,7 @@ impl System {
         let mut test = |what: &str, e: &Expr, vars: &[Option<Dim>], want: Option<Dim>| {
             if let Some(p) = check(e, vars, want) {
                 let why = explain(e, vars, &p).replacen("your answer is", "it is", 1);
-                out.push(format!("system {}: {what} '{e}': {why}", self.name));
+                out.push(format!("{what} '{e}': {why}"));
             }
         };
         match &self.form {

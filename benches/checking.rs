@@ -31,6 +31,18 @@ fn formula_and_index(c: &mut Criterion) {
     g.bench_function("formula 13.2-growth-rate, warm (references cached)", |b| {
         b.iter(|| check(growth, &params, black_box(answer)));
     });
+    // What the dimension check adds to a check: one pass over the parsed answer, with the
+    // growth rate's symbols declared (ω0 a frequency, the moments M L²) and a frequency asked.
+    let dim = |s: &str| lagrange::expr::Dim::parse(s).unwrap();
+    let slots = growth.scope.names().iter().map(|n| match n.as_str() {
+        "omega0" => Some(dim("T^-1")),
+        _ => Some(dim("M L^2")),
+    });
+    let dims = lagrange::answer::dimensions::Dimensions { vars: slots.collect(), answer: vec![dim("T^-1")] };
+    let formulas = vec![parsed.clone()];
+    g.bench_function("dimension check of the parsed 13.2-growth-rate answer", |b| {
+        b.iter(|| dims.note(black_box(&formulas)));
+    });
     let quad = course.find("9.1-legendre-quadratic").unwrap();
     let qp = quad.default_params();
     g.bench_function("formula 9.1-legendre-quadratic, cold (12 points, Newton)", |b| {

@@ -141,7 +141,7 @@ fn the_lab_checks_a_typed_lagrangian_whose_symbols_declare_dimensions() {
     let p = lab("m l^2 dtheta^2/2 + m g cos(theta)", &pendulum).unwrap().dimension_problems;
     assert!(p.len() == 1 && p[0].contains("adds an energy (m*l^2*dtheta^2/2) to a force"), "{p:?}");
     let p = lab("m l dtheta^2/2", &[("m", "M"), ("l", "L"), ("theta", "1")]).unwrap().dimension_problems;
-    assert!(p[0].contains("it is a quantity of dimension M L T^-2, but an energy is asked"), "{p:?}");
+    assert!(p[0].contains("it is a force, but an energy is asked"), "{p:?}");
     // Without declarations nothing is checked; a name that is not in the formula is an error.
     assert!(lab("m l dtheta^2/2", &[]).unwrap().dimension_problems.is_empty());
     let e = lab("m l dtheta^2/2", &[("q", "L")]).unwrap_err().to_string();

@@ -147,3 +147,16 @@ fn the_lab_checks_a_typed_lagrangian_whose_symbols_declare_dimensions() {
     let e = lab("m l dtheta^2/2", &[("q", "L")]).unwrap_err().to_string();
     assert!(e.contains("'q' is not a coordinate or parameter"), "{e}");
 }
+
+#[test]
+fn validate_checks_the_dimension_of_the_solutions_stated_answer() {
+    let with_solution = |s: &str| {
+        let json = good_json().replace(r#""solution": "s""#, &format!(r#""solution": "{s}""#));
+        let l = load_sources(&[("exercises/test.json".to_string(), json)]);
+        let ex = l.course.exercises().next().unwrap();
+        check_semantics(ex, &l.course.version)
+    };
+    assert!(with_solution("For small swings …\n\nAnswer: T = 2 pi sqrt(l/g).").is_empty());
+    let p = with_solution("For small swings …\n\nAnswer: T = 2 pi sqrt(g/l).");
+    assert!(p.iter().any(|m| m.contains("stated answer '2 pi sqrt(g/l)' is dimensionally wrong")), "{p:?}");
+}

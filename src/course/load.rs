@@ -384,6 +384,15 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str, systems: &Systems) -> R
     })
 }
 
+/// The formula a worked solution ends with, on its `Answer:` line: the text after the last
+/// `=` (or all of it), without a closing full stop.
+fn stated_answer(solution: &str) -> Option<String> {
+    let line = solution.lines().rev().find_map(|l| l.trim().strip_prefix("Answer:"))?;
+    let rhs = line.rsplit('=').next().unwrap_or(line).trim();
+    let rhs = rhs.strip_suffix('.').unwrap_or(rhs).trim();
+    (!rhs.is_empty()).then(|| rhs.to_string())
+}
+
 /// Where the exercise's declared dimensions disagree with its model: the system's own
 /// formulas, and each formula the exercise binds to a system's slot (a length bound to a
 /// length). Exercises in natural units are exempt.
@@ -447,6 +456,11 @@ pub fn check_semantics(ex: &Exercise, course_version: &str) -> Vec<String> {
         }
     }
     errs.extend(dimension_problems(ex));
+    if let Some(stated) = stated_answer(&ex.spec.solution)
+        && let Some(p) = super::check(ex, &params, &stated).dimension_problem
+    {
+        errs.push(format!("the solution's stated answer '{stated}' is dimensionally wrong: {p}"));
+    }
     for r in &examples.reject {
         let v = super::check(ex, &params, &r.answer);
         let want = match r.verdict.as_deref() {

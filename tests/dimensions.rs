@@ -156,7 +156,7 @@ fn validate_checks_the_dimension_of_the_solutions_stated_answer() {
         let ex = l.course.exercises().next().unwrap();
         check_semantics(ex, &l.course.version)
     };
-    assert!(with_solution("For small swings …\n\nAnswer: T = 2 pi sqrt(l/g).").is_empty());
-    let p = with_solution("For small swings …\n\nAnswer: T = 2 pi sqrt(g/l).");
+    assert!(with_solution("For small swings …\\n\\nAnswer: T = 2 pi sqrt(l/g).").is_empty());
+    let p = with_solution("For small swings …\\n\\nAnswer: T = 2 pi sqrt(g/l).");
     assert!(p.iter().any(|m| m.contains("stated answer '2 pi sqrt(g/l)' is dimensionally wrong")), "{p:?}");
 }

@@ -61,7 +61,8 @@ fn answer_dimensions(spec: &ExerciseSpec, vars: &[Option<Dim>], errs: &mut Vec<S
         (AnswerSpec::Lagrangian(_) | AnswerSpec::Hamiltonian(_), None) => vec![Dim::of(Dim::ENERGY)],
         (AnswerSpec::HamiltonJacobi(_), None) => vec![Dim::of(Dim::ACTION)],
         (AnswerSpec::Equations(k), None) => {
-            let each: Option<Vec<Dim>> = k.coordinates.iter().map(|c| var(c).and_then(|d| d.mul(per_time2))).collect();
+            let each: Option<Vec<Dim>> =
+                k.coordinates.iter().map(|c| var(c).and_then(|d| d.times(per_time2))).collect();
             each.unwrap_or_default()
         }
         (_, None) => Vec::new(),

@@ -136,7 +136,7 @@ impl Dim {
         self.0.iter().all(|r| r.is_zero())
     }
 
-    pub fn mul(self, o: Dim) -> Option<Dim> {
+    pub fn times(self, o: Dim) -> Option<Dim> {
         let mut out = Dim::NONE;
         for i in 0..5 {
             out.0[i] = self.0[i].add(o.0[i])?;
@@ -156,8 +156,8 @@ impl Dim {
         Dim(self.0.map(|r| Ratio { num: -r.num, den: r.den }))
     }
 
-    pub fn div(self, o: Dim) -> Option<Dim> {
-        self.mul(o.inverse())
+    pub fn per(self, o: Dim) -> Option<Dim> {
+        self.times(o.inverse())
     }
 
     /// Reads `"M L^2 T^-2"`, `"L/T^2"`, `"T^(1/2)"`, `"1"` (dimensionless). Factors are
@@ -188,7 +188,7 @@ impl Dim {
         };
         let mut dim = product(num)?;
         if let Some(d) = den {
-            dim = dim.div(product(d)?).ok_or_else(|| format!("'{t}': the exponents are too large"))?;
+            dim = dim.per(product(d)?).ok_or_else(|| format!("'{t}': the exponents are too large"))?;
         }
         Ok(dim)
     }
@@ -234,7 +234,7 @@ fn product(text: &str) -> Result<Dim, String> {
             }
         };
         let d = Dim::base(i).pow(power).ok_or_else(|| format!("'{factor}': the power is too large"))?;
-        dim = dim.mul(d).ok_or_else(|| format!("'{factor}': the powers are too large"))?;
+        dim = dim.times(d).ok_or_else(|| format!("'{factor}': the powers are too large"))?;
     }
     Ok(dim)
 }
@@ -327,9 +327,9 @@ pub fn analyse(e: &Expr, vars: &[Option<Dim>]) -> Result<Option<Dim>, DimError> 
                 let d = match (dims[a], dims[b]) {
                     (Some(x), Some(y)) => {
                         if mul {
-                            x.mul(y)
+                            x.times(y)
                         } else {
-                            x.div(y)
+                            x.per(y)
                         }
                     }
                     _ => None,

@@ -186,7 +186,7 @@ impl System {
         let second = self
             .coord_dims
             .iter()
-            .map(|d| d.and_then(|d| if phase { Dim::of(Dim::ACTION).div(d) } else { d.div(time) }));
+            .map(|d| d.and_then(|d| if phase { Dim::of(Dim::ACTION).per(d) } else { d.per(time) }));
         self.coord_dims
             .iter()
             .copied()
@@ -251,7 +251,7 @@ impl System {
             }
         }
         if let Some(f) = &self.dissipation {
-            test("the dissipation function", f, &state, energy.div(Dim::of([0, 0, 1, 0, 0])));
+            test("the dissipation function", f, &state, energy.per(Dim::of([0, 0, 1, 0, 0])));
         }
         for g in &self.constraints {
             test("a constraint", g, &state, None);

@@ -1,6 +1,7 @@
 //! An exercise's declared dimensions, read and resolved at load time: each variable's and
-//! parameter's, and the answer's (declared, or implied by the kind: a Lagrangian is an
-//! energy, an action has the dimension of energy × time, `q̈` that of q per time²).
+//! parameter's, and the answer's (declared, or implied by the kind: a Hamiltonian is an
+//! energy, an action has the dimension of energy × time, `q̈` that of q per time²; a
+//! Lagrangian need only be consistent, as any constant multiple of one is right too).
 
 use super::schema::ExerciseSpec;
 use crate::answer::dimensions::Dimensions;
@@ -58,7 +59,10 @@ fn answer_dimensions(spec: &ExerciseSpec, vars: &[Option<Dim>], errs: &mut Vec<S
                 _ => out,
             }
         }
-        (AnswerSpec::Lagrangian(_) | AnswerSpec::Hamiltonian(_), None) => vec![Dim::of(Dim::ENERGY)],
+        // A Lagrangian is right up to a constant factor (L/m has the same equations), so
+        // only its consistency is checked; a Hamiltonian's scale sets the flow's speed.
+        (AnswerSpec::Lagrangian(_), None) => Vec::new(),
+        (AnswerSpec::Hamiltonian(_), None) => vec![Dim::of(Dim::ENERGY)],
         (AnswerSpec::HamiltonJacobi(_), None) => vec![Dim::of(Dim::ACTION)],
         (AnswerSpec::Equations(k), None) => {
             let each: Option<Vec<Dim>> =
@@ -97,7 +101,7 @@ pub fn fully_declared(spec: &ExerciseSpec) -> bool {
     let vars = variable_dimensions(spec, &mut ignore);
     vars.iter().all(Option::is_some)
         && spec.params.iter().all(|p| p.dimension.is_some())
-        && !answer_dimensions(spec, &vars, &mut ignore).is_empty()
+        && (matches!(spec.answer, AnswerSpec::Lagrangian(_)) || !answer_dimensions(spec, &vars, &mut ignore).is_empty())
 }
 
 /// How many exercises with formula answers declare their dimensions (`validate` prints it).

@@ -412,6 +412,11 @@ fn dimension_problems(ex: &Exercise) -> Vec<String> {
         let (Binding::Formula { expr, text }, Some(want)) = (binding, system.slot_dimension(&slot.name)) else {
             continue;
         };
+        // A bare number bound to a slot (`"g": "9.81"`, a point `"x": "0.3"`) is in the
+        // exercise's units: nothing to check.
+        if expr.used_vars().is_empty() {
+            continue;
+        }
         if let Some(p) = crate::expr::dimension::check(expr, &symbols, Some(want)) {
             let why = crate::expr::dimension::explain(expr, &symbols, &p).replacen("your answer is", "it is", 1);
             out.push(format!("bind {} = '{text}': {why}", slot.name));
@@ -456,8 +461,12 @@ pub fn check_semantics(ex: &Exercise, course_version: &str) -> Vec<String> {
         }
     }
     errs.extend(dimension_problems(ex));
+    // Only a stated answer the checker accepts is the answer as typed (some solutions end
+    // on values in units of a scale, `0, 1, 2` for ω² in k/m).
     if let Some(stated) = stated_answer(&ex.spec.solution)
-        && let Some(p) = super::check(ex, &params, &stated).dimension_problem
+        && let v = super::check(ex, &params, &stated)
+        && v.verdict == crate::answer::Outcome::Correct
+        && let Some(p) = v.dimension_problem
     {
         errs.push(format!("the solution's stated answer '{stated}' is dimensionally wrong: {p}"));
     }

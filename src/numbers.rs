@@ -86,7 +86,8 @@ pub struct Tolerance {
     /// Absolute tolerance, for values near zero.
     pub abs: f64,
     /// Significant figures the answer must agree to (an exercise's `significant_figures`):
-    /// when set, values agree within one unit in that digit, in place of `rel`.
+    /// when set, values agree when they round to the same `digits` figures, in place of
+    /// `rel` ([`same_figures`]).
     #[serde(default, skip_deserializing, skip_serializing_if = "Option::is_none")]
     pub digits: Option<u8>,
 }
@@ -96,7 +97,7 @@ impl Tolerance {
         Self { rel, abs, digits: None }
     }
 
-    /// Agreement to `d` significant figures: one unit in the d-th digit.
+    /// Agreement to `d` significant figures: the same value once both are rounded to them.
     pub const fn digits(d: u8) -> Self {
         Self { rel: 0.0, abs: 0.0, digits: Some(d) }
     }
@@ -110,20 +111,57 @@ pub fn unit_in_digit(x: f64, d: u8) -> f64 {
     10f64.powi(x.abs().log10().floor() as i32 - i32::from(d) + 1)
 }
 
+/// How near a half a value must lie, in units of its last kept digit, to count as one: a
+/// typed `1.555` is 1.55499999999999993782 in binary, and a reference computed as a half
+/// carries rounding of about 1e-12 relative.
+const HALF_BAND: f64 = 1e-6;
+
+/// `x` rounded to `d` significant figures, in units of the last kept digit: `(k, unit)`
+/// with `x ≈ k·unit`, `10^(d−1) ≤ |k| ≤ 10^d` (`|k| = 10^d` only where rounding carries
+/// into a new digit, 9.996 → 10.0, which is then one figure at the larger unit). A value
+/// within [`HALF_BAND`] of a half gives both neighbours.
+fn rounded_figures(x: f64, d: u8) -> Vec<f64> {
+    if x == 0.0 {
+        return vec![0.0];
+    }
+    let unit = unit_in_digit(x, d);
+    let k = x / unit;
+    let below = k.floor();
+    let frac = k - below;
+    let mut out = if (frac - 0.5).abs() <= HALF_BAND {
+        vec![below * unit, (below + 1.0) * unit]
+    } else {
+        // Half away from zero, as people round.
+        vec![k.round() * unit]
+    };
+    out.dedup();
+    out
+}
+
+/// Whether `a` and `b` agree to `d` significant figures: each rounded to `d` figures
+/// (half away from zero; at an exact half either neighbour), the two roundings are the
+/// same number. So 1.55 and 1.554 agree with 1.5539, 1.56 and 1.562 do not; 10.0 agrees
+/// with 9.996.
+pub fn same_figures(a: f64, b: f64, d: u8) -> bool {
+    if !a.is_finite() || !b.is_finite() {
+        return a == b;
+    }
+    let ra = rounded_figures(a, d);
+    let rb = rounded_figures(b, d);
+    ra.iter().any(|x| rb.iter().any(|y| (x - y).abs() <= 1e-9 * x.abs().max(y.abs())))
+}
+
 /// Whether two values agree: equal infinities, or within `abs + rel·max(|a|,|b|)`, or
-/// with `digits` set within one unit in that significant digit of the larger.
+/// with `digits` set, the same when both are rounded to that many significant figures
+/// ([`same_figures`]; `abs` still lets values near zero agree).
 pub fn close(a: f64, b: f64, tol: Tolerance) -> bool {
     if a.is_infinite() || b.is_infinite() {
         return a == b;
     }
-    let m = a.abs().max(b.abs());
-    let allowed = match tol.digits {
-        // A hair over one unit, so that a value typed with exactly d digits is never
-        // refused for the rounding of its decimal representation.
-        Some(d) => unit_in_digit(m, d) * (1.0 + 1e-9),
-        None => tol.rel * m,
-    };
-    (a - b).abs() <= tol.abs + allowed
+    if let Some(d) = tol.digits {
+        return (a - b).abs() <= tol.abs || same_figures(a, b, d);
+    }
+    (a - b).abs() <= tol.abs + tol.rel * a.abs().max(b.abs())
 }
 
 #[cfg(test)]
@@ -150,8 +188,31 @@ mod tests {
         assert_eq!(unit_in_digit(4.862, 4), 0.001);
         assert_eq!(unit_in_digit(16.03, 4), 0.01);
         assert_eq!(unit_in_digit(-0.0123, 2), 0.001);
-        assert!(close(4.862, 4.86237, t) && close(4.863, 4.86237, t) && close(16.03, 16.0289, t));
+        assert!(close(4.862, 4.86237, t) && close(16.03, 16.0289, t));
+        // One unit off in the last figure is a different rounding, not agreement.
+        assert!(!close(4.863, 4.86237, t) && !close(4.861, 4.86237, t));
         assert!(!close(4.86, 4.86237 + 0.001, t) && !close(4.9, 4.86237, t) && !close(16.0, 16.0289, t));
+    }
+
+    #[test]
+    fn significant_figures_compare_roundings() {
+        let t = Tolerance::digits(3);
+        // 1.5539 rounds to 1.55.
+        for ok in [1.55, 1.554, 1.5549, 1.5539, 1.545] {
+            assert!(close(ok, 1.5539, t), "{ok}");
+        }
+        for bad in [1.56, 1.562, 1.54, 1.5551] {
+            assert!(!close(bad, 1.5539, t), "{bad}");
+        }
+        // Rounding carries into a new digit: 9.996 is 10.0 to three figures.
+        assert!(close(10.0, 9.996, t) && close(9.9951, 9.996, t) && close(10.04, 9.996, t));
+        assert!(!close(9.99, 9.996, t) && !close(10.1, 9.996, t));
+        // Exact halves: the typed 1.555 is either neighbour, as is a reference at a half.
+        assert!(close(1.555, 1.5551, t) && close(1.555, 1.5549, t));
+        assert!(close(1.56, 1.555 + 1e-13, t) && close(1.55, 1.555 - 1e-13, t));
+        // Negative values round the same way; zero agrees with zero.
+        assert!(close(-1.55, -1.5539, t) && !close(-1.56, -1.5539, t) && close(0.0, 0.0, t));
+        assert!(!close(f64::NAN, 1.0, t) && close(f64::INFINITY, f64::INFINITY, t));
     }
 
     #[test]

@@ -157,3 +157,27 @@ fn the_lab_on_the_command_line() {
         assert!(!out.stderr.is_empty());
     }
 }
+
+/// Numbers echoed in an error are written as the tool writes numbers (`1e308`), never as
+/// Rust's 309-digit integer.
+#[test]
+fn huge_numbers_are_echoed_in_the_tools_format() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str]| {
+        let out = lagrange(&dir).args(args).output().unwrap();
+        (String::from_utf8_lossy(&out.stdout).to_string(), String::from_utf8_lossy(&out.stderr).to_string())
+    };
+    let cases: [(&[&str], &str); 6] = [
+        (&["check", "9.2-legendre-power", "1", "--param", "beta=1e308"], "--param beta=1e308 is outside"),
+        (&["check", "9.2-legendre-power", "1", "--param", "beta=-1e308"], "beta=-1e308 is outside"),
+        (&["lab", "pendulum", "--evolve", "1e308"], "--evolve 1e308 must be"),
+        (&["grade", "nothing-here", "--fail-under", "1e308"], "1e308 is not a percentage"),
+        (&["plot", "kepler", "--param", "E=1e300"], "E = 1e300 must be negative"),
+        (&["plot", "kepler", "--param", "mu=-1e300"], "mu = -1e300 must be positive"),
+    ];
+    for (args, says) in cases {
+        let (out, err) = run(args);
+        assert!(err.contains(says), "{args:?}: {err}{out}");
+        assert!(!err.contains("00000000000"), "{args:?}: {err}");
+    }
+}

@@ -2,7 +2,7 @@
 //! component, and noticing a variable the answer wrongly uses or leaves out.
 
 use super::feedback::{Diagnosis, diagnose, factor_message};
-use super::{Judging, Message};
+use super::{Judged, Judging, Message};
 use crate::expr::{Expr, NonFinite};
 use crate::models::Value;
 use crate::numbers::{close, short};
@@ -74,14 +74,37 @@ pub fn at_point(cx: &Judging, point: &[f64]) -> String {
     if point.is_empty() { String::new() } else { format!(" at {}", point_text(cx, point)) }
 }
 
-/// A near miss: decimals typed where an exact value is wanted, or too few figures.
+/// A near miss: decimals typed where an exact value is wanted, or an answer that rounds to
+/// other figures than the reference.
 pub fn close_message(cx: &Judging) -> String {
     match cx.tolerance.digits {
         Some(d) => format!(
-            "close, but it does not agree with the correct value to {d} significant figures (within one unit in the last)"
+            "close, but it does not agree with the correct value to {d} significant figures: rounded to {d} figures, the two are different numbers"
         ),
         None => "close, but not exact: write the exact value (sqrt(2), not 1.414)".to_string(),
     }
+}
+
+/// For an exercise that asks for `d` significant figures, an answer with a plain number
+/// typed with fewer is refused as a format problem (not counted as an attempt), whatever
+/// the variant: that 1.5 happens to be 1.50 in one variant must not make it right there and
+/// wrong in the next. A typed zero is exempt (0 is exact).
+pub fn too_few_figures(cx: &Judging, input: &str) -> Option<Judged> {
+    let d = cx.tolerance.digits?;
+    let short: Vec<String> = crate::expr::bare_numbers(input)
+        .into_iter()
+        .filter(|n| n.chars().any(|c| c.is_ascii_digit() && c != '0') || n.contains(['e', 'E']))
+        .filter_map(|n| {
+            let k = crate::expr::significant_digits(&n);
+            (k < usize::from(d)).then(|| format!("{} has {k}", crate::text::clean(&n)))
+        })
+        .collect();
+    (!short.is_empty()).then(|| {
+        Judged::invalid(format!(
+            "Give {d} significant figures: {}. An answer is right when, rounded to {d} significant figures, it is the correct value rounded to {d}.",
+            short.join(", ")
+        ))
+    })
 }
 
 /// The named slips of a diagnosis, as a message (None for the others).

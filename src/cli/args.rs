@@ -106,7 +106,7 @@ fn parse_percent(s: &str) -> Result<f64, String> {
     if v.is_finite() && (0.0..=100.0).contains(&v) {
         Ok(v)
     } else {
-        Err(format!("{v} is not a percentage from 0 to 100"))
+        Err(format!("{} is not a percentage from 0 to 100", crate::numbers::format_number(v)))
     }
 }
 

@@ -361,7 +361,14 @@ fn apply_params(ex: &Exercise, overrides: &[String]) -> Result<Vec<f64>, String>
             value.trim().parse().map_err(|_| format!("--param {}: '{}' is not a number", clean(name), clean(value)))?;
         let [lo, hi] = ex.spec.params[i].range;
         if !(lo..=hi).contains(&v) {
-            return Err(format!("--param {name}={v} is outside the allowed range [{lo}, {hi}]"));
+            let n = crate::numbers::format_number;
+            return Err(format!(
+                "--param {}={} is outside the allowed range [{}, {}]",
+                clean(name.trim()),
+                n(v),
+                n(lo),
+                n(hi)
+            ));
         }
         params[i] = v;
     }
@@ -710,7 +717,7 @@ fn lab(course: &Course, a: &LabArgs, out: Out, err: Out) -> i32 {
     if let Some(t) = a.evolve
         && !(t.is_finite() && (0.0..=1e6).contains(&t))
     {
-        return fail(err, &format!("--evolve {} must be a time from 0 to 10⁶", crate::numbers::short(t)));
+        return fail(err, &format!("--evolve {} must be a time from 0 to 10⁶", crate::numbers::format_number(t)));
     }
     let req = Request {
         preset: a.preset.clone(),

@@ -253,7 +253,7 @@ pub fn grade(course: &Course, g: &GradeArgs, out: Out, err: Out) -> i32 {
             .map(|s| format!("{} ({:.1}%)", clean(s.student.as_deref().unwrap_or(&s.file)), s.percent))
             .collect();
         if !below.is_empty() {
-            let _ = writeln!(err, "lagrange: below {min}%: {}", below.join(", "));
+            let _ = writeln!(err, "lagrange: below {}%: {}", crate::numbers::format_number(min), below.join(", "));
             return FAILED;
         }
     }

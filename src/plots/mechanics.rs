@@ -263,14 +263,15 @@ fn kapitza(p: &Params, results: bool) -> Result<Plot, PlotError> {
 fn kepler(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let (k, mu, e, j) = (positive(p, "k")?, positive(p, "mu")?, get(p, "E"), positive(p, "J")?);
     if e.is_nan() || e >= 0.0 {
-        return Err(PlotError::Params(format!("E = {e} must be negative for a bound orbit")));
+        return Err(PlotError::Params(format!("E = {} must be negative for a bound orbit", crate::numbers::format_number(e))));
     }
     let ueff = |r: f64| j * j / (2.0 * mu * r * r) - k / r;
     // Turning points: E r² + k r − J²/2μ = 0.
     let disc = k * k + 2.0 * e * j * j / mu;
     if disc < 0.0 {
         return Err(PlotError::Params(format!(
-            "E = {e} is below the minimum of the effective potential, {}",
+            "E = {} is below the minimum of the effective potential, {}",
+            crate::numbers::format_number(e),
             short(-mu * k * k / (2.0 * j * j))
         )));
     }
@@ -367,7 +368,7 @@ fn double_pendulum(p: &Params, results: bool) -> Result<Plot, PlotError> {
 fn chain(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let n = get(p, "n").round();
     if !(2.0..=200.0).contains(&n) {
-        return Err(PlotError::Params(format!("n = {n} must be between 2 and 200")));
+        return Err(PlotError::Params(format!("n = {} must be between 2 and 200", crate::numbers::format_number(n))));
     }
     let n = n as usize;
     let (k, m) = (positive(p, "k")?, positive(p, "m")?);
@@ -415,7 +416,7 @@ fn legendre(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let (f, name, (v0, v1), lf): Choice = match kind as i64 {
         0 => {
             if !(beta > 1.0 && beta <= 10.0) {
-                return Err(PlotError::Params(format!("beta = {beta} must be in (1, 10]")));
+                return Err(PlotError::Params(format!("beta = {} must be in (1, 10]", crate::numbers::format_number(beta))));
             }
             let lf = lg::power_over_exponent(beta, slope)?;
             (
@@ -427,7 +428,7 @@ fn legendre(p: &Params, results: bool) -> Result<Plot, PlotError> {
         }
         1 => (Box::new(|v: f64| v.abs()), "f(v) = |v|".into(), (-2.5, 2.5), lg::absolute_value(slope)?),
         2 => (Box::new(|v: f64| v.exp()), "f(v) = e^v".into(), (-3.0, 2.0), lg::exponential(slope)?),
-        _ => return Err(PlotError::Params(format!("kind = {kind}: use 0 for |v|^β/β, 1 for |v|, 2 for e^v"))),
+        _ => return Err(PlotError::Params(format!("kind = {}: use 0 for |v|^β/β, 1 for |v|, 2 for e^v", crate::numbers::format_number(kind)))),
     };
     let vs: Vec<f64> = (0..=800).map(|i| v0 + (v1 - v0) * i as f64 / 800.0).collect();
     let fs: Vec<f64> = vs.iter().map(|v| f(*v)).collect();

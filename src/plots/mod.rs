@@ -23,9 +23,9 @@ pub enum PlotError {
     UnknownParam { plot: String, name: String, known: String },
     #[error("--param {name}: '{value}' is not a number")]
     NotANumber { name: String, value: String },
-    #[error("--param {name}: {value} is not finite")]
+    #[error("--param {name}: {} is not finite", crate::numbers::format_number(*.value))]
     NotFinite { name: String, value: f64 },
-    #[error("{name} = {value} must be positive")]
+    #[error("{name} = {} must be positive", crate::numbers::format_number(*.value))]
     NotPositive { name: String, value: f64 },
     /// Parameters that do not make sense together (a bound orbit needs E < 0, …).
     #[error("{0}")]

@@ -2,7 +2,7 @@
 //! that are right.
 
 use crate::answer::feedback::{Diagnosis, diagnose};
-use crate::answer::values::{components, evaluate, explain_component, printed_list};
+use crate::answer::values::{components, evaluate, explain_component, printed_list, too_few_figures};
 use crate::answer::{Judged, Judging, Kind, Message, SpecContext};
 use crate::expr::{Expr, parse_list};
 use serde::{Deserialize, Serialize};
@@ -51,6 +51,9 @@ pub(crate) fn read_list(input: &str, cx: &Judging, length: usize, format: &str) 
             ))
             .with_parsed(printed_list(&exprs)),
         ));
+    }
+    if let Some(j) = too_few_figures(cx, input) {
+        return Err(Box::new(j.with_parsed(printed_list(&exprs))));
     }
     Ok(exprs)
 }

@@ -24,6 +24,12 @@ impl Kind for Spec {
         &["2.5", "3*pi/2", "sqrt(3)/2", "inf"]
     }
     fn judge(&self, input: &str, cx: &Judging) -> Judged {
+        // Too few figures is a format problem, refused before the value is looked at.
+        if let Ok(e) = crate::expr::parse_formula(input, cx.scope)
+            && let Some(j) = crate::answer::values::too_few_figures(cx, input)
+        {
+            return j.with_parsed(e.to_string());
+        }
         super::formula::judge_single(input, cx)
     }
 }

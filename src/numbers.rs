@@ -25,19 +25,27 @@ pub fn format_number(x: f64) -> String {
 
 /// A number for a message: four significant digits.
 pub fn short(x: f64) -> String {
+    short_digits(x, 4)
+}
+
+/// A number for a message with `digits` significant digits (at least 1): fixed decimals
+/// from 1e-3 to 1e5, exponent notation outside, trailing zeros of the decimals dropped.
+pub fn short_digits(x: f64, digits: usize) -> String {
     if !x.is_finite() {
         return format_number(x);
     }
     if x == 0.0 {
         return "0".into();
     }
+    let digits = digits.clamp(1, 17);
     let a = x.abs();
     if (1e-3..1e5).contains(&a) {
-        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+        let decimals = (digits as i32 - 1 - a.log10().floor() as i32).max(0) as usize;
         let s = format!("{x:.decimals$}");
         if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
     } else {
-        format!("{x:.3e}")
+        let decimals = digits - 1;
+        format!("{x:.decimals$e}")
     }
 }
 

@@ -154,17 +154,29 @@ pub fn differs(cx: &Judging, i: usize, got: f64, want: f64) -> Message {
         .and_value(format!(": yours is {yours}, the correct one {correct}"))
 }
 
-/// Two values in the short display, with more digits when the short forms would read alike
-/// ("yours is 12.77, the correct one 12.77" tells a student nothing). Rounding noise
-/// against `scale` (the reference's, [`Judging::scale`]) is 0.
+/// Two values in the short display, with as many more digits as it takes for them to read
+/// differently ("yours is 12.77, the correct one 12.77" tells a student nothing; 1.5539
+/// beside 1.5541 needs five). Rounding noise against `scale` (the reference's,
+/// [`Judging::scale`]) is 0.
 pub(crate) fn distinct_pair(a: f64, b: f64, scale: f64) -> (String, String) {
     let (a, b) = (crate::numbers::denoised(a, scale), crate::numbers::denoised(b, scale));
     let (sa, sb) = (short(a), short(b));
     if sa != sb || a == b {
         return (sa, sb);
     }
-    let exact = |x: f64| crate::numbers::format_number(x);
-    (exact(a), exact(b))
+    for digits in 5..=17 {
+        let (sa, sb) = (crate::numbers::short_digits(a, digits), crate::numbers::short_digits(b, digits));
+        if sa != sb {
+            return (sa, sb);
+        }
+    }
+    (crate::numbers::format_number(a), crate::numbers::format_number(b))
+}
+
+/// The student's value and the reference's, as feedback shows them side by side
+/// ([`distinct_pair`] against the reference's scale).
+pub fn shown_pair(cx: &Judging, got: f64, want: f64) -> (String, String) {
+    distinct_pair(got, want, cx.scale())
 }
 
 /// Which point coordinates change `f` (values at the base points vs. with one swapped).
@@ -215,10 +227,73 @@ pub fn dependency_note(cx: &Judging, expr: &Expr, component: usize) -> Option<St
 }
 
 /// Explains component `c` (answer `e`), adding a note on variable dependence when the
-/// values alone do not tell the story.
+/// values alone do not tell the story. Where no pattern fits the whole answer, a slip in
+/// one of its terms is looked for ([`term_slip`]).
 pub fn explain_component(cx: &Judging, e: &Expr, c: usize, got: &[f64], want: &[f64]) -> Message {
     let d = diagnose(got, want, cx.tolerance);
-    with_dependency(cx, e, c, &d, explain(&d, cx, e, got, want))
+    let plain = with_dependency(cx, e, c, &d, explain(&d, cx, e, got, want));
+    if let Diagnosis::Differs(i) = d
+        && let Some(named) = term_slip(cx, e, want)
+    {
+        let (yours, correct) = shown_pair(cx, got[i], want[i]);
+        let at = at_point(cx, &cx.points[i]);
+        let values = format!(
+            " ({}yours is {yours}, the correct one {correct})",
+            if at.is_empty() { String::new() } else { format!("{}: ", at.trim_start()) }
+        );
+        return Message::slip(Message::words(named).and_value(values), plain);
+    }
+    plain
+}
+
+/// The most top-level terms [`term_slip`] tries (each costs one evaluation per point and
+/// four sums).
+const MAX_TERMS_TRIED: usize = 12;
+
+/// A slip in one top-level term of the answer: if exactly one change to exactly one term
+/// (its sign flipped, it halved, doubled or dropped) makes the answer right at every point,
+/// that change in words ("the sign of the term p is wrong"). The reference follows from it,
+/// so callers make it a slip. None with fewer than two terms (the whole-answer patterns
+/// cover one), fewer than two points (one value fits too many changes), or a term that has
+/// no value somewhere.
+fn term_slip(cx: &Judging, e: &Expr, want: &[f64]) -> Option<String> {
+    let terms = e.top_level_terms();
+    let n = want.len().min(cx.points.len());
+    if terms.len() < 2 || n < 2 {
+        return None;
+    }
+    let exprs: Vec<Expr> = terms.iter().map(|&(_, id)| e.subtree(id)).collect();
+    let mut scratch = Vec::new();
+    let mut values: Vec<Vec<f64>> = Vec::with_capacity(terms.len());
+    for (&(sign, _), t) in terms.iter().zip(&exprs) {
+        let v: Vec<f64> = cx.points[..n].iter().map(|p| sign * t.eval_with(p, &mut scratch)).collect();
+        if v.iter().any(|x| !x.is_finite()) {
+            return None;
+        }
+        values.push(v);
+    }
+    // (factor on the term that makes the answer right, what the term's slip is)
+    let changes: [(f64, &str); 4] = [
+        (-1.0, "the sign of the term {} is wrong"),
+        (0.5, "the term {} is twice what it should be"),
+        (2.0, "the term {} is half what it should be"),
+        (0.0, "the term {} should not be there"),
+    ];
+    let mut found: Option<String> = None;
+    for t in 0..terms.len().min(MAX_TERMS_TRIED) {
+        for (k, words) in changes {
+            let fixed: Vec<f64> = (0..n)
+                .map(|i| values.iter().enumerate().map(|(s, v)| if s == t { k * v[i] } else { v[i] }).sum())
+                .collect();
+            if (0..n).all(|i| close(fixed[i], want[i], cx.tolerance)) {
+                if found.is_some() {
+                    return None;
+                }
+                found = Some(words.replace("{}", &exprs[t].to_string()));
+            }
+        }
+    }
+    found
 }
 
 /// `base` with the note on variable dependence in front, for the diagnoses whose values

@@ -89,10 +89,11 @@ impl Kind for Spec {
         ];
         let i = (0..cx.points.len()).find(|&i| !close(got[c][i], want[c][i], cx.tolerance)).unwrap_or(0);
         let also = if wrong.len() > 1 { " (and more of the three conditions fail)" } else { "" };
+        let (yours, correct) = crate::answer::values::shown_pair(cx, got[c][i], want[c][i]);
         done(Judged::scored(
             0.0,
             Message::words(format!("{}{}", what[c], at_point(cx, &cx.points[i])))
-                .and_value(format!(": yours gives {}, the true motion {}", cx.shown(got[c][i]), cx.shown(want[c][i])))
+                .and_value(format!(": yours gives {yours}, the true motion {correct}"))
                 .and_words(format!("{also}.")),
         ))
     }

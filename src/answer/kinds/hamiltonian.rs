@@ -85,8 +85,9 @@ impl Kind for Spec {
             format!("d{}/dt = −∂H/∂{}", self.momenta[c - n], self.coordinates[c - n])
         };
         let i = (0..cx.points.len()).find(|&i| !close(got[c][i], want[c][i], cx.tolerance)).unwrap_or(0);
+        let (yours, correct) = crate::answer::values::shown_pair(cx, got[c][i], want[c][i]);
         let differs = Message::words(format!("Hamilton's equation {what} differs{}", at_point(cx, &cx.points[i])))
-            .and_value(format!(": yours gives {}, the correct value is {}", cx.shown(got[c][i]), cx.shown(want[c][i])))
+            .and_value(format!(": yours gives {yours}, the correct value is {correct}"))
             .and_words(".");
         if let Diagnosis::Factor(f) = factor {
             let named = Message::words(capitalize(&format!("the flow of your H: {}", factor_message(f))));

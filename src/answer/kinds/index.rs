@@ -109,14 +109,16 @@ impl Kind for Spec {
             let at: Vec<String> =
                 declared.iter().zip(&cx.points[i]).map(|(c, x)| format!("{c}={}", *x as usize)).collect();
             let at = if at.is_empty() { String::new() } else { format!("at {}: ", at.join(", ")) };
-            format!(" ({at}yours is {}, the correct value {})", cx.shown(got[i]), cx.shown(want[i]))
+            let (yours, correct) = crate::answer::values::shown_pair(cx, got[i], want[i]);
+            format!(" ({at}yours is {yours}, the correct value {correct})")
         };
         let named = |text: String| Message::words(text).and_value(first_values());
         // Where the values differ, in words and values: also what a withheld slip says.
         let wrong_on = || {
             let bad: Vec<usize> = (0..got.len()).filter(|&i| !close(got[i], want[i], cx.tolerance)).collect();
             let i = bad.first().copied().unwrap_or(0);
-            let values = format!(": yours is {}, the correct value {}", cx.shown(got[i]), cx.shown(want[i]));
+            let (yours, correct) = crate::answer::values::shown_pair(cx, got[i], want[i]);
+            let values = format!(": yours is {yours}, the correct value {correct}");
             if declared.is_empty() {
                 // No free indices: the one value is the answer.
                 return Message::words("Not the value of this contraction").and_value(values);

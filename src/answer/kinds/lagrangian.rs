@@ -190,11 +190,9 @@ impl Kind for Spec {
         let c = wrong[0];
         let coordinate = &self.coordinates[c];
         let i = (0..cx.points.len()).find(|&i| !close(got[c][i], want[c][i], cx.tolerance)).unwrap_or(0);
-        let differs = Message::words(at_point(cx, &cx.points[i])).and_value(format!(
-            ": your L gives d²{coordinate}/dt² = {}, the correct one is {}",
-            cx.shown(got[c][i]),
-            cx.shown(want[c][i])
-        ));
+        let (yours, correct) = crate::answer::values::shown_pair(cx, got[c][i], want[c][i]);
+        let differs = Message::words(at_point(cx, &cx.points[i]))
+            .and_value(format!(": your L gives d²{coordinate}/dt² = {yours}, the correct one is {correct}"));
         let detail = match diagnose(&got[c], &want[c], cx.tolerance) {
             Diagnosis::Factor(f) => Message::slip(
                 Message::words(format!(": its acceleration is off by a factor: {}", factor_message(f))),

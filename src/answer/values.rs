@@ -88,12 +88,13 @@ pub fn close_message(cx: &Judging) -> String {
 /// For an exercise that asks for `d` significant figures, an answer with a plain number
 /// typed with fewer is refused as a format problem (not counted as an attempt), whatever
 /// the variant: that 1.5 happens to be 1.50 in one variant must not make it right there and
-/// wrong in the next. A typed zero is exempt (0 is exact).
+/// wrong in the next. A whole number typed without a decimal point (`8`, `0`) is taken as
+/// exact and judged by its value.
 pub fn too_few_figures(cx: &Judging, input: &str) -> Option<Judged> {
     let d = cx.tolerance.digits?;
     let short: Vec<String> = crate::expr::bare_numbers(input)
         .into_iter()
-        .filter(|n| n.chars().any(|c| c.is_ascii_digit() && c != '0') || n.contains(['e', 'E']))
+        .filter(|n| n.contains(['.', 'e', 'E']))
         .filter_map(|n| {
             let k = crate::expr::significant_digits(&n);
             (k < usize::from(d)).then(|| format!("{} has {k}", crate::text::clean(&n)))
@@ -241,7 +242,11 @@ pub fn explain_component(cx: &Judging, e: &Expr, c: usize, got: &[f64], want: &[
             " ({}yours is {yours}, the correct one {correct})",
             if at.is_empty() { String::new() } else { format!("{}: ", at.trim_start()) }
         );
-        return Message::slip(Message::words(named).and_value(values), plain);
+        let named = match dependency_note(cx, e, c) {
+            Some(note) => Message::words(format!("{note}; {named}")),
+            None => Message::words(named),
+        };
+        return Message::slip(named.and_value(values), plain);
     }
     plain
 }

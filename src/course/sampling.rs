@@ -18,6 +18,11 @@
 //! close the widest gap any variable's values still leave in the feasible span, so the
 //! coverage holds within the part of each range the constraints allow.
 //!
+//! Then the ends themselves: each variable at the exact low and high end of its range (the
+//! others at a hypercube point), and corners of the box (all of them for up to three
+//! variables, else the all-low and all-high ones), where the constraints allow and the
+//! reference is defined ([`add_ends`]).
+//!
 //! Deterministic: the generator is seeded from the exercise id and the parameter values, so
 //! the same answer always gets the same verdict.
 
@@ -71,6 +76,13 @@ fn seed(ex: &Exercise, params: &[f64]) -> u64 {
 /// The value at share `u` ∈ [0, 1] of a range, on its scale.
 pub fn at_share(range: [f64; 2], scale: Scale, u: f64) -> f64 {
     let u = u.clamp(0.0, 1.0);
+    // The ends exactly, whatever the rounding of the arithmetic below.
+    if u == 0.0 {
+        return range[0];
+    }
+    if u == 1.0 {
+        return range[1];
+    }
     match scale {
         Scale::Linear => range[0] + (range[1] - range[0]) * u,
         Scale::Log => (range[0].ln() + (range[1].ln() - range[0].ln()) * u).exp(),
@@ -181,8 +193,54 @@ fn sample(ex: &Exercise, params: &[f64]) -> Result<Samples, SampleError> {
             return Err(SampleError(no_point(&why)));
         }
     }
+    add_ends(ex, params, &mut kept);
     let (shares, references): (Vec<Vec<f64>>, Vec<Value>) = kept.into_iter().unzip();
     Ok(Samples { points: shares.iter().map(|u| value(u)).collect(), references })
+}
+
+/// With at most this many variables every corner of the box is probed (2³ = 8 points).
+const ALL_CORNERS_UP_TO: usize = 3;
+
+/// Points at the exact ends of the ranges, after the hypercube's: each variable at its low
+/// and its high end with the others at one of the hypercube's points (a different one for
+/// each), the two corners where all are low or all high, and with few variables every
+/// corner. An answer wrong only on the last few percent of a range (beyond the hypercube's
+/// outermost level, within 1.5 % of an end) is caught there. At most 2d + 8 points; a point
+/// where a constraint fails or the reference is undefined (an end where it divides by
+/// zero) is skipped, as are repeats. The same for the same exercise and parameters, as the
+/// hypercube is.
+fn add_ends(ex: &Exercise, params: &[f64], kept: &mut Vec<(Vec<f64>, Value)>) {
+    let vars = &ex.spec.variables;
+    let d = vars.len();
+    if d == 0 || kept.is_empty() {
+        return;
+    }
+    let base: Vec<Vec<f64>> = kept.iter().map(|(u, _)| u.clone()).collect();
+    let mut candidates: Vec<Vec<f64>> = Vec::new();
+    for j in 0..d {
+        for (end, offset) in [(0.0, 0), (1.0, base.len() / 2)] {
+            let mut u = base[(j + offset) % base.len()].clone();
+            u[j] = end;
+            candidates.push(u);
+        }
+    }
+    if d <= ALL_CORNERS_UP_TO {
+        for mask in 0..(1usize << d) {
+            candidates.push((0..d).map(|j| if mask >> j & 1 == 1 { 1.0 } else { 0.0 }).collect());
+        }
+    } else {
+        candidates.push(vec![0.0; d]);
+        candidates.push(vec![1.0; d]);
+    }
+    let value = |u: &[f64]| -> Vec<f64> { vars.iter().zip(u).map(|(v, &u)| at_share(v.range, v.scale, u)).collect() };
+    for u in candidates {
+        if kept.iter().any(|(k, _)| *k == u) {
+            continue;
+        }
+        if let Ok(r) = reference_at(ex, params, &value(&u)) {
+            kept.push((u, r));
+        }
+    }
 }
 
 fn no_point(why: &str) -> String {

@@ -54,6 +54,9 @@ impl Kind for Spec {
             Err(e) => return Judged::parse_failed(input, &e),
         };
         let parsed = expr.to_string();
+        if let Some(m) = super::lagrangian::not_finite(&expr, cx, "principal function") {
+            return Judged::scored(0.0, m).with_parsed(parsed);
+        }
         let Some(slots) = self.names().iter().map(|n| cx.scope.resolve(n)).collect::<Option<Vec<usize>>>() else {
             return Judged::invalid("this exercise cannot be checked: its arguments are not variables");
         };

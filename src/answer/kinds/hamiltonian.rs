@@ -52,6 +52,9 @@ impl Kind for Spec {
             Err(e) => return Judged::parse_failed(input, &e),
         };
         let parsed = expr.to_string();
+        if let Some(m) = super::lagrangian::not_finite(&expr, cx, "Hamiltonian") {
+            return Judged::scored(0.0, m).with_parsed(parsed);
+        }
         let (Some(first), Some(second)) = (slots(cx.scope, &self.coordinates), slots(cx.scope, &self.momenta)) else {
             return Judged::invalid("this exercise cannot be checked: its coordinates are not variables");
         };

@@ -75,6 +75,71 @@ pub(crate) fn require_variables(cx: &SpecContext, names: &[String], what: &str) 
         .collect()
 }
 
+/// Refuses a function that is not a real-valued function of the state: an infinite (or
+/// undefined) constant term, whose derivatives are all zero and would pass every
+/// comparison of equations, or a value that is not finite at a sample state. `what` names
+/// the function ("Lagrangian", "Hamiltonian", "principal function").
+pub(crate) fn not_finite(expr: &Expr, cx: &Judging, what: &str) -> Option<Message> {
+    let mut scratch = Vec::new();
+    for (sign, id) in expr.top_level_terms() {
+        let term = expr.subtree(id);
+        if term.used_vars().is_empty() {
+            let x: f64 = sign * term.eval_with(&[] as &[f64], &mut scratch);
+            if !x.is_finite() {
+                return Some(Message::words(format!(
+                    "Your {what} has the constant term {term}, which is {}: an infinite constant is not a real-valued function, so it has no equations of motion. Leave it out (a finite constant may stay).",
+                    if x.is_nan() { "undefined" } else { "infinite" }
+                )));
+            }
+        }
+    }
+    cx.points.iter().find(|p| !expr.eval_with(p, &mut scratch).is_finite()).map(|p| {
+        Message::words(format!(
+            "Your {what} is not finite{}: a {what} is a real-valued function of the state, finite wherever the motion goes.",
+            at_point(cx, p)
+        ))
+    })
+}
+
+/// How far rounding can move the accelerations of a Lagrangian at a state: the
+/// Euler-Lagrange force `∂L/∂q − (∂²L/∂q̇∂q)·q̇ − ∂²L/∂q̇∂t` is a difference of terms that
+/// may be huge and cancel (a total derivative `d/dt(10¹² sin θ)` adds ±10¹² cos θ θ̇ to
+/// both), so its rounding is relative to the size of those terms, not to the result; the
+/// mass matrix carries it into q̈. Zero where nothing can be said (a singular M).
+fn rounding_slack(f: &StudentFunction, s: &State) -> Vec<f64> {
+    use num_dual::{Dual64, HyperDual64};
+    let n = f.first.len();
+    let sizes: Vec<f64> = (0..n)
+        .map(|i| {
+            let q: Vec<Dual64> =
+                s.q.iter().enumerate().map(|(j, &x)| Dual64::new(x, if i == j { 1.0 } else { 0.0 })).collect();
+            let qd: Vec<Dual64> = s.qd.iter().map(|&x| Dual64::from_re(x)).collect();
+            let grad = Lagrangian::value(f, &q, &qd, Dual64::from_re(s.t)).eps;
+            let q: Vec<HyperDual64> = s.q.iter().zip(&s.qd).map(|(&x, &v)| HyperDual64::new(x, 0.0, v, 0.0)).collect();
+            let qd: Vec<HyperDual64> = s
+                .qd
+                .iter()
+                .enumerate()
+                .map(|(j, &x)| HyperDual64::new(x, if i == j { 1.0 } else { 0.0 }, 0.0, 0.0))
+                .collect();
+            let flow = Lagrangian::value(f, &q, &qd, HyperDual64::new(s.t, 0.0, 1.0, 0.0)).eps1eps2;
+            grad.abs() + flow.abs()
+        })
+        .collect();
+    let m = crate::physics::lagrangian::mass_matrix(f, s);
+    let Some(inv) = m.try_inverse() else { return vec![0.0; n] };
+    (0..n)
+        .map(|i| {
+            let x: f64 = (0..n).map(|j| inv[(i, j)].abs() * sizes[j]).sum();
+            if x.is_finite() { ROUNDING * x } else { 0.0 }
+        })
+        .collect()
+}
+
+/// The relative rounding allowed in the Euler-Lagrange force's terms: a few hundred units
+/// in the last place, for the derivative passes and the sums over coordinates.
+const ROUNDING: f64 = 256.0 * f64::EPSILON;
+
 impl Spec {
     fn velocities(&self) -> Vec<String> {
         self.coordinates.iter().map(|c| format!("d{c}")).collect()
@@ -114,6 +179,9 @@ impl Kind for Spec {
         else {
             return Judged::invalid("this exercise cannot be checked: its coordinates are not variables");
         };
+        if let Some(m) = not_finite(&expr, cx, "Lagrangian") {
+            return Judged::scored(0.0, m).with_parsed(parsed);
+        }
         let time = cx.scope.resolve("t");
         let n = self.coordinates.len();
         let student = |base: &[f64]| -> Result<Vec<f64>, CoreError> {
@@ -149,8 +217,20 @@ impl Kind for Spec {
                 }
             }
         }
-        let got: Vec<Vec<f64>> = (0..n).map(|c| per_point.iter().map(|a| a[c]).collect()).collect();
+        let mut got: Vec<Vec<f64>> = (0..n).map(|c| per_point.iter().map(|a| a[c]).collect()).collect();
         let want = components(cx.references, n);
+        // Differences within the rounding of the answer's own terms are no difference: an
+        // exact total derivative of any size is accepted (and a real error still is not).
+        for (k, p) in cx.points.iter().enumerate() {
+            let f = StudentFunction { expr: &expr, base: p, first: first.clone(), second: second.clone(), time };
+            let (q, qd, t) = f.state();
+            let slack = rounding_slack(&f, &State { q, qd, t });
+            for c in 0..n {
+                if (got[c][k] - want[c][k]).abs() <= slack[c] {
+                    got[c][k] = want[c][k];
+                }
+            }
+        }
         let wrong: Vec<usize> =
             (0..n).filter(|&c| diagnose(&got[c], &want[c], cx.tolerance) != Diagnosis::Correct).collect();
         let done = |j: Judged| j.with_parsed(parsed.clone()).with_got(per_point.clone());
@@ -169,15 +249,29 @@ impl Kind for Spec {
             }
             r
         };
-        let flipped = cx.points.iter().all(|p| {
+        // Points at rest where the reference has no force (an end of a range at an
+        // equilibrium) say nothing either way; at least one point must have one.
+        let (mut flipped, mut forced) = (true, 0);
+        for p in cx.points {
             let rest = at_rest(p);
             match ((cx.reference_at)(&rest), student(&rest)) {
                 (Some(Value::Numbers(r)), Ok(s)) => {
-                    r.iter().any(|x| x.abs() > 1e-9) && r.iter().zip(&s).all(|(a, b)| close(-a, *b, cx.tolerance))
+                    if r.iter().all(|x| x.abs() <= 1e-9) {
+                        continue;
+                    }
+                    forced += 1;
+                    if !r.iter().zip(&s).all(|(a, b)| close(-a, *b, cx.tolerance)) {
+                        flipped = false;
+                        break;
+                    }
                 }
-                _ => false,
+                _ => {
+                    flipped = false;
+                    break;
+                }
             }
-        });
+        }
+        let flipped = flipped && forced > 0;
         if flipped {
             return done(Judged::scored(
                 0.0,

@@ -76,12 +76,17 @@ fn levi_civita_family() {
     accepts(
         &c,
         "2.10-eps-contract-two",
-        &["2 delta(k,m)", "2δ_km", "delta(k,m) + delta(m,k)", "eps(i,j,k) eps(i,j,m)"],
+        &["2 delta(k,m)", "2δ_km", "delta(k,m) + delta(m,k)"],
     );
     rejects(
         &c,
         "2.10-eps-contract-two",
-        &[("3 delta(k,m)", "3/2 times"), ("delta(k,m)", "1/2 times"), ("-2 delta(k,m)", "sign")],
+        &[
+            ("eps(i,j,k) eps(i,j,m)", "without ε (eps)"),
+            ("3 delta(k,m)", "3/2 times"),
+            ("delta(k,m)", "1/2 times"),
+            ("-2 delta(k,m)", "sign"),
+        ],
     );
     accepts(&c, "2.10-eps-contract-all", &["6", "2*3", "6.0", "12/2", "3 + 3"]);
     rejects(&c, "2.10-eps-contract-all", &[("3", "1/2 times"), ("-6", "sign"), ("27", "differs")]);
@@ -120,11 +125,11 @@ fn legendre_family() {
             ("2/3 p^(3/2)", "undefined at p = -"),
             ("abs(p)^(3/2)/3", "1/2 times"),
             ("abs(p)^3/3", "differs"),
-            ("2/3 abs(p)^(3/2) + 1", "differs"),
+            ("2/3 abs(p)^(3/2) + 1", "The term 1 should not be there"),
         ],
     );
     accepts(&c, "9.2-legendre-exp", &["p ln(p) - p", "p (log(p) - 1)", "p*ln(p/e)"]);
-    rejects(&c, "9.2-legendre-exp", &[("p ln(p) + p", "differs"), ("1/(p ln(p) - p)", "reciprocal")]);
+    rejects(&c, "9.2-legendre-exp", &[("p ln(p) + p", "The sign of the term p is wrong"), ("1/(p ln(p) - p)", "reciprocal")]);
     accepts(&c, "9.3-legendre-abs", &["inf", "∞", "infinity"]);
     rejects(&c, "9.3-legendre-abs", &[("0", "differs"), ("-inf", "differs"), ("1.5", "differs")]);
     accepts(&c, "9.3-legendre-abs-inside", &["0", "0.0", "-0"]);
@@ -259,8 +264,10 @@ fn verdicts_are_deterministic_and_report_samples() {
     let b = verdict(&c, "13.2-growth-rate", "omega0 sqrt((I3-I2)/I1)");
     assert_eq!(a, b);
     // Coupled constraints (I1 < I2 < I3): the design adds points until every variable's
-    // feasible range is covered, up to twice the 12 asked for.
-    assert!((12..=24).contains(&a.samples.len()), "{} samples", a.samples.len());
+    // feasible range is covered, up to twice the 12 asked for, then the ends of the ranges
+    // where the constraints allow (at most 2d + 8 more).
+    let d = a.samples[0].at.values.len();
+    assert!((12..=24 + 2 * d + 8).contains(&a.samples.len()), "{} samples", a.samples.len());
     for s in &a.samples {
         let v = &s.at.values;
         assert!(v[0] < v[1] && v[1] < v[2] && v[2] < v[0] + v[1], "sampled moments obey the constraints: {v:?}");

@@ -247,12 +247,13 @@ fn check_keeps_values_back_unless_revealed_and_follows_an_assignments_reveal() {
     let id = "1.3-pendulum-period-ratio";
     let ex = course.find(id).unwrap();
     let want = short(lagrange::course::sampling::samples(ex, &ex.default_params()).unwrap().references[0].numbers()[0]);
-    let study = lagrange(dir.path(), &["check", id, "1.2"]);
+    // 1.200: four figures, as the exercise asks, and a wrong value.
+    let study = lagrange(dir.path(), &["check", id, "1.200"]);
     assert_eq!(study.code, 1);
     assert!(!study.out.contains(&want), "study mode shows the value {want}: {}", study.out);
-    let json = lagrange(dir.path(), &["check", id, "1.2", "--json"]);
+    let json = lagrange(dir.path(), &["check", id, "1.200", "--json"]);
     assert!(!json.out.contains(&want[..4]) && !json.out.contains("expected"), "{}", json.out);
-    let revealed = lagrange(dir.path(), &["check", id, "1.2", "--reveal"]);
+    let revealed = lagrange(dir.path(), &["check", id, "1.200", "--reveal"]);
     assert!(revealed.out.contains(&format!("the correct one {want}")), "{}", revealed.out);
     // The assignment's reveal decides, for this student's variant.
     let a: Value = serde_json::from_str(&std::fs::read_to_string(HW1).unwrap()).unwrap();
@@ -268,10 +269,16 @@ fn check_keeps_values_back_unless_revealed_and_follows_an_assignments_reveal() {
         assert_eq!(r.out.contains("2 times"), shows_slip, "{reveal}: {}", r.out);
         let r = lagrange(
             dir.path(),
-            &["check", id, "1.2", "--assignment", path.to_str().unwrap(), "--student", "ada@uni.edu"],
+            &["check", id, "1.200", "--assignment", path.to_str().unwrap(), "--student", "ada@uni.edu"],
         );
         let adas = short(reference(course.find(id).unwrap(), &course.version, "ada@uni.edu")[0]);
         assert_eq!(r.out.contains(&adas), shows_value, "{reveal}: {}", r.out);
+        // Too few figures is a format error, shown at every level and not counted.
+        let r = lagrange(
+            dir.path(),
+            &["check", id, "1.2", "--assignment", path.to_str().unwrap(), "--student", "ada@uni.edu"],
+        );
+        assert_eq!(r.code, 2, "{reveal}: {}", r.out);
         assert!(r.out.contains("Give 4 significant figures"), "format errors at every level: {}", r.out);
     }
     let r = lagrange(dir.path(), &["check", "2.10-eps-contract-all", "6", "--assignment", HW1]);
@@ -282,7 +289,7 @@ fn check_keeps_values_back_unless_revealed_and_follows_an_assignments_reveal() {
 #[test]
 fn grade_reports_and_gradescope_follow_the_reveal() {
     let dir = tempfile::tempdir().unwrap();
-    let sub = json!({"student": "ada@uni.edu", "answers": {"2.10-eps-delta": "2 delta(j,l) delta(k,m) - 2 delta(j,m) delta(k,l)", "1.3-pendulum-period-ratio": "1.2"}});
+    let sub = json!({"student": "ada@uni.edu", "answers": {"2.10-eps-delta": "2 delta(j,l) delta(k,m) - 2 delta(j,m) delta(k,l)", "1.3-pendulum-period-ratio": "1.200"}});
     write(dir.path(), "ada.json", &sub);
     let course = common::bundled();
     let adas = short(reference(course.find("1.3-pendulum-period-ratio").unwrap(), &course.version, "ada@uni.edu")[0]);
@@ -628,7 +635,7 @@ fn the_tui_on_an_assignment_shows_its_exercises_points_and_writes_the_submission
     assert_eq!(app.course.exercises().count(), 5);
     common::press(&mut app, &[K::Code(KeyCode::Enter)]);
     assert_eq!(app.current_exercise().unwrap().id(), "1.3-pendulum-period-ratio");
-    common::press(&mut app, &[K::Text("1.2"), K::Code(KeyCode::Enter)]);
+    common::press(&mut app, &[K::Text("1.200"), K::Code(KeyCode::Enter)]);
     let screen = common::screen_text(&app);
     let adas = short(reference(course.find("1.3-pendulum-period-ratio").unwrap(), &course.version, "ada@uni.edu")[0]);
     assert!(screen.contains("Not yet") && !screen.contains(&adas), "{screen}");
@@ -640,7 +647,7 @@ fn the_tui_on_an_assignment_shows_its_exercises_points_and_writes_the_submission
     assert_eq!(effects, [lagrange::tui::app::Effect::WriteSubmission]);
     assert!(!lagrange::tui::carry_out(&mut app, lagrange::tui::app::Action::WriteSubmission, None));
     let doc: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
-    assert_eq!(doc["answers"], json!({"1.3-pendulum-period-ratio": "1.2"}));
+    assert_eq!(doc["answers"], json!({"1.3-pendulum-period-ratio": "1.200"}));
     assert!(app.status.as_deref().is_some_and(|s| s.contains("1 of 5 answered")), "{:?}", app.status);
 }
 

@@ -55,7 +55,7 @@ fn the_answer_field_has_the_keys_on_every_way_onto_an_exercise() {
 fn quitting_and_the_solution_ask_once_outside_the_field() {
     let mut a = app(80, 24);
     open(&mut a, "2.2-fermat-crossing");
-    press(&mut a, &[K::Text("0.5"), enter(), K::Code(KeyCode::Esc)]);
+    press(&mut a, &[K::Text("0.5000"), enter(), K::Code(KeyCode::Esc)]);
     assert_eq!(a.context(), Context::Text);
     assert!(press(&mut a, &[K::Text("q")]).is_empty(), "the first q only asks");
     assert!(a.status.as_deref().unwrap().contains("Press q again"));

@@ -73,8 +73,13 @@ pub fn diagnose(got: &[f64], want: &[f64], tol: Tolerance) -> Diagnosis {
             return Diagnosis::Factor(c);
         }
     }
-    let rel =
-        (0..n).map(|i| (got[i] - want[i]).abs() / want[i].abs().max(got[i].abs()).max(1e-300)).fold(0.0, f64::max);
+    // Relative to the values there, but never to less than a tenth of the largest: where the
+    // reference passes near zero (an end of a range, a cancellation) a tiny difference is
+    // still a near miss.
+    let floor = 0.1 * crate::numbers::scale_of(want[..n].iter().copied());
+    let rel = (0..n)
+        .map(|i| (got[i] - want[i]).abs() / want[i].abs().max(got[i].abs()).max(floor).max(1e-300))
+        .fold(0.0, f64::max);
     if rel < CLOSE_BAND {
         return Diagnosis::Close(rel);
     }

@@ -228,12 +228,19 @@ pub fn dependency_note(cx: &Judging, expr: &Expr, component: usize) -> Option<St
 }
 
 /// Explains component `c` (answer `e`), adding a note on variable dependence when the
-/// values alone do not tell the story. Where no pattern fits the whole answer, a slip in
-/// one of its terms is looked for ([`term_slip`]).
+/// values alone do not tell the story. Where no pattern fits the whole answer (or it is
+/// only close), a slip in one of its terms is looked for ([`term_slip`]).
 pub fn explain_component(cx: &Judging, e: &Expr, c: usize, got: &[f64], want: &[f64]) -> Message {
     let d = diagnose(got, want, cx.tolerance);
     let plain = with_dependency(cx, e, c, &d, explain(&d, cx, e, got, want));
-    if let Diagnosis::Differs(i) = d
+    // A near miss may be a slip in a small term too: the exact change is the better word.
+    let first_bad = || (0..got.len().min(want.len())).find(|&i| !close(got[i], want[i], cx.tolerance));
+    let at_point_index = match d {
+        Diagnosis::Differs(i) => Some(i),
+        Diagnosis::Close(_) => first_bad(),
+        _ => None,
+    };
+    if let Some(i) = at_point_index
         && let Some(named) = term_slip(cx, e, want)
     {
         let (yours, correct) = shown_pair(cx, got[i], want[i]);

@@ -73,11 +73,7 @@ fn levi_civita_family() {
             ("g", "unknown name"),
         ],
     );
-    accepts(
-        &c,
-        "2.10-eps-contract-two",
-        &["2 delta(k,m)", "2δ_km", "delta(k,m) + delta(m,k)"],
-    );
+    accepts(&c, "2.10-eps-contract-two", &["2 delta(k,m)", "2δ_km", "delta(k,m) + delta(m,k)"]);
     rejects(
         &c,
         "2.10-eps-contract-two",
@@ -129,7 +125,11 @@ fn legendre_family() {
         ],
     );
     accepts(&c, "9.2-legendre-exp", &["p ln(p) - p", "p (log(p) - 1)", "p*ln(p/e)"]);
-    rejects(&c, "9.2-legendre-exp", &[("p ln(p) + p", "The sign of the term p is wrong"), ("1/(p ln(p) - p)", "reciprocal")]);
+    rejects(
+        &c,
+        "9.2-legendre-exp",
+        &[("p ln(p) + p", "The sign of the term p is wrong"), ("1/(p ln(p) - p)", "reciprocal")],
+    );
     accepts(&c, "9.3-legendre-abs", &["inf", "∞", "infinity"]);
     rejects(&c, "9.3-legendre-abs", &[("0", "differs"), ("-inf", "differs"), ("1.5", "differs")]);
     accepts(&c, "9.3-legendre-abs-inside", &["0", "0.0", "-0"]);

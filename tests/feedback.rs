@@ -64,10 +64,22 @@ fn matrices_with_factors_and_sums_are_read() {
         assert!(v.parsed.is_some(), "{answer}");
     }
     expect(&c, "8.4-double-pendulum-mass-matrix", "m l^2 [[2, 1], [1, 1]", Outcome::Invalid, "could not read");
-    expect(&c, "8.4-double-pendulum-mass-matrix", "m [[2, 1], [1, 1]] [[1, 0], [0, 1]]", Outcome::Invalid, "one matrix");
+    expect(
+        &c,
+        "8.4-double-pendulum-mass-matrix",
+        "m [[2, 1], [1, 1]] [[1, 0], [0, 1]]",
+        Outcome::Invalid,
+        "one matrix",
+    );
     expect(&c, "8.4-double-pendulum-mass-matrix", "m l^2 [[2, 1], [1, 1, 3]]", Outcome::Invalid, "row 2");
     // A matrix inside parentheses is not one of the forms: said so, not misread.
-    expect(&c, "8.4-double-pendulum-mass-matrix", "m l^2 ([[2, 1], [1, 1]])", Outcome::Invalid, "could not read the matrix");
+    expect(
+        &c,
+        "8.4-double-pendulum-mass-matrix",
+        "m l^2 ([[2, 1], [1, 1]])",
+        Outcome::Invalid,
+        "could not read the matrix",
+    );
 }
 
 #[test]
@@ -88,7 +100,8 @@ fn matrix_slips_are_named_and_zeros_earn_no_credit() {
     let inv = "[[cosh(omega t), -sinh(omega t)/omega], [-omega sinh(omega t), cosh(omega t)]]";
     expect(&c, "9.10-liouville-flow-map", inv, Outcome::Incorrect, "inverse of the correct matrix");
     // One wrong zero entry costs credit, and the answer is never correct.
-    let v = expect(&c, "12.1-noncommuting-rotations", "[[0, 0, 1], [1, 0, 0], [0, 1, 1]]", Outcome::Incorrect, "8 of 9");
+    let v =
+        expect(&c, "12.1-noncommuting-rotations", "[[0, 0, 1], [1, 0, 0], [0, 1, 1]]", Outcome::Incorrect, "8 of 9");
     assert!((v.score - 0.75).abs() < 1e-12, "{}", v.score);
     // On a value answer the slip stays behind the feedback level.
     let d = at(&c, "12.1-noncommuting-rotations", "-[[0, 0, 1], [1, 0, 0], [0, 1, 0]]", Disclosure::Diagnosis).feedback;
@@ -131,7 +144,13 @@ fn significant_figures_are_rounding_and_too_few_are_refused_in_every_variant() {
     expect(&c, "8.1-walking-leg-period", "1.55", Outcome::Correct, "Correct");
     expect(&c, "8.1-walking-leg-period", "1.554", Outcome::Correct, "Correct");
     for wrong in ["1.56", "1.562", "1.54"] {
-        expect(&c, "8.1-walking-leg-period", wrong, Outcome::Incorrect, "rounded to 3 figures, the two are different numbers");
+        expect(
+            &c,
+            "8.1-walking-leg-period",
+            wrong,
+            Outcome::Incorrect,
+            "rounded to 3 figures, the two are different numbers",
+        );
     }
     // Too few figures: a format problem, whatever the variant (1.5 is 1.50 at l = 0.83).
     let ex = c.find("8.1-walking-leg-period").unwrap();
@@ -187,7 +206,13 @@ fn an_infinite_constant_is_refused_and_a_huge_total_derivative_accepted() {
     for k in ["1e6", "1e12", "1e15"] {
         expect(&c, "3.1-sphere-lagrangian", &format!("{l} + {k} cos(θ) θ̇"), Outcome::Correct, "Correct");
     }
-    expect(&c, "3.1-sphere-lagrangian", &format!("{l} + 1e12 cos(theta) dtheta + 1e12 sin(phi) dphi"), Outcome::Correct, "Correct");
+    expect(
+        &c,
+        "3.1-sphere-lagrangian",
+        &format!("{l} + 1e12 cos(theta) dtheta + 1e12 sin(phi) dphi"),
+        Outcome::Correct,
+        "Correct",
+    );
     // A real error beside it is still caught, and so is a small one alone.
     expect(
         &c,

@@ -292,7 +292,7 @@ fn term_slip(cx: &Judging, e: &Expr, want: &[f64]) -> Option<String> {
         (0.0, "the term {} should not be there"),
     ];
     let mut found: Option<String> = None;
-    for t in 0..terms.len().min(MAX_TERMS_TRIED) {
+    for (t, term) in exprs.iter().enumerate().take(MAX_TERMS_TRIED) {
         for (k, words) in changes {
             let fixed: Vec<f64> = (0..n)
                 .map(|i| values.iter().enumerate().map(|(s, v)| if s == t { k * v[i] } else { v[i] }).sum())
@@ -301,7 +301,7 @@ fn term_slip(cx: &Judging, e: &Expr, want: &[f64]) -> Option<String> {
                 if found.is_some() {
                     return None;
                 }
-                found = Some(words.replace("{}", &exprs[t].to_string()));
+                found = Some(words.replace("{}", &term.to_string()));
             }
         }
     }

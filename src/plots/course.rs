@@ -263,7 +263,10 @@ fn nutation(p: &Params, _results: bool) -> Result<Plot, PlotError> {
     let (i1, i3, mgl) = (positive(p, "I1")?, positive(p, "I3")?, positive(p, "mgl")?);
     let (w3, theta0, dphi0, t) = (get(p, "omega3"), get(p, "theta0"), get(p, "dphi0"), positive(p, "t")?.min(1000.0));
     if !(0.05..=PI - 0.05).contains(&theta0) {
-        return Err(PlotError::Params(format!("theta0 = {} must lie in [0.05, 3.09], away from the vertical", crate::numbers::format_number(theta0))));
+        return Err(PlotError::Params(format!(
+            "theta0 = {} must lie in [0.05, 3.09], away from the vertical",
+            crate::numbers::format_number(theta0)
+        )));
     }
     let top = nutation::HeavyTop::new(i1, i3, mgl, w3, theta0, dphi0)?;
     let path = top.integrate(t, 3000)?;

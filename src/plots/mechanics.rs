@@ -263,7 +263,10 @@ fn kapitza(p: &Params, results: bool) -> Result<Plot, PlotError> {
 fn kepler(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let (k, mu, e, j) = (positive(p, "k")?, positive(p, "mu")?, get(p, "E"), positive(p, "J")?);
     if e.is_nan() || e >= 0.0 {
-        return Err(PlotError::Params(format!("E = {} must be negative for a bound orbit", crate::numbers::format_number(e))));
+        return Err(PlotError::Params(format!(
+            "E = {} must be negative for a bound orbit",
+            crate::numbers::format_number(e)
+        )));
     }
     let ueff = |r: f64| j * j / (2.0 * mu * r * r) - k / r;
     // Turning points: E r² + k r − J²/2μ = 0.
@@ -416,7 +419,10 @@ fn legendre(p: &Params, results: bool) -> Result<Plot, PlotError> {
     let (f, name, (v0, v1), lf): Choice = match kind as i64 {
         0 => {
             if !(beta > 1.0 && beta <= 10.0) {
-                return Err(PlotError::Params(format!("beta = {} must be in (1, 10]", crate::numbers::format_number(beta))));
+                return Err(PlotError::Params(format!(
+                    "beta = {} must be in (1, 10]",
+                    crate::numbers::format_number(beta)
+                )));
             }
             let lf = lg::power_over_exponent(beta, slope)?;
             (
@@ -428,7 +434,12 @@ fn legendre(p: &Params, results: bool) -> Result<Plot, PlotError> {
         }
         1 => (Box::new(|v: f64| v.abs()), "f(v) = |v|".into(), (-2.5, 2.5), lg::absolute_value(slope)?),
         2 => (Box::new(|v: f64| v.exp()), "f(v) = e^v".into(), (-3.0, 2.0), lg::exponential(slope)?),
-        _ => return Err(PlotError::Params(format!("kind = {}: use 0 for |v|^β/β, 1 for |v|, 2 for e^v", crate::numbers::format_number(kind)))),
+        _ => {
+            return Err(PlotError::Params(format!(
+                "kind = {}: use 0 for |v|^β/β, 1 for |v|, 2 for e^v",
+                crate::numbers::format_number(kind)
+            )));
+        }
     };
     let vs: Vec<f64> = (0..=800).map(|i| v0 + (v1 - v0) * i as f64 / 800.0).collect();
     let fs: Vec<f64> = vs.iter().map(|v| f(*v)).collect();

@@ -116,12 +116,11 @@ fn rounding_slack(f: &StudentFunction, s: &State) -> Vec<f64> {
             let qd: Vec<Dual64> = s.qd.iter().map(|&x| Dual64::from_re(x)).collect();
             let grad = Lagrangian::value(f, &q, &qd, Dual64::from_re(s.t)).eps;
             let q: Vec<HyperDual64> = s.q.iter().zip(&s.qd).map(|(&x, &v)| HyperDual64::new(x, 0.0, v, 0.0)).collect();
-            let qd: Vec<HyperDual64> = s
-                .qd
-                .iter()
-                .enumerate()
-                .map(|(j, &x)| HyperDual64::new(x, if i == j { 1.0 } else { 0.0 }, 0.0, 0.0))
-                .collect();
+            let qd: Vec<HyperDual64> =
+                s.qd.iter()
+                    .enumerate()
+                    .map(|(j, &x)| HyperDual64::new(x, if i == j { 1.0 } else { 0.0 }, 0.0, 0.0))
+                    .collect();
             let flow = Lagrangian::value(f, &q, &qd, HyperDual64::new(s.t, 0.0, 1.0, 0.0)).eps1eps2;
             grad.abs() + flow.abs()
         })
@@ -134,6 +133,28 @@ fn rounding_slack(f: &StudentFunction, s: &State) -> Vec<f64> {
             if x.is_finite() { ROUNDING * x } else { 0.0 }
         })
         .collect()
+}
+
+/// Sets the answer's accelerations to the reference's where they differ by less than the
+/// rounding of the answer's own terms ([`rounding_slack`]): an exact total derivative of any
+/// size is accepted, and a real error is still not.
+fn snap_rounding(
+    expr: &Expr,
+    cx: &Judging,
+    (first, second, time): (&[usize], &[usize], Option<usize>),
+    got: &mut [Vec<f64>],
+    want: &[Vec<f64>],
+) {
+    for (k, p) in cx.points.iter().enumerate() {
+        let f = StudentFunction { expr, base: p, first: first.to_vec(), second: second.to_vec(), time };
+        let (q, qd, t) = f.state();
+        let slack = rounding_slack(&f, &State { q, qd, t });
+        for (c, s) in slack.iter().enumerate() {
+            if (got[c][k] - want[c][k]).abs() <= *s {
+                got[c][k] = want[c][k];
+            }
+        }
+    }
 }
 
 /// The relative rounding allowed in the Euler-Lagrange force's terms: a few hundred units
@@ -169,6 +190,9 @@ impl Kind for Spec {
         e
     }
 
+    // One reading of the answer, step by step (refusals, equations, the sign of T − U, the
+    // first differing equation): split further, the steps would only pass their state on.
+    #[allow(clippy::too_many_lines)]
     fn judge(&self, input: &str, cx: &Judging) -> Judged {
         let expr = match parse_formula(input, cx.scope) {
             Ok(e) => e,
@@ -219,18 +243,7 @@ impl Kind for Spec {
         }
         let mut got: Vec<Vec<f64>> = (0..n).map(|c| per_point.iter().map(|a| a[c]).collect()).collect();
         let want = components(cx.references, n);
-        // Differences within the rounding of the answer's own terms are no difference: an
-        // exact total derivative of any size is accepted (and a real error still is not).
-        for (k, p) in cx.points.iter().enumerate() {
-            let f = StudentFunction { expr: &expr, base: p, first: first.clone(), second: second.clone(), time };
-            let (q, qd, t) = f.state();
-            let slack = rounding_slack(&f, &State { q, qd, t });
-            for c in 0..n {
-                if (got[c][k] - want[c][k]).abs() <= slack[c] {
-                    got[c][k] = want[c][k];
-                }
-            }
-        }
+        snap_rounding(&expr, cx, (&first, &second, time), &mut got, &want);
         let wrong: Vec<usize> =
             (0..n).filter(|&c| diagnose(&got[c], &want[c], cx.tolerance) != Diagnosis::Correct).collect();
         let done = |j: Judged| j.with_parsed(parsed.clone()).with_got(per_point.clone());
@@ -249,8 +262,7 @@ impl Kind for Spec {
             }
             r
         };
-        // Points at rest where the reference has no force (an end of a range at an
-        // equilibrium) say nothing either way; at least one point must have one.
+        // Rest points without a reference force tell nothing; at least one must have one.
         let (mut flipped, mut forced) = (true, 0);
         for p in cx.points {
             let rest = at_rest(p);

@@ -133,13 +133,24 @@ impl Kind for Spec {
                 wrong[1..].iter().map(|&c| name(c)).collect::<Vec<_>>().join(", ")
             ));
         }
-        let entry_values = format!(" (entry {}{}: yours is {yours}, the correct one {correct})", name(first), at_point(cx, &cx.points[i]));
-        let slip = |words: String| done(Judged::scored(score, Message::slip(Message::words(words).and_value(entry_values.clone()), msg.clone())));
+        let entry_values = format!(
+            " (entry {}{}: yours is {yours}, the correct one {correct})",
+            name(first),
+            at_point(cx, &cx.points[i])
+        );
+        let slip = |words: String| {
+            done(Judged::scored(
+                score,
+                Message::slip(Message::words(words).and_value(entry_values.clone()), msg.clone()),
+            ))
+        };
         // Patterns over the whole matrix first: a sign, a factor, a transpose, an inverse.
         let flat = |v: &[Vec<f64>]| v.iter().flat_map(|x| x.iter().copied()).collect::<Vec<f64>>();
         match diagnose(&flat(&got), &flat(&want), cx.tolerance) {
             Diagnosis::Sign => {
-                return slip("The sign of the whole matrix is wrong: every entry is the negative of the correct one.".into());
+                return slip(
+                    "The sign of the whole matrix is wrong: every entry is the negative of the correct one.".into(),
+                );
             }
             Diagnosis::Factor(f) => return slip(capitalize(&format!("{} (every entry).", factor_message(f)))),
             _ => {}
@@ -154,7 +165,9 @@ impl Kind for Spec {
                 return slip("You gave minus the transpose of the correct matrix.".into());
             }
             if is_inverse(&got, &want, self.rows, cx) {
-                return slip("You gave the inverse of the correct matrix: yours times the correct one is the identity.".into());
+                return slip(
+                    "You gave the inverse of the correct matrix: yours times the correct one is the identity.".into(),
+                );
             }
         }
         let symmetric_reference = self.rows == self.cols
@@ -213,7 +226,8 @@ struct Read {
 /// Reads one matrix literal into its entries (rows × cols formulas).
 fn read_literal(text: &str, cx: &Judging, spec: &Spec) -> Result<Vec<Expr>, Box<Judged>> {
     let (rows_wanted, cols) = (spec.rows, spec.cols);
-    let rows = split_rows(text).map_err(|msg| Box::new(Judged::invalid(format!("could not read the matrix: {msg}"))))?;
+    let rows =
+        split_rows(text).map_err(|msg| Box::new(Judged::invalid(format!("could not read the matrix: {msg}"))))?;
     if rows.len() != rows_wanted {
         return Err(Box::new(Judged::invalid(format!(
             "expected {rows_wanted} rows, got {}: {}",
@@ -263,7 +277,7 @@ fn read_matrix(input: &str, cx: &Judging, spec: &Spec) -> Result<Read, Box<Judge
         let shown = printed(&entries, cols);
         return Ok(Read { entries, shown });
     }
-    let mut terms: Vec<(f64, Option<Expr>, Vec<Expr>, Option<(bool, Expr)>)> = Vec::new();
+    let mut terms: Vec<Term> = Vec::new();
     let mut shown_terms: Vec<String> = Vec::new();
     for (sign, term) in split_terms(s) {
         let g = bracket_groups(term);
@@ -340,6 +354,10 @@ fn read_matrix(input: &str, cx: &Judging, spec: &Spec) -> Result<Read, Box<Judge
         .collect();
     Ok(Read { entries, shown: shown_terms.join(" ") })
 }
+
+/// One term of a sum of matrices: its sign, the factor in front, the entries, and the
+/// factor after (`true`: divided by it).
+type Term = (f64, Option<Expr>, Vec<Expr>, Option<(bool, Expr)>);
 
 /// Copies `e`'s nodes onto `nodes`, returning the new id of its root.
 fn append(nodes: &mut Vec<Node>, e: &Expr) -> NodeId {

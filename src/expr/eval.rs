@@ -27,6 +27,14 @@ fn call<T: DualNum<Primitive = f64> + Copy>(f: Func, x: T) -> T {
         Func::Sinh => x.sinh(),
         Func::Cosh => x.cosh(),
         Func::Tanh => x.tanh(),
+        Func::Asinh => x.asinh(),
+        Func::Acosh => x.acosh(),
+        Func::Atanh => x.atanh(),
+        // Reciprocals as quotients, so that cot(π/2) is 0 rather than 1/tan's overflow.
+        Func::Cot => x.cos() / x.sin(),
+        Func::Sec => x.cos().recip(),
+        Func::Csc => x.sin().recip(),
+        Func::Coth => x.cosh() / x.sinh(),
         Func::Abs => abs(x),
     }
 }
@@ -157,6 +165,9 @@ impl Expr {
                         Node::Div(..) if b == 0.0 => NonFinite::DivisionByZero,
                         Node::Pow(..) if a == 0.0 && b < 0.0 => NonFinite::DivisionByZero,
                         Node::Call(Func::Ln | Func::Log10, _) if a == 0.0 => NonFinite::Domain("the logarithm of 0"),
+                        Node::Call(Func::Cot | Func::Csc | Func::Coth, _) if a == 0.0 => NonFinite::DivisionByZero,
+                        // atanh(±1) is infinite: the edge of its domain, not an overflow.
+                        Node::Call(Func::Atanh, _) if a.abs() >= 1.0 => NonFinite::Domain(Func::Atanh.domain_note()),
                         Node::Call(f, _) if x.is_nan() => NonFinite::Domain(f.domain_note()),
                         Node::Pow(..) if x.is_nan() => NonFinite::Domain("a fractional power of a negative number"),
                         _ => NonFinite::Overflow,
@@ -235,6 +246,9 @@ impl Expr {
     }
 
     fn prec(&self, id: usize) -> u8 {
+        if self.label(id).is_some() {
+            return 5;
+        }
         match self.nodes[id] {
             Node::Add(..) | Node::Sub(..) => 1,
             Node::Mul(..) | Node::Div(..) => 2,
@@ -255,6 +269,9 @@ impl Expr {
                 this.write_node(child, f)
             }
         };
+        if let Some(name) = self.label(id) {
+            return write!(f, "{name}");
+        }
         match self.nodes[id] {
             Node::Num(n) => write!(f, "{}", format_number(n)),
             Node::Const(c) => write!(f, "{}", c.name()),

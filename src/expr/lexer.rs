@@ -96,6 +96,11 @@ fn superscript_digit(c: char) -> Option<i32> {
     })
 }
 
+/// A combining mark (the dots over `θ̇`): part of the name before it, never a name's start.
+pub fn is_combining(c: char) -> bool {
+    ('\u{0300}'..='\u{036F}').contains(&c)
+}
+
 /// Letters, digits after the first character, `_`, subscript digits, and combining marks
 /// (dots over a name, as in `θ̇` or `ẍ`).
 fn is_name_char(c: char, first: bool) -> bool {
@@ -141,6 +146,18 @@ pub fn lex(src: &str) -> Result<Vec<Token>, ParseError> {
                         }
                         j = k;
                     }
+                }
+                // `1.37.3`: a second decimal point, not a product of two numbers.
+                if j < chars.len() && chars[j] == '.' && chars[i..j].contains(&'.') {
+                    let mut k = j + 1;
+                    while k < chars.len() && (chars[k].is_ascii_digit() || chars[k] == '.') {
+                        k += 1;
+                    }
+                    let typed: String = chars[i..k].iter().collect();
+                    return Err(ParseError::new(
+                        format!("the number {typed} has more than one decimal point"),
+                        Span::new(i, k),
+                    ));
                 }
                 let text: String = chars[i..j].iter().collect();
                 let span = Span::new(i, j);
@@ -273,6 +290,10 @@ mod tests {
         assert!(e.message.contains("right-hand side"));
         assert!(lex("1e999").unwrap_err().message.contains("too large"));
         assert!(lex(".").is_err());
+        let two_points = lex("1.37.3").unwrap_err();
+        assert_eq!(two_points.message, "the number 1.37.3 has more than one decimal point");
+        assert_eq!(two_points.span, Span::new(0, 6));
+        assert_eq!(toks("1.5 .5"), vec![Tok::Num(1.5), Tok::Num(0.5)]);
         let esc = lex("1\u{1b}]0;x").unwrap_err();
         assert_eq!(esc.message, "unexpected character U+001B (an invisible character)");
         assert_eq!(esc.span, Span::new(1, 2));

@@ -14,7 +14,7 @@ mod parser;
 pub use eval::NonFinite;
 pub use lexer::Span;
 pub use names::{Constant, Func};
-pub use parser::{parse_formula, parse_index, parse_list};
+pub use parser::{parse_formula, parse_index, parse_list, parse_readings};
 
 /// The names a formula mentions (folded to ASCII, in order of first use), without the
 /// functions it calls and the constants it uses: what the lab reads coordinates and
@@ -229,6 +229,10 @@ pub struct Expr {
     pub var_names: std::sync::Arc<[String]>,
     /// For each node: does its value depend on no variable? (Chooses how to raise powers.)
     constant: Vec<bool>,
+    /// Nodes that are an exercise's definition inlined (`gamma`), with the definition's
+    /// name: the tree holds the expansion (evaluation and analysis see it), the printed
+    /// form shows the name the student wrote.
+    labels: Vec<(NodeId, std::sync::Arc<str>)>,
 }
 
 impl Expr {
@@ -246,7 +250,12 @@ impl Expr {
             };
             constant.push(k);
         }
-        Self { nodes, var_names, constant }
+        Self { nodes, var_names, constant, labels: Vec::new() }
+    }
+
+    /// The name a node prints as, when it is an inlined definition.
+    pub fn label(&self, id: NodeId) -> Option<&str> {
+        self.labels.iter().find(|(n, _)| *n == id).map(|(_, l)| &**l)
     }
 
     pub fn root(&self) -> NodeId {
@@ -323,6 +332,17 @@ impl Expr {
     }
 }
 
+/// A named shorthand an exercise lets answers use (`gamma` for `1/sqrt(1 - v^2/c^2)`),
+/// parsed in the exercise's variables.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Definition {
+    /// The name as the exercise file writes it (ASCII, e.g. `gamma`).
+    pub name: String,
+    /// The formula as the exercise file writes it.
+    pub text: String,
+    pub expr: Expr,
+}
+
 /// The variables a formula may use: canonical ASCII names and their accepted spellings.
 #[derive(Debug, Clone, Default)]
 pub struct Scope {
@@ -331,6 +351,9 @@ pub struct Scope {
     /// Folded spellings of the exercise's fixed parameters (not variables here), so that
     /// typing one gets "write its value".
     fixed: std::collections::HashSet<String>,
+    definitions: Vec<Definition>,
+    /// Folded spelling → index into `definitions`.
+    defined: HashMap<String, usize>,
 }
 
 impl Scope {
@@ -362,6 +385,31 @@ impl Scope {
         self
     }
 
+    /// The same scope with the exercise's definitions, usable in answers under their
+    /// name and its Unicode spellings (`γ` for `gamma`). Each must be parsed in this scope
+    /// without definitions (the loader checks names do not collide).
+    pub fn with_definitions(mut self, defs: Vec<Definition>) -> Self {
+        for (i, d) in defs.iter().enumerate() {
+            self.defined.insert(names::fold(&d.name), i);
+        }
+        self.definitions = defs;
+        self
+    }
+
+    pub fn definitions(&self) -> &[Definition] {
+        &self.definitions
+    }
+
+    /// The definition a name as typed refers to, after folding.
+    pub fn definition(&self, typed: &str) -> Option<&Definition> {
+        self.defined.get(&names::fold(typed)).map(|&i| &self.definitions[i])
+    }
+
+    /// Whether a name as typed is one an answer may use here: a variable or a definition.
+    pub fn knows(&self, typed: &str) -> bool {
+        self.resolve(typed).is_some() || self.definition(typed).is_some()
+    }
+
     /// Whether a folded spelling names one of the exercise's fixed parameters.
     pub fn is_fixed(&self, folded: &str) -> bool {
         self.fixed.contains(folded)
@@ -384,14 +432,17 @@ impl Scope {
         self.lookup.get(&names::fold(typed)).copied()
     }
 
-    /// Every spelling the scope knows (folded), for suggestions.
+    /// Every spelling the scope knows (folded, definitions included), for suggestions.
     pub fn spellings(&self) -> Vec<&str> {
-        self.lookup.keys().map(String::as_str).collect()
+        self.lookup.keys().chain(self.defined.keys()).map(String::as_str).collect()
     }
 
-    /// Canonical name of a folded spelling.
+    /// Canonical name of a folded spelling (a variable's or a definition's).
     pub fn canonical(&self, folded: &str) -> Option<&str> {
-        self.lookup.get(folded).map(|&i| self.names[i].as_str())
+        self.lookup
+            .get(folded)
+            .map(|&i| self.names[i].as_str())
+            .or_else(|| self.defined.get(folded).map(|&i| self.definitions[i].name.as_str()))
     }
 }
 

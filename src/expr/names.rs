@@ -114,6 +114,13 @@ pub enum Func {
     Sinh,
     Cosh,
     Tanh,
+    Asinh,
+    Acosh,
+    Atanh,
+    Cot,
+    Sec,
+    Csc,
+    Coth,
     Abs,
 }
 
@@ -133,6 +140,13 @@ impl Func {
             "sinh" => Func::Sinh,
             "cosh" => Func::Cosh,
             "tanh" => Func::Tanh,
+            "asinh" | "arsinh" | "arcsinh" => Func::Asinh,
+            "acosh" | "arcosh" | "arccosh" => Func::Acosh,
+            "atanh" | "artanh" | "arctanh" => Func::Atanh,
+            "cot" => Func::Cot,
+            "sec" => Func::Sec,
+            "csc" => Func::Csc,
+            "coth" => Func::Coth,
             "abs" => Func::Abs,
             _ => return None,
         })
@@ -153,6 +167,13 @@ impl Func {
             Func::Sinh => "sinh",
             Func::Cosh => "cosh",
             Func::Tanh => "tanh",
+            Func::Asinh => "asinh",
+            Func::Acosh => "acosh",
+            Func::Atanh => "atanh",
+            Func::Cot => "cot",
+            Func::Sec => "sec",
+            Func::Csc => "csc",
+            Func::Coth => "coth",
             Func::Abs => "abs",
         }
     }
@@ -164,12 +185,16 @@ impl Func {
             Func::Ln | Func::Log10 => "the logarithm of a negative number",
             Func::Asin => "asin of a number outside [-1, 1]",
             Func::Acos => "acos of a number outside [-1, 1]",
+            Func::Acosh => "acosh of a number below 1",
+            Func::Atanh => "atanh of a number outside (-1, 1)",
             _ => "a function outside its domain",
         }
     }
 
     pub const ALL_NAMES: &'static [&'static str] = &[
-        "sqrt", "exp", "ln", "log", "log10", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "abs",
+        "sqrt", "exp", "ln", "log", "log10", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh",
+        "asinh", "acosh", "atanh", "cot", "sec", "csc", "coth", "abs", "arcsin", "arccos", "arctan", "arsinh",
+        "arcosh", "artanh", "arcsinh", "arccosh", "arctanh",
     ];
 }
 
@@ -316,6 +341,51 @@ pub fn segment<'a>(name: &str, known: &[&'a str]) -> Option<Vec<&'a str>> {
     (pieces.len() >= 2).then_some(pieces)
 }
 
+/// Splits a run-together name *as typed* into pieces that are each a name `known` accepts,
+/// fewest pieces first: `rφ̇` → `[r, φ̇]`, `ωt` → `[ω, t]`, `m₂θ̇` → `[m₂, θ̇]`.
+///
+/// Splitting the typed characters rather than the folded spelling matters: folding puts a
+/// name's dots in front (`rφ̇` folds to `drphi`), so a split of the folded text could read
+/// `dr·phi` — a different answer. A piece never starts with a combining mark or a subscript,
+/// so every piece is a name the student wrote, and the pieces together are exactly the
+/// typed characters.
+pub fn segment_typed(typed: &str, known: impl Fn(&str) -> bool) -> Option<Vec<String>> {
+    let chars: Vec<char> = typed.chars().collect();
+    let n = chars.len();
+    if n > 40 {
+        return None;
+    }
+    let starts_piece = |c: char| (c.is_alphabetic() || c == '_') && !super::lexer::is_combining(c);
+    // best[i]: fewest pieces covering chars[..i], with where the last piece starts.
+    let mut best: Vec<Option<(usize, usize)>> = vec![None; n + 1];
+    best[0] = Some((0, 0));
+    for i in 0..n {
+        let Some((count, _)) = best[i] else { continue };
+        if !starts_piece(chars[i]) {
+            continue;
+        }
+        for j in i + 1..=n {
+            // A piece may not end before the marks and subscripts of its last letter.
+            if j < n && !starts_piece(chars[j]) {
+                continue;
+            }
+            let piece: String = chars[i..j].iter().collect();
+            if known(&piece) && best[j].is_none_or(|(c, _)| c > count + 1) {
+                best[j] = Some((count + 1, i));
+            }
+        }
+    }
+    let mut pieces = Vec::new();
+    let mut at = n;
+    while at > 0 {
+        let (_, from) = best[at]?;
+        pieces.push(chars[from..at].iter().collect::<String>());
+        at = from;
+    }
+    pieces.reverse();
+    (pieces.len() >= 2).then_some(pieces)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -339,6 +409,14 @@ mod tests {
         assert_eq!(segment("omega0t", &["omega0", "t", "o"]), Some(vec!["omega0", "t"]));
         assert_eq!(segment("g", &["g"]), None);
         assert_eq!(segment("gx", &["g", "l"]), None);
+        let known = |p: &str| ["r", "dr", "phi", "dphi", "gamma", "m2", "dtheta", "omega", "t"].contains(&fold(p).as_str());
+        let typed = |s: &str| segment_typed(s, known);
+        assert_eq!(typed("rφ̇"), Some(vec!["r".to_string(), "φ̇".to_string()]));
+        assert_eq!(typed("γṙ"), Some(vec!["γ".to_string(), "ṙ".to_string()]));
+        assert_eq!(typed("ṙφ̇"), Some(vec!["ṙ".to_string(), "φ̇".to_string()]));
+        assert_eq!(typed("m₂θ̇"), Some(vec!["m₂".to_string(), "θ̇".to_string()]));
+        assert_eq!(typed("ωt"), Some(vec!["ω".to_string(), "t".to_string()]));
+        assert_eq!(typed("ωx"), None);
         assert_eq!(edit_distance_within("omgea", "omega", 2), Some(1));
         assert_eq!(edit_distance_within("sqr", "sqrt", 2), Some(1));
         assert_eq!(edit_distance_within("", "abc", 3), Some(3));

@@ -21,6 +21,15 @@ struct Parser<'a> {
     end: usize,
     /// How many `|` bars are open: inside one, a `|` closes it instead of starting a factor.
     bars: usize,
+    /// The input, for suggestions that quote what was typed.
+    chars: Vec<char>,
+    /// The other reading of `a/bc`: implicit products bind tighter than `/` (`a/(b·c)`).
+    juxtaposition_first: bool,
+    /// Whether a `/`'s right operand was followed by an implicit product, so that the
+    /// other reading differs.
+    ambiguous: bool,
+    /// Inlined definitions: (root node, name).
+    labels: Vec<(NodeId, std::sync::Arc<str>)>,
 }
 
 fn check_size(src: &str) -> Result<(), ParseError> {
@@ -40,14 +49,29 @@ fn check_size(src: &str) -> Result<(), ParseError> {
 pub fn parse_formula(src: &str, scope: &Scope) -> Result<Expr, ParseError> {
     check_size(src)?;
     let toks = lex(src)?;
-    parse_one(toks, Mode::Formula(scope), src, scope)
+    parse_one(toks, Mode::Formula(scope), src, scope, false).map(|(e, _)| e)
+}
+
+/// Parses one formula as [`parse_formula`] does, with the other reading when the text has
+/// one: `γ/2m` is read `(γ/2)·m`, and `γ/(2m)` is the other reading (an implicit product
+/// right after a `/`'s operand binding tighter than the division). `None` when there is no
+/// such product, or both readings are the same tree.
+pub fn parse_readings(src: &str, scope: &Scope) -> Result<(Expr, Option<Expr>), ParseError> {
+    check_size(src)?;
+    let toks = lex(src)?;
+    let (e, ambiguous) = parse_one(toks.clone(), Mode::Formula(scope), src, scope, false)?;
+    if !ambiguous {
+        return Ok((e, None));
+    }
+    let other = parse_one(toks, Mode::Formula(scope), src, scope, true).ok().map(|(o, _)| o).filter(|o| *o != e);
+    Ok((e, other))
 }
 
 /// Parses an index expression (δ, ε, numbers, + − * /); indices are single letters or 1..3.
 pub fn parse_index(src: &str) -> Result<Expr, ParseError> {
     check_size(src)?;
     let toks = lex(src)?;
-    parse_one(toks, Mode::Index, src, &Scope::default())
+    parse_one(toks, Mode::Index, src, &Scope::default(), false).map(|(e, _)| e)
 }
 
 /// Parses a comma-separated list of formulas, optionally wrapped in `( )`, `[ ]` or `{ }`.
@@ -73,7 +97,7 @@ pub fn parse_list(src: &str, scope: &Scope) -> Result<Vec<Expr>, ParseError> {
                 let at = toks.get(i).or(toks.last()).map(|t| t.span).unwrap_or_default();
                 return Err(ParseError::new(format!("element {} of the list is empty", out.len() + 1), at));
             }
-            out.push(parse_one(part, Mode::Formula(scope), src, scope)?);
+            out.push(parse_one(part, Mode::Formula(scope), src, scope, false)?.0);
             start = i + 1;
         }
     }
@@ -117,9 +141,29 @@ fn closing(open: char) -> char {
     }
 }
 
-fn parse_one(toks: Vec<Token>, mode: Mode, src: &str, scope: &Scope) -> Result<Expr, ParseError> {
-    let end = src.chars().count();
-    let mut p = Parser { toks, pos: 0, nodes: Vec::new(), mode, depth: 0, end, bars: 0 };
+/// One formula from its tokens, and whether it has another reading (see [`parse_readings`]).
+fn parse_one(
+    toks: Vec<Token>,
+    mode: Mode,
+    src: &str,
+    scope: &Scope,
+    juxtaposition_first: bool,
+) -> Result<(Expr, bool), ParseError> {
+    let chars: Vec<char> = src.chars().collect();
+    let end = chars.len();
+    let mut p = Parser {
+        toks,
+        pos: 0,
+        nodes: Vec::new(),
+        mode,
+        depth: 0,
+        end,
+        bars: 0,
+        chars,
+        juxtaposition_first,
+        ambiguous: false,
+        labels: Vec::new(),
+    };
     p.expr(0)?;
     if let Some(t) = p.peek() {
         let msg = match t.tok {
@@ -133,12 +177,45 @@ fn parse_one(toks: Vec<Token>, mode: Mode, src: &str, scope: &Scope) -> Result<E
         };
         return Err(ParseError::new(msg, t.span));
     }
-    Ok(Expr::new(p.nodes, scope.names().to_vec()))
+    let mut e = Expr::new(p.nodes, scope.names().to_vec());
+    e.labels = p.labels;
+    Ok((e, p.ambiguous))
 }
 
 impl Parser<'_> {
     fn peek(&self) -> Option<&Token> {
         self.toks.get(self.pos)
+    }
+
+    fn peek_at(&self, ahead: usize) -> Option<&Tok> {
+        self.toks.get(self.pos + ahead).map(|t| &t.tok)
+    }
+
+    /// Whether the next token multiplies what came before without a `*`.
+    fn implicit_product_follows(&self) -> bool {
+        match self.peek_at(0) {
+            Some(Tok::Bar) => self.bars == 0,
+            Some(k) => k.starts_factor(),
+            None => false,
+        }
+    }
+
+    /// The input as typed over a span (for suggestions that keep the student's spelling).
+    fn typed(&self, span: Span) -> String {
+        self.chars[span.start.min(self.end)..span.end.min(self.end)].iter().collect()
+    }
+
+    /// Whether a name token is one a bare function argument may be: a variable, a
+    /// definition or a constant (not a function, nor δ or ε).
+    fn is_bare_symbol(&self, typed: &str) -> bool {
+        let Mode::Formula(scope) = self.mode else { return false };
+        let folded = names::fold(typed);
+        scope.knows(typed) || (Func::lookup(&folded).is_none() && Constant::lookup(&folded).is_some())
+    }
+
+    fn is_function_name(&self, typed: &str) -> bool {
+        let Mode::Formula(scope) = self.mode else { return false };
+        !scope.knows(typed) && Func::lookup(&names::fold(typed)).is_some()
     }
 
     fn next(&mut self) -> Option<Token> {
@@ -186,8 +263,11 @@ impl Parser<'_> {
                     lhs = self.push(Node::Pow(lhs, e), t.span)?;
                     continue;
                 }
+                // In the other reading of `a/bc`, implicit products bind tighter than `/`.
+                ref k if k.starts_factor() && self.juxtaposition_first => (5, 6, false),
                 ref k if k.starts_factor() => (3, 4, false),
                 // Outside bars, `2|p|` multiplies; inside, a bar closes the absolute value.
+                Tok::Bar if self.bars == 0 && self.juxtaposition_first => (5, 6, false),
                 Tok::Bar if self.bars == 0 => (3, 4, false),
                 _ => break,
             };
@@ -206,6 +286,9 @@ impl Parser<'_> {
                 return Err(ParseError::new("the formula ends after an operator", t.span));
             }
             let rhs = self.expr(rbp)?;
+            if t.tok == Tok::Slash && self.implicit_product_follows() {
+                self.ambiguous = true;
+            }
             let node = match t.tok {
                 Tok::Plus => Node::Add(lhs, rhs),
                 Tok::Minus => Node::Sub(lhs, rhs),
@@ -268,27 +351,190 @@ impl Parser<'_> {
         }
     }
 
+    /// A definition's tree copied in place of its name, its root labelled with the name.
+    fn inline(&mut self, def: Expr, name: &str, span: Span) -> Result<NodeId, ParseError> {
+        let base = self.nodes.len();
+        let m = |x: NodeId| x + base;
+        for node in def.nodes {
+            let moved = match node {
+                Node::Neg(a) => Node::Neg(m(a)),
+                Node::Call(f, a) => Node::Call(f, m(a)),
+                Node::Add(a, b) => Node::Add(m(a), m(b)),
+                Node::Sub(a, b) => Node::Sub(m(a), m(b)),
+                Node::Mul(a, b) => Node::Mul(m(a), m(b)),
+                Node::Div(a, b) => Node::Div(m(a), m(b)),
+                Node::Pow(a, b) => Node::Pow(m(a), m(b)),
+                leaf => leaf,
+            };
+            self.push(moved, span)?;
+        }
+        let root = self.nodes.len() - 1;
+        self.labels.push((root, name.into()));
+        Ok(root)
+    }
+
+    /// A function applied: `f(x)`, `f x` for a single name `x`, and a power written on the
+    /// function, `sin^2(x)`, `sin² x`, `cos^2 θ` for `sin(x)^2`.
+    fn application(&mut self, f: Func, fname: &str, span: Span) -> Result<NodeId, ParseError> {
+        let power = self.function_power(f, fname, span)?;
+        let arg = match self.peek().cloned() {
+            Some(Token { tok: Tok::Open('('), .. }) => self.call_argument(fname, span)?,
+            Some(Token { tok: Tok::Ident(name), span: at }) if self.is_bare_symbol(&name) => {
+                self.pos += 1;
+                let arg = self.name(name.clone(), at)?;
+                self.check_bare_argument_ends(fname, &name, span.to(at))?;
+                arg
+            }
+            Some(Token { tok: Tok::Ident(name), span: at })
+                if !self.is_function_name(&name)
+                    && matches!(self.mode, Mode::Formula(scope) if split_name(scope, &name).is_none()) =>
+            {
+                // An unknown name or a fixed parameter: the message about the name itself.
+                self.pos += 1;
+                self.name(name, at)?;
+                return Err(ParseError::new(format!("{fname} needs its argument in parentheses: {fname}(…)"), span));
+            }
+            _ => self.call_argument(fname, span)?,
+        };
+        let call = self.push(Node::Call(f, arg), span)?;
+        match power {
+            Some((n, at)) => {
+                let e = self.push(Node::Num(f64::from(n)), at)?;
+                self.push(Node::Pow(call, e), at)
+            }
+            None => Ok(call),
+        }
+    }
+
+    /// A power written right after a function's name (`sin^2`, `sin²`): positive integers
+    /// only. `sin^-1` is refused: it is read as the inverse function and as the reciprocal.
+    fn function_power(&mut self, f: Func, fname: &str, span: Span) -> Result<Option<(i32, Span)>, ParseError> {
+        let inverse = |at: Span| {
+            let inverse = match f {
+                Func::Sin => Some("asin"),
+                Func::Cos => Some("acos"),
+                Func::Tan => Some("atan"),
+                Func::Sinh => Some("asinh"),
+                Func::Cosh => Some("acosh"),
+                Func::Tanh => Some("atanh"),
+                _ => None,
+            };
+            let how = match inverse {
+                Some(g) => format!("write {g}(x) for the inverse function or 1/{fname}(x) for the reciprocal"),
+                None => format!("write 1/{fname}(x) for the reciprocal"),
+            };
+            ParseError::new(format!("{fname}^-1 is ambiguous (inverse or reciprocal?): {how}"), span.to(at))
+        };
+        match self.peek().cloned() {
+            Some(Token { tok: Tok::Sup(n), span: at }) => {
+                if n < 0 {
+                    return Err(inverse(at));
+                }
+                self.pos += 1;
+                Ok(Some((n, at)))
+            }
+            Some(Token { tok: Tok::Caret, span: at }) => match self.peek_at(1).cloned() {
+                Some(Tok::Num(v)) if v >= 1.0 && v <= 100.0 && v.fract() == 0.0 => {
+                    let exponent_span = self.toks[self.pos + 1].span;
+                    self.pos += 2;
+                    Ok(Some((v as i32, at.to(exponent_span))))
+                }
+                Some(Tok::Minus) => Err(inverse(at)),
+                Some(Tok::Open('(')) if self.peek_at(2) == Some(&Tok::Minus) => Err(inverse(at)),
+                _ => Err(ParseError::new(
+                    format!("a power on {fname} is a whole number, as in {fname}^2(x); otherwise write {fname}(x)^…"),
+                    span.to(at),
+                )),
+            },
+            _ => Ok(None),
+        }
+    }
+
+    /// After `f θ`, what follows must end the argument: an operator, a closing bracket, the
+    /// end, or another function (`sin θ cos φ`). A power (`sin θ^2`) or a further factor
+    /// (`sin θ φ`) has two readings, and both are offered.
+    fn check_bare_argument_ends(&self, fname: &str, arg: &str, span: Span) -> Result<(), ParseError> {
+        let Some(next) = self.peek() else { return Ok(()) };
+        match &next.tok {
+            Tok::Caret | Tok::Sup(_) => {
+                let exponent_end = match next.tok {
+                    Tok::Caret => self.toks.get(self.pos + 1).map_or(next.span.end, |t| t.span.end),
+                    _ => next.span.end,
+                };
+                let power = self.typed(Span::new(next.span.start, exponent_end));
+                let power = power.trim();
+                Err(ParseError::new(
+                    format!(
+                        "'{fname} {arg}{power}' has two readings: write {fname}({arg}{power}) for the power inside, or {fname}({arg}){power} for the power of the {fname}"
+                    ),
+                    span.to(next.span),
+                ))
+            }
+            Tok::Ident(name) if self.is_function_name(name) => Ok(()),
+            Tok::Bar if self.bars > 0 => Ok(()),
+            k if k.starts_factor() || matches!(k, Tok::Bar) => Err(ParseError::new(
+                format!(
+                    "'{fname} {arg}' followed by another factor has two readings: write {fname}({arg})*… for a product, or put the whole argument in parentheses, {fname}(…)"
+                ),
+                span.to(next.span),
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// Refuses `f 2θ`, `f ωt` (a name that splits into a product), `f 2 θ`, with the
+    /// argument in parentheses as the suggestion when the argument's end is clear.
+    fn unbracketed_argument(&self, fname: &str, span: Span) -> ParseError {
+        let message = |arg: &str| format!("write {fname}({arg}): a function's argument goes in parentheses unless it is a single name");
+        let Mode::Formula(scope) = self.mode else {
+            return ParseError::new(format!("{fname} needs its argument in parentheses: {fname}(…)"), span);
+        };
+        let Some(first) = self.peek() else {
+            return ParseError::new(format!("{fname} needs its argument in parentheses: {fname}(…)"), span);
+        };
+        // The run of a number and names the student most likely meant as the argument.
+        let mut pieces: Vec<String> = Vec::new();
+        let mut split = false;
+        let mut last = first.span;
+        let mut k = self.pos;
+        while let Some(t) = self.toks.get(k) {
+            match &t.tok {
+                Tok::Num(_) if k == self.pos => pieces.push(self.typed(t.span)),
+                Tok::Ident(name) if self.is_bare_symbol(name) => pieces.push(name.clone()),
+                Tok::Ident(name) if !self.is_function_name(name) => {
+                    let Some(parts) = split_name(scope, name) else { break };
+                    pieces.extend(parts);
+                    split = true;
+                }
+                _ => break,
+            }
+            last = t.span;
+            k += 1;
+        }
+        if pieces.is_empty() {
+            return ParseError::new(format!("{fname} needs its argument in parentheses: {fname}(…)"), span);
+        }
+        // As typed (`2θ`, `2 θ`), unless a name had to be split (`ωt` → `ω t`).
+        let arg = if split { pieces.join(" ") } else { self.typed(Span::new(first.span.start, last.end)) };
+        let err = ParseError::new(message(&arg), span.to(last));
+        // Only when what follows ends the argument unmistakably: not a power, a '/', a
+        // '*' or a further factor, which could belong inside as well.
+        let clear_end = match self.toks.get(k).map(|t| &t.tok) {
+            None | Some(Tok::Plus | Tok::Minus | Tok::Close(_) | Tok::Comma) => true,
+            Some(Tok::Ident(name)) => self.is_function_name(name),
+            _ => false,
+        };
+        if clear_end { err.with_suggestion(format!("{fname}({arg})")) } else { err }
+    }
+
     /// The single argument of `f( … )`.
     fn call_argument(&mut self, fname: &str, span: Span) -> Result<NodeId, ParseError> {
         match self.peek() {
             Some(Token { tok: Tok::Open('('), .. }) => {
                 self.pos += 1;
             }
-            Some(Token { tok: Tok::Ident(arg), .. }) => {
-                let arg = arg.clone();
-                return Err(ParseError::new(
-                    format!("write {fname}({arg}): a function's argument goes in parentheses"),
-                    span,
-                )
-                .with_suggestion(format!("{fname}({arg})")));
-            }
-            Some(Token { tok: Tok::Num(v), .. }) => {
-                let arg = crate::numbers::format_number(*v);
-                return Err(ParseError::new(
-                    format!("write {fname}({arg}): a function's argument goes in parentheses"),
-                    span,
-                )
-                .with_suggestion(format!("{fname}({arg})")));
+            Some(Token { tok: Tok::Ident(_) | Tok::Num(_), .. }) => {
+                return Err(self.unbracketed_argument(fname, span));
             }
             _ => {
                 return Err(ParseError::new(format!("{fname} needs its argument in parentheses: {fname}(…)"), span));
@@ -356,9 +602,13 @@ impl Parser<'_> {
         {
             return Err(ParseError::new(format!("'{typed}' belongs to index answers; this answer is a formula"), span));
         }
+        if let Mode::Formula(scope) = self.mode
+            && let Some(d) = scope.definition(&typed)
+        {
+            return self.inline(d.expr.clone(), &d.name, span);
+        }
         if let Some(f) = Func::lookup(&folded) {
-            let arg = self.call_argument(&typed, span)?;
-            return self.push(Node::Call(f, arg), span);
+            return self.application(f, &typed, span);
         }
         if let Some(c) = Constant::lookup(&folded) {
             return self.push(Node::Const(c), span);
@@ -422,13 +672,21 @@ impl Parser<'_> {
             );
         }
         let spellings = scope.spellings();
-        if let Some(parts) = names::segment(folded, &spellings)
-            .or_else(|| names::segment(folded, &[spellings.as_slice(), &["pi", "e"]].concat()))
-        {
-            let fixed: Vec<&str> = parts.iter().map(|p| scope.canonical(p).unwrap_or(p)).collect();
-            let s = fixed.join("*");
-            return ParseError::new(format!("unknown name '{typed}' (write a product with * or a space)"), span)
-                .with_suggestion(s);
+        if let Some(parts) = split_name(scope, typed) {
+            let err = ParseError::new(format!("unknown name '{typed}' (write a product with * or a space)"), span);
+            // After '/' or '^' the product may be meant whole (`2/gl`) or not: no safe
+            // suggestion there.
+            let before = self.pos.checked_sub(2).and_then(|i| self.toks.get(i)).map(|t| &t.tok);
+            if matches!(before, Some(Tok::Slash | Tok::Caret)) {
+                return ParseError::new(
+                    format!(
+                        "unknown name '{typed}': write a product with * or a space, and put it in parentheses if it is all of the {}",
+                        if matches!(before, Some(Tok::Slash)) { "denominator" } else { "exponent" }
+                    ),
+                    span,
+                );
+            }
+            return err.with_suggestion(parts.join("*"));
         }
         let lower = folded.to_lowercase();
         if let Some(c) = spellings.iter().find(|s| s.len() == folded.len() && s.to_lowercase() == lower) {
@@ -439,6 +697,10 @@ impl Parser<'_> {
         // The exercise's own names first, then functions and constants; a suggestion must be
         // near: one edit for names of up to three letters (so `g` does not become `log`,
         // nor `t` `tan`), two for longer ones.
+        // A single letter is a symbol, not a misspelling (`i` is no typo of `pi`).
+        if folded.chars().count() == 1 {
+            return ParseError::new(format!("unknown name '{typed}': {allowed}"), span);
+        }
         let cut = if folded.chars().count() <= 3 { 1 } else { 2 };
         let builtins = Func::ALL_NAMES.iter().chain(&["pi", "inf"]).copied();
         let best = spellings
@@ -454,4 +716,12 @@ impl Parser<'_> {
         }
         err
     }
+}
+
+/// A run-together name split into names the scope knows, as typed (`ωt` → `ω`, `t`),
+/// with `pi` and `e` as a last resort.
+fn split_name(scope: &Scope, typed: &str) -> Option<Vec<String>> {
+    names::segment_typed(typed, |p| scope.knows(p)).or_else(|| {
+        names::segment_typed(typed, |p| scope.knows(p) || matches!(names::fold(p).as_str(), "pi" | "e"))
+    })
 }

@@ -257,6 +257,15 @@ impl Exercise {
     pub fn format_text(&self) -> String {
         // Examples are marked with backticks in the file (for `validate`); shown without.
         let mut out = self.spec.format.as_deref().map_or_else(|| self.kind().describe(), |f| f.replace('`', ""));
+        let defs: Vec<String> = self
+            .scope
+            .definitions()
+            .iter()
+            .map(|d| format!("{} for {}", crate::expr::names::unicode_spelling(&d.name), d.text))
+            .collect();
+        if !defs.is_empty() {
+            out.push_str(&format!("; you may write {}", defs.join(", ")));
+        }
         if !self.forbid.is_empty() {
             let shown: Vec<String> = self.forbid.iter().map(|f| shown_symbol(f)).collect();
             out.push_str(&format!("; not allowed: {}", shown.join(", ")));

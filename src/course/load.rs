@@ -13,7 +13,7 @@ use super::sampling::MIN_SAMPLES;
 use super::schema::{AnswerSpec, ChapterFile, ExerciseSpec, Scale, SystemsFile};
 use super::{Chapter, Course};
 use crate::answer::SpecContext;
-use crate::expr::{Expr, Scope, parse_formula};
+use crate::expr::{Definition, Expr, Scope, parse_formula};
 use crate::models::{Model, Shape, Systems};
 use crate::numbers::{Tolerance, format_number};
 use std::collections::{BTreeSet, HashMap};
@@ -252,6 +252,43 @@ fn forbidden_symbols(spec: &ExerciseSpec, errs: &mut Vec<String>) -> Vec<&'stati
     out
 }
 
+/// The exercise's `definitions`, each parsed in its variables. A name must be a plain
+/// name that is neither a variable's or parameter's spelling nor built in, so that no answer
+/// reads differently for it; a formula must parse in the variables alone.
+fn parse_definitions(spec: &ExerciseSpec, errs: &mut Vec<String>) -> Vec<Definition> {
+    use crate::expr::names;
+    let variables = Scope::new(spec.variables.iter().map(|v| (v.name.as_str(), v.aliases.as_slice())))
+        .with_fixed(spec.params.iter().map(|p| (p.name.as_str(), p.label.as_deref())));
+    let mut seen: BTreeSet<String> = BTreeSet::new();
+    let mut out = Vec::new();
+    for (name, text) in &spec.definitions {
+        let shown = crate::text::clean(name);
+        let folded = names::fold(name);
+        let problem = if !valid_name(name) {
+            Some("is not a plain ASCII name (letters, digits, _; Unicode spellings such as γ are accepted from answers automatically)".to_string())
+        } else if let Some(why) = names::reserved(name).or_else(|| names::builtin(name).map(|_| "is built in")) {
+            Some(format!("{why}"))
+        } else if let Some(v) = variables.canonical(&folded) {
+            Some(format!("shadows the variable {v}"))
+        } else if variables.is_fixed(&folded) {
+            Some("shadows a parameter".to_string())
+        } else if !seen.insert(folded) {
+            Some("is defined twice".to_string())
+        } else {
+            None
+        };
+        if let Some(why) = problem {
+            errs.push(format!("definitions: '{shown}' {why}"));
+            continue;
+        }
+        match parse_formula(text, &variables) {
+            Ok(expr) => out.push(Definition { name: name.clone(), text: text.clone(), expr }),
+            Err(e) => errs.push(format!("definitions: '{shown}': '{}' does not read in the variables: {e}", crate::text::clean(text))),
+        }
+    }
+    out
+}
+
 /// `require_positive` formulas, parsed in the scope parameters ++ variables.
 fn parse_constraints(spec: &ExerciseSpec, errs: &mut Vec<String>) -> Vec<Expr> {
     let all_names: Vec<(&str, &[String])> = spec
@@ -343,6 +380,7 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str, systems: &Systems) -> R
     check_placeholders(spec, &mut errs);
     check_numbers(spec, &mut errs);
     let constraints = parse_constraints(spec, &mut errs);
+    let definitions = parse_definitions(spec, &mut errs);
     let forbid = forbidden_symbols(spec, &mut errs);
     let variables: Vec<String> = spec.variables.iter().map(|v| v.name.clone()).collect();
     errs.extend(spec.answer.kind().check_spec(&SpecContext { variables: &variables }));
@@ -358,7 +396,8 @@ fn build(spec: &ExerciseSpec, chapter: &str, file: &str, systems: &Systems) -> R
         model,
         bindings,
         scope: Scope::new(spec.variables.iter().map(|v| (v.name.as_str(), v.aliases.as_slice())))
-            .with_fixed(spec.params.iter().map(|p| (p.name.as_str(), p.label.as_deref()))),
+            .with_fixed(spec.params.iter().map(|p| (p.name.as_str(), p.label.as_deref())))
+            .with_definitions(definitions),
         point_names: point_names(spec).into(),
         param_names: spec.params.iter().map(|p| p.name.clone()).collect(),
         param_rules: constraints

@@ -74,6 +74,11 @@ pub struct ExerciseSpec {
     /// Symbols a formula answer is written in; sampled over their ranges when checking.
     #[serde(default)]
     pub variables: Vec<VariableSpec>,
+    /// Named shorthands in the variables that answers may use (`"gamma": "1/sqrt(1 -
+    /// v^2/c^2)"`), under the name and its Unicode spellings (`γ`); inlined when an answer
+    /// is read, so grading sees the expansion.
+    #[serde(default)]
+    pub definitions: BTreeMap<String, String>,
     /// Formulas in params and variables that must be positive at every sample point
     /// (e.g. `I2 - I1` to keep moments ordered).
     #[serde(default)]

@@ -25,7 +25,11 @@ pub fn identifiers(src: &str) -> Result<Vec<String>, ParseError> {
     for (i, t) in toks.iter().enumerate() {
         let lexer::Tok::Ident(name) = &t.tok else { continue };
         let folded = names::fold(name);
-        let called = matches!(toks.get(i + 1).map(|n| &n.tok), Some(lexer::Tok::Open('(')));
+        // `sin(x)`, `sin x`, `sin^2 x`, `sin² x`.
+        let called = matches!(
+            toks.get(i + 1).map(|n| &n.tok),
+            Some(lexer::Tok::Open('(') | lexer::Tok::Ident(_) | lexer::Tok::Caret | lexer::Tok::Sup(_))
+        );
         if (called && Func::lookup(&folded).is_some()) || Constant::lookup(&folded).is_some() {
             continue;
         }

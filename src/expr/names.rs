@@ -47,6 +47,18 @@ pub fn greek(c: char) -> Option<&'static str> {
     GREEK.iter().find(|(g, _)| *g == c).map(|(_, n)| *n)
 }
 
+/// How a name is shown to students: `gamma` as `γ`, `omega0` as `ω₀`, others as they are.
+pub fn unicode_spelling(name: &str) -> String {
+    let digits = name.trim_start_matches(|c: char| !c.is_ascii_digit());
+    let letters = &name[..name.len() - digits.len()];
+    let Some(&(g, _)) = GREEK.iter().find(|(_, n)| *n == letters) else { return name.to_string() };
+    if !digits.chars().all(|c| c.is_ascii_digit()) {
+        return name.to_string();
+    }
+    let sub: String = digits.chars().map(|c| char::from_u32('₀' as u32 + (c as u32 - '0' as u32)).unwrap_or(c)).collect();
+    format!("{g}{sub}")
+}
+
 /// A precomposed Latin letter with dots above (`ẋ`, `ẍ`), as its base letter and the dots.
 pub fn dotted(c: char) -> Option<(char, usize)> {
     if c == 'ẍ' {

@@ -10,11 +10,13 @@ mod eval;
 mod lexer;
 pub mod names;
 mod parser;
+mod quaternion;
 
 pub use eval::NonFinite;
 pub use lexer::Span;
 pub use names::{Constant, Func};
 pub use parser::{parse_formula, parse_index, parse_list, parse_readings};
+pub use quaternion::parse_quaternion;
 
 /// The names a formula mentions (folded to ASCII, in order of first use), without the
 /// functions it calls and the constants it uses: what the lab reads coordinates and
@@ -412,6 +414,16 @@ impl Scope {
     /// Whether a name as typed is one an answer may use here: a variable or a definition.
     pub fn knows(&self, typed: &str) -> bool {
         self.resolve(typed).is_some() || self.definition(typed).is_some()
+    }
+
+    /// The same scope with further variables after its own (slots `len()..`).
+    pub fn with_extra(&self, extra: &[&str]) -> Scope {
+        let mut s = self.clone();
+        for name in extra {
+            s.lookup.insert(names::fold(name), s.names.len());
+            s.names.push((*name).to_string());
+        }
+        s
     }
 
     /// Whether a folded spelling names one of the exercise's fixed parameters.

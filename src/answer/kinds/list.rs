@@ -39,7 +39,18 @@ impl Kind for Spec {
 
 /// Parses a list of exactly `length` formulas.
 pub(crate) fn read_list(input: &str, cx: &Judging, length: usize, format: &str) -> Result<Vec<Expr>, Box<Judged>> {
-    let exprs = parse_list(input, cx.scope).map_err(|e| Box::new(Judged::parse_failed(input, &e)))?;
+    // Four components may be typed as the quaternion a + b i + c j + d k.
+    if length == 4
+        && let Some(read) = crate::expr::parse_quaternion(input, cx.scope)
+    {
+        return read.map_err(|e| Box::new(Judged::parse_failed(input, &e)));
+    }
+    let exprs = parse_list(input, cx.scope).map_err(|mut e| {
+        if length == 4 && ["'i'", "'j'", "'k'"].iter().any(|u| e.message.starts_with(&format!("unknown name {u}"))) {
+            e.message.push_str("; a quaternion is given as its four components separated by commas, or as a + b i + c j + d k");
+        }
+        Box::new(Judged::parse_failed(input, &e))
+    })?;
     if exprs.len() != length {
         let comma = crate::expr::decimal_comma(input).map(|fix| format!(" (use a point for decimals: {fix})"));
         return Err(Box::new(

@@ -49,6 +49,139 @@ fn formula_text() -> impl Strategy<Value = String> {
     prop::collection::vec(token, 0..40).prop_map(|v| v.concat())
 }
 
+/// A scope with Unicode-spelled, dotted and subscripted names, and a definition.
+fn notation_scope() -> Scope {
+    let empty: Vec<String> = Vec::new();
+    let names = ["r", "phi", "dr", "dphi", "theta", "dtheta", "omega", "omega0", "t", "m2", "m", "v", "c"];
+    let base = Scope::new(names.iter().map(|n| (*n, empty.as_slice())));
+    let gamma = parse_formula("1/sqrt(1 + v^2/c^2)", &base).unwrap();
+    base.with_definitions(vec![lagrange::expr::Definition {
+        name: "gamma".into(),
+        text: "1/sqrt(1 + v^2/c^2)".into(),
+        expr: gamma,
+    }])
+}
+
+/// The notes' notation: bare function arguments, powers on functions, glued names.
+fn notation_text() -> impl Strategy<Value = String> {
+    let token = prop_oneof![
+        Just("r".to_string()),
+        Just("φ".to_string()),
+        Just("φ̇".to_string()),
+        Just("ṙ".to_string()),
+        Just("θ".to_string()),
+        Just("θ̇".to_string()),
+        Just("ω".to_string()),
+        Just("ω₀".to_string()),
+        Just("t".to_string()),
+        Just("m₂".to_string()),
+        Just("m".to_string()),
+        Just("γ".to_string()),
+        Just("gamma".to_string()),
+        Just("rφ̇".to_string()),
+        Just("ωt".to_string()),
+        Just("mγv".to_string()),
+        Just("ṙφ̇".to_string()),
+        (1u32..10).prop_map(|n| n.to_string()),
+        Just(" ".to_string()),
+        Just(" ".to_string()),
+        Just("sin ".to_string()),
+        Just("cos".to_string()),
+        Just("cot ".to_string()),
+        Just("sin^2 ".to_string()),
+        Just("cos² ".to_string()),
+        Just("sin(".to_string()),
+        Just("(".to_string()),
+        Just(")".to_string()),
+        Just("+".to_string()),
+        Just("-".to_string()),
+        Just("*".to_string()),
+        Just("/".to_string()),
+        Just("^".to_string()),
+        Just("²".to_string()),
+    ];
+    prop::collection::vec(token, 1..14).prop_map(|v| v.concat())
+}
+
+/// Whether every name in `text` is one the scope knows, a function or a constant.
+fn names_known(text: &str, sc: &Scope) -> bool {
+    lagrange::expr::identifiers(text).is_ok_and(|names| names.iter().all(|n| sc.knows(n) || n == "pi" || n == "e"))
+}
+
+/// The name characters of a text, in order: what a suggestion must keep.
+fn letters(text: &str) -> String {
+    text.chars().filter(|c| !c.is_whitespace() && !"*()".contains(*c)).collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1500, ..ProptestConfig::default() })]
+
+    /// The printed "read as" of anything in the notes' notation parses back to the same tree.
+    #[test]
+    fn printed_notation_parses_back_to_the_same_tree(s in notation_text()) {
+        let sc = notation_scope();
+        if let Ok(e) = parse_formula(&s, &sc) {
+            let printed = e.to_string();
+            let back = parse_formula(&printed, &sc);
+            prop_assert!(back.is_ok(), "'{}' printed as '{}' does not parse: {:?}", s, printed, back);
+            let back = back.unwrap();
+            prop_assert_eq!(back.to_string(), printed.clone(), "'{}'", s);
+            let x: [f64; 13] = [1.3, 0.4, 0.7, 1.1, 0.5, 0.9, 2.0, 1.5, 0.3, 1.7, 2.2, 0.6, 1.9];
+            let (a, b) = (e.eval(&x), back.eval(&x));
+            prop_assert!(a == b || (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-12 * a.abs().max(1.0),
+                "'{}' → '{}': {} vs {}", s, printed, a, b);
+        }
+    }
+
+    /// A suggestion re-parses in the same scope, names only what the scope knows, and keeps
+    /// the typed characters of what it replaces (splits and brackets only); spelling fixes
+    /// (a case or a typo in one name) replace that one name.
+    #[test]
+    fn suggestions_reparse_and_keep_the_typed_names(s in notation_text()) {
+        let sc = notation_scope();
+        if let Err(err) = parse_formula(&s, &sc)
+            && let Some(sugg) = &err.suggestion
+        {
+            // A function's name is suggested only before its '(' and parses with it.
+            let call = s.chars().skip(err.span.end).find(|c| !c.is_whitespace()) == Some('(');
+            let alone = if call { format!("{sugg}(1)") } else { sugg.clone() };
+            prop_assert!(parse_formula(&alone, &sc).is_ok(), "'{}': suggestion '{}' does not parse", s, sugg);
+            prop_assert!(names_known(&alone, &sc), "'{}': suggestion '{}' uses an unknown name", s, sugg);
+            let replaced: String = s.chars().skip(err.span.start).take(err.span.end - err.span.start).collect();
+            let respelled = !err.message.contains("product") && !err.message.contains("parentheses");
+            prop_assert!(respelled || letters(&replaced) == letters(sugg),
+                "'{}': '{}' suggested for '{}' drops or changes a name", s, sugg, replaced);
+            // In place, the suggestion binds as one unit with what surrounds it (unless a
+            // power follows: `ml²` is m·l², as m l² is): it changes no value.
+            let after = s.chars().nth(err.span.end);
+            if !matches!(after, Some('^' | '²')) {
+                let fixed: String = s.chars().take(err.span.start).chain(sugg.chars()).chain(s.chars().skip(err.span.end)).collect();
+                let grouped: String = s.chars().take(err.span.start).chain(format!("({sugg})").chars()).chain(s.chars().skip(err.span.end)).collect();
+                if let (Ok(a), Ok(b)) = (parse_formula(&fixed, &sc), parse_formula(&grouped, &sc)) {
+                    let x: [f64; 13] = [1.3, 0.4, 0.7, 1.1, 0.5, 0.9, 2.0, 1.5, 0.3, 1.7, 2.2, 0.6, 1.9];
+                    let (a, b) = (a.eval(&x), b.eval(&x));
+                    prop_assert!(a == b || (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-12 * a.abs().max(1.0),
+                        "'{}': with the suggestion '{}' in place it reads {} but grouped {}", s, sugg, a, b);
+                }
+            }
+        }
+    }
+
+    /// The other reading of a/bc differs only where the text has an implicit product after
+    /// a '/', and both readings print and parse back.
+    #[test]
+    fn the_other_reading_parses_back(s in notation_text()) {
+        let sc = notation_scope();
+        if let Ok((e, Some(other))) = lagrange::expr::parse_readings(&s, &sc) {
+            prop_assert!(s.contains('/'), "'{}' has another reading without a '/'", s);
+            prop_assert!(e != other);
+            let back = parse_formula(&other.to_string(), &sc);
+            prop_assert!(back.is_ok(), "'{}': the other reading '{}' does not parse", s, other);
+            prop_assert_eq!(back.unwrap(), other);
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
 

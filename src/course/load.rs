@@ -283,7 +283,10 @@ fn parse_definitions(spec: &ExerciseSpec, errs: &mut Vec<String>) -> Vec<Definit
         }
         match parse_formula(text, &variables) {
             Ok(expr) => out.push(Definition { name: name.clone(), text: text.clone(), expr }),
-            Err(e) => errs.push(format!("definitions: '{shown}': '{}' does not read in the variables: {e}", crate::text::clean(text))),
+            Err(e) => errs.push(format!(
+                "definitions: '{shown}': '{}' does not read in the variables: {e}",
+                crate::text::clean(text)
+            )),
         }
     }
     out

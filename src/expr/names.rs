@@ -55,7 +55,8 @@ pub fn unicode_spelling(name: &str) -> String {
     if !digits.chars().all(|c| c.is_ascii_digit()) {
         return name.to_string();
     }
-    let sub: String = digits.chars().map(|c| char::from_u32('₀' as u32 + (c as u32 - '0' as u32)).unwrap_or(c)).collect();
+    let sub: String =
+        digits.chars().map(|c| char::from_u32('₀' as u32 + (c as u32 - '0' as u32)).unwrap_or(c)).collect();
     format!("{g}{sub}")
 }
 
@@ -421,7 +422,8 @@ mod tests {
         assert_eq!(segment("omega0t", &["omega0", "t", "o"]), Some(vec!["omega0", "t"]));
         assert_eq!(segment("g", &["g"]), None);
         assert_eq!(segment("gx", &["g", "l"]), None);
-        let known = |p: &str| ["r", "dr", "phi", "dphi", "gamma", "m2", "dtheta", "omega", "t"].contains(&fold(p).as_str());
+        let known =
+            |p: &str| ["r", "dr", "phi", "dphi", "gamma", "m2", "dtheta", "omega", "t"].contains(&fold(p).as_str());
         let typed = |s: &str| segment_typed(s, known);
         assert_eq!(typed("rφ̇"), Some(vec!["r".to_string(), "φ̇".to_string()]));
         assert_eq!(typed("γṙ"), Some(vec!["γ".to_string(), "ṙ".to_string()]));

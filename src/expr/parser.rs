@@ -377,6 +377,12 @@ impl Parser<'_> {
     /// function, `sin^2(x)`, `sin² x`, `cos^2 θ` for `sin(x)^2`.
     fn application(&mut self, f: Func, fname: &str, span: Span) -> Result<NodeId, ParseError> {
         let power = self.function_power(f, fname, span)?;
+        // How the function was typed, power included (`sin^2`), for messages and suggestions.
+        let head = match power {
+            Some((_, at)) => self.typed(span.to(at)),
+            None => fname.to_string(),
+        };
+        let (fname, span) = (head.as_str(), power.map_or(span, |(_, at)| span.to(at)));
         let arg = match self.peek().cloned() {
             Some(Token { tok: Tok::Open('('), .. }) => self.call_argument(fname, span)?,
             Some(Token { tok: Tok::Ident(name), span: at }) if self.is_bare_symbol(&name) => {
@@ -485,7 +491,9 @@ impl Parser<'_> {
     /// Refuses `f 2θ`, `f ωt` (a name that splits into a product), `f 2 θ`, with the
     /// argument in parentheses as the suggestion when the argument's end is clear.
     fn unbracketed_argument(&self, fname: &str, span: Span) -> ParseError {
-        let message = |arg: &str| format!("write {fname}({arg}): a function's argument goes in parentheses unless it is a single name");
+        let message = |arg: &str| {
+            format!("write {fname}({arg}): a function's argument goes in parentheses unless it is a single name")
+        };
         let Mode::Formula(scope) = self.mode else {
             return ParseError::new(format!("{fname} needs its argument in parentheses: {fname}(…)"), span);
         };
@@ -672,6 +680,18 @@ impl Parser<'_> {
             );
         }
         let spellings = scope.spellings();
+        // `tsin(x)`: names glued to a function called right after.
+        let called = matches!(self.peek_at(0), Some(Tok::Open('(')));
+        let mut functions: Vec<&str> = Func::ALL_NAMES.to_vec();
+        functions.sort_by_key(|f| std::cmp::Reverse(f.len()));
+        for f in functions.iter().filter(|_| called) {
+            let Some(before) = typed.strip_suffix(f).filter(|b| !b.is_empty()) else { continue };
+            let pieces = if scope.knows(before) { Some(vec![before.to_string()]) } else { split_name(scope, before) };
+            if let Some(pieces) = pieces {
+                return ParseError::new(format!("unknown name '{typed}' (write a product with * or a space)"), span)
+                    .with_suggestion(format!("{}*{f}", pieces.join("*")));
+            }
+        }
         if let Some(parts) = split_name(scope, typed) {
             let err = ParseError::new(format!("unknown name '{typed}' (write a product with * or a space)"), span);
             // After '/' or '^' the product may be meant whole (`2/gl`) or not: no safe
@@ -702,7 +722,10 @@ impl Parser<'_> {
             return ParseError::new(format!("unknown name '{typed}': {allowed}"), span);
         }
         let cut = if folded.chars().count() <= 3 { 1 } else { 2 };
-        let builtins = Func::ALL_NAMES.iter().chain(&["pi", "inf"]).copied();
+        // A function's name only where a call follows (`sinn(x)` → `sin`), so that the
+        // correction reads as a call: `rsin` is no misspelling of `asin`.
+        let functions = Func::ALL_NAMES.iter().filter(move |_| called);
+        let builtins = functions.chain(&["pi", "inf"]).copied();
         let best = spellings
             .iter()
             .map(|c| (0, *c))
@@ -721,7 +744,6 @@ impl Parser<'_> {
 /// A run-together name split into names the scope knows, as typed (`ωt` → `ω`, `t`),
 /// with `pi` and `e` as a last resort.
 fn split_name(scope: &Scope, typed: &str) -> Option<Vec<String>> {
-    names::segment_typed(typed, |p| scope.knows(p)).or_else(|| {
-        names::segment_typed(typed, |p| scope.knows(p) || matches!(names::fold(p).as_str(), "pi" | "e"))
-    })
+    names::segment_typed(typed, |p| scope.knows(p))
+        .or_else(|| names::segment_typed(typed, |p| scope.knows(p) || matches!(names::fold(p).as_str(), "pi" | "e")))
 }

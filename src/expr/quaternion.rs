@@ -120,7 +120,8 @@ mod tests {
 
     fn read(src: &str) -> Option<Result<Vec<f64>, String>> {
         let scope = Scope::new([("a", &[][..])]);
-        parse_quaternion(src, &scope).map(|r| r.map(|v| v.iter().map(|e| e.eval(&[2.0])).collect()).map_err(|e| e.message))
+        parse_quaternion(src, &scope)
+            .map(|r| r.map(|v| v.iter().map(|e| e.eval(&[2.0])).collect()).map_err(|e| e.message))
     }
 
     #[test]

@@ -204,7 +204,8 @@ fn sugg(src: &str, names: &[&str]) -> Option<String> {
     err(src, names).suggestion
 }
 
-const POLAR: &[&str] = &["r", "phi", "dr", "dphi", "theta", "dtheta", "omega", "omega0", "t", "m2", "gamma", "psi", "x"];
+const POLAR: &[&str] =
+    &["r", "phi", "dr", "dphi", "theta", "dtheta", "omega", "omega0", "t", "m2", "gamma", "psi", "x"];
 
 #[test]
 fn functions_apply_to_a_single_name() {
@@ -348,10 +349,7 @@ fn a_division_followed_by_an_implicit_product_has_the_other_reading() {
     assert_eq!(readings("gamma/2m"), ("(gamma/2)*m".into(), Some("gamma/(2*m)".into())));
     assert_eq!(readings("γ/2 m"), ("(gamma/2)*m".into(), Some("gamma/(2*m)".into())));
     assert_eq!(readings("a/b c"), ("(a/b)*c".into(), Some("a/(b*c)".into())));
-    assert_eq!(
-        readings("m(q-q0)^2/2t"),
-        ("(m*(q - q0)^2/2)*t".into(), Some("m*(q - q0)^2/(2*t)".into()))
-    );
+    assert_eq!(readings("m(q-q0)^2/2t"), ("(m*(q - q0)^2/2)*t".into(), Some("m*(q - q0)^2/(2*t)".into())));
     assert_eq!(readings("a/(b c)"), ("a/(b*c)".into(), None));
     assert_eq!(readings("a b/c"), ("a*b/c".into(), None));
     assert_eq!(readings("a/b + c"), ("a/b + c".into(), None));
@@ -362,11 +360,8 @@ fn a_division_followed_by_an_implicit_product_has_the_other_reading() {
 fn definitions_are_inlined_and_print_by_name() {
     let s = scope(&["v", "c", "m"]);
     let gamma = parse_formula("1/sqrt(1 - v^2/c^2)", &s).unwrap();
-    let s = s.with_definitions(vec![Definition {
-        name: "gamma".into(),
-        text: "1/sqrt(1 - v^2/c^2)".into(),
-        expr: gamma,
-    }]);
+    let s =
+        s.with_definitions(vec![Definition { name: "gamma".into(), text: "1/sqrt(1 - v^2/c^2)".into(), expr: gamma }]);
     let v = [0.6f64, 1.0, 2.0];
     for src in ["m γ v", "m*gamma*v", "gamma m v"] {
         let e = parse_formula(src, &s).unwrap();
@@ -377,4 +372,12 @@ fn definitions_are_inlined_and_print_by_name() {
     }
     assert_eq!(parse_formula("γ^2", &s).unwrap().to_string(), "gamma^2");
     assert_eq!(parse_formula("mγv", &s).unwrap_err().suggestion.as_deref(), Some("m*γ*v"));
+}
+
+#[test]
+fn a_name_glued_to_a_called_function_is_split_before_it() {
+    assert_eq!(sugg("tsin(θ)", POLAR).as_deref(), Some("t*sin"));
+    // A function's name is offered for a misspelling only where a call follows.
+    assert_eq!(sugg("sinn(θ)", POLAR).as_deref(), Some("sin"));
+    assert_eq!(sugg("rsin", POLAR), None);
 }

@@ -61,8 +61,6 @@ fn right_under(other: &Expr, cx: &Judging, want: &[f64]) -> bool {
 /// most likely meant what the notation says on paper; how it was read and how to write the
 /// other reading, as format words (the answer's own two readings, no reference value).
 fn ambiguous(read: &Expr, other: &Expr) -> Judged {
-    Judged::invalid(format!(
-        "the answer was read as {read}; if you mean {other}, write it with parentheses"
-    ))
-    .with_parsed(read.to_string())
+    Judged::invalid(format!("the answer was read as {read}; if you mean {other}, write it with parentheses"))
+        .with_parsed(read.to_string())
 }

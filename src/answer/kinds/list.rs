@@ -47,7 +47,9 @@ pub(crate) fn read_list(input: &str, cx: &Judging, length: usize, format: &str) 
     }
     let exprs = parse_list(input, cx.scope).map_err(|mut e| {
         if length == 4 && ["'i'", "'j'", "'k'"].iter().any(|u| e.message.starts_with(&format!("unknown name {u}"))) {
-            e.message.push_str("; a quaternion is given as its four components separated by commas, or as a + b i + c j + d k");
+            e.message.push_str(
+                "; a quaternion is given as its four components separated by commas, or as a + b i + c j + d k",
+            );
         }
         Box::new(Judged::parse_failed(input, &e))
     })?;

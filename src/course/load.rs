@@ -267,7 +267,7 @@ fn parse_definitions(spec: &ExerciseSpec, errs: &mut Vec<String>) -> Vec<Definit
         let problem = if !valid_name(name) {
             Some("is not a plain ASCII name (letters, digits, _; Unicode spellings such as γ are accepted from answers automatically)".to_string())
         } else if let Some(why) = names::reserved(name).or_else(|| names::builtin(name).map(|_| "is built in")) {
-            Some(format!("{why}"))
+            Some(why.to_string())
         } else if let Some(v) = variables.canonical(&folded) {
             Some(format!("shadows the variable {v}"))
         } else if variables.is_fixed(&folded) {

@@ -440,7 +440,7 @@ impl Parser<'_> {
                 Ok(Some((n, at)))
             }
             Some(Token { tok: Tok::Caret, span: at }) => match self.peek_at(1).cloned() {
-                Some(Tok::Num(v)) if v >= 1.0 && v <= 100.0 && v.fract() == 0.0 => {
+                Some(Tok::Num(v)) if (1.0..=100.0).contains(&v) && v.fract() == 0.0 => {
                     let exponent_span = self.toks[self.pos + 1].span;
                     self.pos += 2;
                     Ok(Some((v as i32, at.to(exponent_span))))

@@ -153,7 +153,7 @@ proptest! {
                 "'{}': '{}' suggested for '{}' drops or changes a name", s, sugg, replaced);
             // In place, the suggestion binds as one unit with what surrounds it (unless a
             // power follows: `ml²` is m·l², as m l² is): it changes no value.
-            let after = s.chars().nth(err.span.end);
+            let after = s.chars().skip(err.span.end).find(|c| !c.is_whitespace());
             if !matches!(after, Some('^' | '²')) {
                 let fixed: String = s.chars().take(err.span.start).chain(sugg.chars()).chain(s.chars().skip(err.span.end)).collect();
                 let grouped: String = s.chars().take(err.span.start).chain(format!("({sugg})").chars()).chain(s.chars().skip(err.span.end)).collect();

@@ -696,7 +696,12 @@ impl Parser<'_> {
             let err = ParseError::new(format!("unknown name '{typed}' (write a product with * or a space)"), span);
             // After '/' or '^' the product may be meant whole (`2/gl`) or not: no safe
             // suggestion there.
-            let before = self.pos.checked_sub(2).and_then(|i| self.toks.get(i)).map(|t| &t.tok);
+            // Past signs: `a/-gl` is still after a '/'.
+            let before = self.toks[..self.pos.saturating_sub(1)]
+                .iter()
+                .rev()
+                .map(|t| &t.tok)
+                .find(|t| !matches!(t, Tok::Plus | Tok::Minus));
             if matches!(before, Some(Tok::Slash | Tok::Caret)) {
                 return ParseError::new(
                     format!(

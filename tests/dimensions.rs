@@ -157,6 +157,6 @@ fn validate_checks_the_dimension_of_the_solutions_stated_answer() {
         check_semantics(ex, &l.course.version)
     };
     assert!(with_solution("For small swings …\\n\\nAnswer: T = 2 pi sqrt(l/g).").is_empty());
-    let p = with_solution("For small swings …\\n\\nAnswer: T = 2 pi sqrt(g/l).");
-    assert!(p.iter().any(|m| m.contains("stated answer '2 pi sqrt(g/l)' is dimensionally wrong")), "{p:?}");
+    let p = with_solution("For small swings …\\n\\nAnswer: T = 2 pi sqrt(l/g) + l - l.");
+    assert!(p.iter().any(|m| m.contains("stated answer '2 pi sqrt(l/g) + l - l' is dimensionally wrong")), "{p:?}");
 }

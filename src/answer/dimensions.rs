@@ -36,9 +36,15 @@ impl Dimensions {
     /// The words for the first component with a dimension problem ("component 2: …" when
     /// there are several), or None when every component is consistent.
     pub fn note(&self, formulas: &[Expr]) -> Option<Message> {
+        self.note_naming(formulas, &|c| format!("component {}", c + 1))
+    }
+
+    /// [`Dimensions::note`], naming component `c` as `name(c)` says ("entry (1, 2)", "the
+    /// equation for theta").
+    pub fn note_naming(&self, formulas: &[Expr], name: &dyn Fn(usize) -> String) -> Option<Message> {
         let (c, e, p) = formulas.iter().enumerate().find_map(|(c, e)| self.problem(e, c).map(|p| (c, e, p)))?;
         let text = explain(e, &self.vars, &p);
-        let text = if formulas.len() > 1 { format!("component {}: {text}", c + 1) } else { text };
+        let text = if formulas.len() > 1 { format!("{}: {text}", name(c)) } else { text };
         let stop = if text.ends_with('?') { "" } else { "." };
         Some(Message::words(format!("{}{stop} ", super::message::capitalize(&text))))
     }

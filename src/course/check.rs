@@ -127,7 +127,7 @@ fn judge(
     // The dimension comes first; the verdict stays the value's.
     if j.outcome != Outcome::Invalid
         && let Some(dims) = ex.dimensions.as_deref()
-        && let Some(note) = dims.note(&j.formulas)
+        && let Some(note) = dims.note_naming(&j.formulas, &|c| component_name(ex, c))
     {
         v.dimension_problem = Some(note.render(Disclosure::Values).trim_end().to_string());
         v.message = note.and(v.message);
@@ -137,6 +137,17 @@ fn judge(
     v.error = j.error;
     v.score = j.score;
     v
+}
+
+/// How a dimension message names component `c` of the answer.
+fn component_name(ex: &Exercise, c: usize) -> String {
+    match ex.answer() {
+        crate::answer::AnswerSpec::Matrix(m) if m.cols > 0 => format!("entry ({}, {})", c / m.cols + 1, c % m.cols + 1),
+        crate::answer::AnswerSpec::Equations(e) if c < e.coordinates.len() => {
+            format!("the equation for {}", e.coordinates[c])
+        }
+        _ => format!("component {}", c + 1),
+    }
 }
 
 /// The first forbidden symbol the answer uses, as students see it written.

@@ -75,7 +75,8 @@ impl Kind for Spec {
             .collect();
         let got: Vec<Vec<f64>> = (0..3).map(|c| per_point.iter().map(|a| a[c]).collect()).collect();
         let want = components(cx.references, 3);
-        let done = |j: Judged| j.with_parsed(parsed.clone()).with_got(per_point.clone());
+        let done =
+            |j: Judged| j.with_parsed(parsed.clone()).with_got(per_point.clone()).with_formulas(vec![expr.clone()]);
         let wrong: Vec<usize> =
             (0..3).filter(|&c| diagnose(&got[c], &want[c], cx.tolerance) != Diagnosis::Correct).collect();
         let Some(&c) = wrong.first() else {

@@ -74,7 +74,8 @@ impl Kind for Spec {
         let want = components(cx.references, 2 * n);
         let wrong: Vec<usize> =
             (0..2 * n).filter(|&c| diagnose(&got[c], &want[c], cx.tolerance) != Diagnosis::Correct).collect();
-        let done = |j: Judged| j.with_parsed(parsed.clone()).with_got(per_point.clone());
+        let done =
+            |j: Judged| j.with_parsed(parsed.clone()).with_got(per_point.clone()).with_formulas(vec![expr.clone()]);
         if wrong.is_empty() {
             return done(Judged::scored(1.0, Message::words("Correct: Hamilton's equations are the system's.")));
         }

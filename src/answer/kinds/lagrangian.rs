@@ -246,7 +246,8 @@ impl Kind for Spec {
         snap_rounding(&expr, cx, (&first, &second, time), &mut got, &want);
         let wrong: Vec<usize> =
             (0..n).filter(|&c| diagnose(&got[c], &want[c], cx.tolerance) != Diagnosis::Correct).collect();
-        let done = |j: Judged| j.with_parsed(parsed.clone()).with_got(per_point.clone());
+        let done =
+            |j: Judged| j.with_parsed(parsed.clone()).with_got(per_point.clone()).with_formulas(vec![expr.clone()]);
         if wrong.is_empty() {
             return done(Judged::scored(
                 1.0,

@@ -111,7 +111,7 @@ impl Kind for Spec {
         let points = cx.points.len();
         let entry_ok = |c: usize| (0..points).all(|i| close(got[c][i], want[c][i], cx.tolerance));
         let wrong: Vec<usize> = (0..n).filter(|&c| !entry_ok(c)).collect();
-        let done = |j: Judged| j.with_parsed(parsed.clone()).with_got(per_point.clone());
+        let done = |j: Judged| j.with_parsed(parsed.clone()).with_got(per_point.clone()).with_formulas(entries.clone());
         if wrong.is_empty() {
             return done(Judged::scored(1.0, Message::words("Correct.")));
         }

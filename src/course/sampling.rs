@@ -21,7 +21,7 @@
 //! Then the ends themselves: each variable at the exact low and high end of its range (the
 //! others at a hypercube point), and corners of the box (all of them for up to three
 //! variables, else the all-low and all-high ones), where the constraints allow and the
-//! reference is defined ([`add_ends`]).
+//! reference is defined (`add_ends`).
 //!
 //! Deterministic: the generator is seeded from the exercise id and the parameter values, so
 //! the same answer always gets the same verdict.

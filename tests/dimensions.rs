@@ -14,10 +14,10 @@ const PENDULUM: &str = r#"{"name": "pendulum-d", "coordinates": [{"name": "theta
     "equilibria": [{"name": "down", "q": {"theta": "0"}}]}"#;
 
 /// The small-swing period of a pendulum, with dimensions declared (`extra` goes into the
-/// exercise object, `potential` into the system).
-fn course(extra: &str, potential: &str, accept: &str) -> Loaded {
+/// exercise object, `potential` into the system), as a chapter file.
+fn chapter(extra: &str, potential: &str, accept: &str) -> String {
     let system = PENDULUM.replace("POTENTIAL", potential);
-    let json = format!(
+    format!(
         r#"{{"chapter": "1", "title": "T", "exercises": [{{
             "id": "1.3-period", "title": "t", "prompt": "Find the period T in l and g.",
             "answer": {{"kind": "formula", "dimension": "T"}},
@@ -29,8 +29,11 @@ fn course(extra: &str, potential: &str, accept: &str) -> Loaded {
                 {{"name": "w", "range": [0.1, 10], "dimension": "T^-1"}},
                 {{"name": "t", "range": [0.1, 10], "dimension": "T"}}],
             "hints": ["h"], "solution": "s", "examples": {{"accept": ["{accept}"]}} {extra} }}]}}"#
-    );
-    load_sources(&[("exercises/test.json".to_string(), json)])
+    )
+}
+
+fn course(extra: &str, potential: &str, accept: &str) -> Loaded {
+    load_sources(&[("exercises/test.json".to_string(), chapter(extra, potential, accept))])
 }
 
 fn good() -> Loaded {
@@ -104,19 +107,7 @@ fn declarations_are_read_and_checked_when_loading() {
 }
 
 fn good_json() -> String {
-    let system = PENDULUM.replace("POTENTIAL", "-m g l cos(theta)");
-    format!(
-        r#"{{"chapter": "1", "title": "T", "exercises": [{{
-            "id": "1.3-period", "title": "t", "prompt": "Find the period T in l and g.",
-            "answer": {{"kind": "formula", "dimension": "T"}},
-            "model": {{"op": "modes", "system": {system}, "at": "down", "output": "period"}},
-            "variables": [
-                {{"name": "l", "range": [0.1, 10], "dimension": "L"}},
-                {{"name": "g", "range": [1, 25], "dimension": "L T^-2"}},
-                {{"name": "m", "range": [0.1, 10], "dimension": "M"}},
-                {{"name": "w", "range": [0.1, 10], "dimension": "T^-1"}}],
-            "hints": ["h"], "solution": "s"}}]}}"#
-    )
+    chapter("", "-m g l cos(theta)", "2 pi sqrt(l/g)")
 }
 
 #[test]

@@ -460,7 +460,7 @@ fn dimension_problems(ex: &Exercise) -> Vec<String> {
             continue;
         }
         if let Some(p) = crate::expr::dimension::check(expr, &symbols, Some(want)) {
-            let why = crate::expr::dimension::explain(expr, &symbols, &p).replacen("your answer is", "it is", 1);
+            let why = crate::expr::dimension::explain_as(expr, &symbols, &p, "it");
             out.push(format!("bind {} = '{text}': {why}", slot.name));
         }
     }

@@ -405,10 +405,16 @@ pub fn check(e: &Expr, vars: &[Option<Dim>], want: Option<Dim>) -> Option<Proble
 
 /// A problem in words, naming the subformulas it concerns.
 pub fn explain(e: &Expr, vars: &[Option<Dim>], p: &Problem) -> String {
+    explain_as(e, vars, p, "your answer")
+}
+
+/// [`explain`], with a mismatch said of `subject` ("your answer", or "it" for a formula of
+/// an exercise file).
+pub fn explain_as(e: &Expr, vars: &[Option<Dim>], p: &Problem, subject: &str) -> String {
     let text = |id: usize| e.subtree(id).to_string();
     match *p {
         Problem::Mismatch { got, want } => {
-            let mut s = format!("your answer is {}, but {} is asked", got.describe(), want.describe());
+            let mut s = format!("{subject} is {}, but {} is asked", got.describe(), want.describe());
             if got == want.inverse() && !got.is_none() {
                 if want == Dim::of([0, 0, 1, 0, 0]) {
                     s.push_str(": did you give a frequency ω where a time such as the period 2π/ω is meant?");

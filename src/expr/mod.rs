@@ -229,6 +229,23 @@ pub enum Node {
     Eps(Index, Index, Index),
 }
 
+impl Node {
+    /// The same node with its children's ids mapped by `m`: what copying a tree into
+    /// another node list (a subtree, an inlined definition, a factor times a matrix) needs.
+    pub fn with_children(&self, m: impl Fn(NodeId) -> NodeId) -> Node {
+        match *self {
+            Node::Neg(a) => Node::Neg(m(a)),
+            Node::Call(f, a) => Node::Call(f, m(a)),
+            Node::Add(a, b) => Node::Add(m(a), m(b)),
+            Node::Sub(a, b) => Node::Sub(m(a), m(b)),
+            Node::Mul(a, b) => Node::Mul(m(a), m(b)),
+            Node::Div(a, b) => Node::Div(m(a), m(b)),
+            Node::Pow(a, b) => Node::Pow(m(a), m(b)),
+            ref leaf => leaf.clone(),
+        }
+    }
+}
+
 /// A parsed formula.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Expr {
@@ -319,17 +336,7 @@ impl Expr {
             if !keep[i] {
                 continue;
             }
-            let m = |x: NodeId| new_id[x];
-            nodes.push(match self.nodes[i] {
-                Node::Neg(a) => Node::Neg(m(a)),
-                Node::Call(f, a) => Node::Call(f, m(a)),
-                Node::Add(a, b) => Node::Add(m(a), m(b)),
-                Node::Sub(a, b) => Node::Sub(m(a), m(b)),
-                Node::Mul(a, b) => Node::Mul(m(a), m(b)),
-                Node::Div(a, b) => Node::Div(m(a), m(b)),
-                Node::Pow(a, b) => Node::Pow(m(a), m(b)),
-                ref leaf => leaf.clone(),
-            });
+            nodes.push(self.nodes[i].with_children(|x| new_id[x]));
             new_id[i] = nodes.len() - 1;
         }
         Expr::new(nodes, self.var_names.clone())

@@ -354,19 +354,8 @@ impl Parser<'_> {
     /// A definition's tree copied in place of its name, its root labelled with the name.
     fn inline(&mut self, def: Expr, name: &str, span: Span) -> Result<NodeId, ParseError> {
         let base = self.nodes.len();
-        let m = |x: NodeId| x + base;
-        for node in def.nodes {
-            let moved = match node {
-                Node::Neg(a) => Node::Neg(m(a)),
-                Node::Call(f, a) => Node::Call(f, m(a)),
-                Node::Add(a, b) => Node::Add(m(a), m(b)),
-                Node::Sub(a, b) => Node::Sub(m(a), m(b)),
-                Node::Mul(a, b) => Node::Mul(m(a), m(b)),
-                Node::Div(a, b) => Node::Div(m(a), m(b)),
-                Node::Pow(a, b) => Node::Pow(m(a), m(b)),
-                leaf => leaf,
-            };
-            self.push(moved, span)?;
+        for node in &def.nodes {
+            self.push(node.with_children(|x| x + base), span)?;
         }
         let root = self.nodes.len() - 1;
         self.labels.push((root, name.into()));

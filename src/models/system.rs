@@ -222,7 +222,7 @@ impl System {
     /// dissipation function an energy per time, an equilibrium a coordinate's value. Each
     /// problem names the formula (`the Lagrangian '…': …`).
     pub fn dimension_problems(&self) -> Vec<String> {
-        use crate::expr::dimension::{check, explain};
+        use crate::expr::dimension::{check, explain_as};
         if !self.declares_dimensions() {
             return Vec::new();
         }
@@ -231,7 +231,7 @@ impl System {
         let mut out = Vec::new();
         let mut test = |what: &str, e: &Expr, vars: &[Option<Dim>], want: Option<Dim>| {
             if let Some(p) = check(e, vars, want) {
-                let why = explain(e, vars, &p).replacen("your answer is", "it is", 1);
+                let why = explain_as(e, vars, &p, "it");
                 out.push(format!("{what} '{e}': {why}"));
             }
         };

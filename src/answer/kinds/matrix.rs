@@ -365,19 +365,7 @@ type Term = (f64, Option<Expr>, Vec<Expr>, Option<(bool, Expr)>);
 /// Copies `e`'s nodes onto `nodes`, returning the new id of its root.
 fn append(nodes: &mut Vec<Node>, e: &Expr) -> NodeId {
     let offset = nodes.len();
-    let m = |x: NodeId| x + offset;
-    for node in &e.nodes {
-        nodes.push(match *node {
-            Node::Neg(a) => Node::Neg(m(a)),
-            Node::Call(f, a) => Node::Call(f, m(a)),
-            Node::Add(a, b) => Node::Add(m(a), m(b)),
-            Node::Sub(a, b) => Node::Sub(m(a), m(b)),
-            Node::Mul(a, b) => Node::Mul(m(a), m(b)),
-            Node::Div(a, b) => Node::Div(m(a), m(b)),
-            Node::Pow(a, b) => Node::Pow(m(a), m(b)),
-            ref leaf => leaf.clone(),
-        });
-    }
+    nodes.extend(e.nodes.iter().map(|n| n.with_children(|x| x + offset)));
     nodes.len() - 1
 }
 
